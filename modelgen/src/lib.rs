@@ -1,0 +1,106 @@
+//! modelgen: railstab's build-time model generator.
+//!
+//! ```text
+//! models/*.model ──parse──▶ syntax tree (with spans)      syntax.rs
+//!                ──resolve─▶ typed model                  model.rs
+//!                ──derive──▶ sparse symbolic M, C, K      derive.rs, contact.rs, expr.rs
+//!                ──emit────▶ Rust + Appendix-style listing emit.rs
+//! ```
+//! Each arrow is a pure function. [`generate`] runs the whole pipeline over a
+//! models directory and returns the files to write; `build.rs` writes them to
+//! `OUT_DIR` and the test suite compares them with the checked-in `generated/`.
+
+pub mod contact;
+pub mod derive;
+pub mod diag;
+pub mod emit;
+pub mod expr;
+pub mod model;
+pub mod syntax;
+pub mod units;
+
+use std::path::Path;
+
+pub use derive::Derived;
+pub use diag::Diagnostic;
+pub use model::Model;
+
+/// The model files of a directory (`*.model`, not recursive), sorted by name.
+pub fn model_files(dir: &Path) -> std::io::Result<Vec<String>> {
+    let mut out: Vec<String> = std::fs::read_dir(dir)?
+        .filter_map(|e| e.ok())
+        .filter_map(|e| e.file_name().into_string().ok())
+        .filter(|n| n.ends_with(".model"))
+        .collect();
+    out.sort();
+    Ok(out)
+}
+
+/// Resolves and derives one model file and each of its variants.
+pub fn derive_file(dir: &Path, rel: &str) -> Result<(Model, Vec<Derived>), Vec<Diagnostic>> {
+    let model = model::resolve(dir, rel)?;
+    let mut derived = Vec::new();
+    let mut diags = Vec::new();
+    let variants: Vec<Option<&str>> = std::iter::once(None).chain(model.variants.iter().map(|v| Some(v.name.as_str()))).collect();
+    for v in variants {
+        match derive::derive(&model, v) {
+            Ok(d) => derived.push(d),
+            Err(e) => diags.extend(e),
+        }
+    }
+    if diags.is_empty() { Ok((model, derived)) } else { Err(diags) }
+}
+
+/// Runs the pipeline on every model of `dir`; returns (file name, contents) pairs
+/// in a fixed order, or every diagnostic of every file.
+pub fn generate(dir: &Path) -> Result<Vec<(String, String)>, Vec<Diagnostic>> {
+    let files = model_files(dir).map_err(|e| {
+        vec![Diagnostic::new(diag::Span { file: ".".into(), line: 1, col: 1 }, format!("cannot list the models directory: {e}"))]
+    })?;
+    let mut diags = Vec::new();
+    let mut out = Vec::new();
+    let mut all = Vec::new();
+    let mut names = std::collections::BTreeMap::new();
+    for f in &files {
+        match derive_file(dir, f) {
+            Ok((model, derived)) => {
+                if let Some(prev) = names.insert(model.name.clone(), f.clone()) {
+                    diags.push(Diagnostic::new(diag::Span { file: f.clone(), line: 1, col: 1 }, format!("found model name `{}` again, expected a name not used by {prev}", model.name)));
+                }
+                for d in derived {
+                    let m = emit::module_name(&d);
+                    out.push((format!("{m}.rs"), emit::rust_module(&model, &d)));
+                    out.push((format!("{m}.listing.txt"), emit::listing(&model, &d)));
+                    all.push(d);
+                }
+            }
+            Err(e) => diags.extend(e),
+        }
+    }
+    if !diags.is_empty() {
+        diags.sort();
+        return Err(diags);
+    }
+    out.push(("mod.rs".into(), emit::registry(&all)));
+    let mut manifest: Vec<&str> = out.iter().map(|(n, _)| n.as_str()).collect();
+    manifest.sort();
+    let manifest = format!("# {}\n{}\n", emit::HEADER, manifest.join("\n"));
+    out.push(("MANIFEST".into(), manifest));
+    out.sort_by(|a, b| a.0.cmp(&b.0));
+    Ok(out)
+}
+
+/// Replaces the contents of `dir` with `files`, each written to a temporary name
+/// and renamed, so no file is left half-written.
+pub fn write_dir(dir: &Path, files: &[(String, String)]) -> std::io::Result<()> {
+    if dir.exists() {
+        std::fs::remove_dir_all(dir)?;
+    }
+    std::fs::create_dir_all(dir)?;
+    for (name, text) in files {
+        let tmp = dir.join(format!(".{name}.tmp"));
+        std::fs::write(&tmp, text)?;
+        std::fs::rename(&tmp, dir.join(name))?;
+    }
+    Ok(())
+}

@@ -1,0 +1,743 @@
+//! Quadratic eigenvalue problem of a linear mechanical system.
+//!
+//! Solves `(s²M + sC + K)x = 0` for dense real `n×n` matrices by
+//! linearising to the first-order state matrix
+//! `A = [[0, I], [-M⁻¹K, -M⁻¹C]]` and running faer's dense nonsymmetric
+//! eigensolver on it. All faer calls are made with `Par::Seq`, so results
+//! are deterministic for a given input on a given platform.
+
+use std::cmp::Ordering;
+use std::fmt;
+
+use faer::diag::Diag;
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::evd::{self, ComputeEigenvectors};
+use faer::linalg::lu::partial_pivoting::{factor as lu_factor, solve as lu_solve};
+use faer::{Mat, Par};
+
+/// One eigen-solution of (s²M + sC + K)x = 0.
+#[derive(Clone, Debug)]
+pub struct Eigen {
+    /// Real part of the eigenvalue `s`.
+    pub re: f64,
+    /// Imaginary part of the eigenvalue `s`.
+    pub im: f64,
+    /// displacement part of the eigenvector, length n, as (re, im) pairs
+    pub vector: Vec<(f64, f64)>,
+}
+
+/// Failure modes of the eigen-solver.
+#[derive(Debug, Clone, PartialEq)]
+pub enum EigenError {
+    /// An input slice does not have length `n*n`.
+    Dimension {
+        /// The required length (`n*n`).
+        expected: usize,
+        /// The length that was passed.
+        found: usize,
+    },
+    /// The mass matrix is singular or too ill-conditioned to invert.
+    SingularMass,
+    /// An input contains NaN or ±∞ (or `M⁻¹K`/`M⁻¹C` overflowed).
+    NonFinite,
+    /// The eigen-solver failed to converge or produced unusable output.
+    NoConvergence,
+}
+
+impl fmt::Display for EigenError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            EigenError::Dimension { expected, found } => write!(
+                f,
+                "matrix dimension mismatch: expected {expected} entries, found {found}"
+            ),
+            EigenError::SingularMass => {
+                write!(f, "mass matrix is singular or ill-conditioned")
+            }
+            EigenError::NonFinite => write!(f, "matrix contains non-finite values"),
+            EigenError::NoConvergence => write!(f, "eigenvalue solver did not converge"),
+        }
+    }
+}
+
+impl std::error::Error for EigenError {}
+
+/// Eigenvalues only (2n of them, complex conjugate pairs both present),
+/// sorted deterministically by (re, im) ascending (`f64::total_cmp`).
+pub fn eigenvalues(
+    n: usize,
+    m: &[f64],
+    c: &[f64],
+    k: &[f64],
+) -> Result<Vec<(f64, f64)>, EigenError> {
+    let a = build_state(n, m, c, k)?;
+    let dim = a.nrows();
+    if dim == 0 {
+        return Ok(Vec::new());
+    }
+    let EvdOutput { s_re, s_im, .. } = run_evd(&a, false)?;
+    let values = pair_values(&s_re, &s_im)?;
+
+    // faer's EVD discards the QR iteration's convergence flag, so sanity-check
+    // the spectrum against the trace (invariant under similarity).
+    let trace: f64 = (0..dim).map(|i| a[(i, i)]).sum();
+    let sum_re: f64 = values.iter().map(|v| v.0).sum();
+    let sum_im: f64 = values.iter().map(|v| v.1).sum();
+    let tol = residual_tolerance(dim) * dim as f64 * frobenius(&a).max(f64::MIN_POSITIVE);
+    if !((sum_re - trace).abs() <= tol && sum_im.abs() <= tol) {
+        return Err(EigenError::NoConvergence);
+    }
+
+    let mut values = values;
+    values.sort_by(|a, b| cmp_value(*a, *b));
+    Ok(values)
+}
+
+/// Eigenvalues and eigenvectors (2n), same order as `eigenvalues`.
+pub fn eigen(n: usize, m: &[f64], c: &[f64], k: &[f64]) -> Result<Vec<Eigen>, EigenError> {
+    let a = build_state(n, m, c, k)?;
+    let dim = a.nrows();
+    if dim == 0 {
+        return Ok(Vec::new());
+    }
+    let EvdOutput { s_re, s_im, u } = run_evd(&a, true)?;
+    let u = u.ok_or(EigenError::NoConvergence)?;
+    let values = pair_values(&s_re, &s_im)?;
+
+    let a_norm = frobenius(&a);
+    let tol = residual_tolerance(dim);
+    let mut out = Vec::with_capacity(dim);
+    let mut j = 0;
+    while j < dim {
+        let (re, im) = values[j];
+        if s_im[j] == 0.0 {
+            let z: Vec<(f64, f64)> = (0..dim).map(|i| (u[(i, j)], 0.0)).collect();
+            check_pair(&a, a_norm, tol, (re, im), &z)?;
+            out.push(make_eigen(n, re, im, &z));
+            j += 1;
+        } else {
+            // Complex pair: columns j and j+1 of faer's real eigenvector
+            // matrix hold the real and imaginary parts of the vector
+            // belonging to s_re[j] + i·s_im[j]; its conjugate belongs to the
+            // conjugate eigenvalue.
+            let z: Vec<(f64, f64)> = (0..dim).map(|i| (u[(i, j)], u[(i, j + 1)])).collect();
+            check_pair(&a, a_norm, tol, (re, im), &z)?;
+            out.push(make_eigen(n, re, im, &z));
+            let (re2, im2) = values[j + 1];
+            let zc: Vec<(f64, f64)> = z.iter().map(|&(x, y)| (x, -y)).collect();
+            out.push(make_eigen(n, re2, im2, &zc));
+            j += 2;
+        }
+    }
+
+    out.sort_by(|a, b| cmp_value((a.re, a.im), (b.re, b.im)));
+    Ok(out)
+}
+
+/// The first-order state matrix A = [[0, I], [-M⁻¹K, -M⁻¹C]] (2n×2n
+/// row-major), exposed for tests/benchmarks.
+pub fn state_matrix(n: usize, m: &[f64], c: &[f64], k: &[f64]) -> Result<Vec<f64>, EigenError> {
+    let a = build_state(n, m, c, k)?;
+    let dim = a.nrows();
+    let mut out = Vec::with_capacity(dim * dim);
+    for i in 0..dim {
+        for j in 0..dim {
+            out.push(a[(i, j)]);
+        }
+    }
+    Ok(out)
+}
+
+/// Total, deterministic order on eigenvalues: `re` then `im`, both by
+/// `f64::total_cmp`.
+fn cmp_value(a: (f64, f64), b: (f64, f64)) -> Ordering {
+    a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1))
+}
+
+/// Maps `-0.0` to `+0.0` so that `total_cmp` does not split equal values.
+fn canon(x: f64) -> f64 {
+    if x == 0.0 { 0.0 } else { x }
+}
+
+/// Loose backward-error tolerance used only to detect silent
+/// non-convergence of the QR iteration (never to reject accurate results).
+fn residual_tolerance(dim: usize) -> f64 {
+    1e3 * f64::EPSILON * (dim as f64).max(1.0)
+}
+
+fn frobenius(a: &Mat<f64>) -> f64 {
+    let mut s = 0.0;
+    for j in 0..a.ncols() {
+        for i in 0..a.nrows() {
+            s += a[(i, j)] * a[(i, j)];
+        }
+    }
+    s.sqrt()
+}
+
+fn make_eigen(n: usize, re: f64, im: f64, z: &[(f64, f64)]) -> Eigen {
+    Eigen {
+        re,
+        im,
+        vector: z[..n].to_vec(),
+    }
+}
+
+/// Rejects an eigenpair `(s, z)` of the state matrix whose residual
+/// `‖Az − sz‖` is far beyond rounding level (sign of an unconverged QR).
+fn check_pair(
+    a: &Mat<f64>,
+    a_norm: f64,
+    tol: f64,
+    s: (f64, f64),
+    z: &[(f64, f64)],
+) -> Result<(), EigenError> {
+    let dim = a.nrows();
+    let z_norm = z.iter().map(|&(x, y)| x * x + y * y).sum::<f64>().sqrt();
+    if !(z_norm > 0.0 && z_norm.is_finite()) {
+        return Err(EigenError::NoConvergence);
+    }
+    let mut r2 = 0.0;
+    for i in 0..dim {
+        let (mut rr, mut ri) = (0.0, 0.0);
+        for (jj, &(x, y)) in z.iter().enumerate() {
+            let aij = a[(i, jj)];
+            rr += aij * x;
+            ri += aij * y;
+        }
+        let (x, y) = z[i];
+        rr -= s.0 * x - s.1 * y;
+        ri -= s.0 * y + s.1 * x;
+        r2 += rr * rr + ri * ri;
+    }
+    let scale = (a_norm + s.0.hypot(s.1)) * z_norm;
+    if r2.sqrt() <= tol * scale {
+        Ok(())
+    } else {
+        Err(EigenError::NoConvergence)
+    }
+}
+
+/// Turns faer's (re, im) diagonals into a list of eigenvalues in faer's
+/// order, making the two members of every complex pair exact conjugates.
+fn pair_values(s_re: &Diag<f64>, s_im: &Diag<f64>) -> Result<Vec<(f64, f64)>, EigenError> {
+    let dim = s_re.dim();
+    let mut values = Vec::with_capacity(dim);
+    let mut j = 0;
+    while j < dim {
+        let (re, im) = (s_re[j], s_im[j]);
+        if !(re.is_finite() && im.is_finite()) {
+            return Err(EigenError::NoConvergence);
+        }
+        if im == 0.0 {
+            values.push((canon(re), 0.0));
+            j += 1;
+        } else {
+            if j + 1 >= dim {
+                return Err(EigenError::NoConvergence);
+            }
+            values.push((canon(re), im));
+            values.push((canon(re), -im));
+            j += 2;
+        }
+    }
+    Ok(values)
+}
+
+/// Raw output of faer's real EVD: eigenvalue parts and, optionally, the real
+/// eigenvector matrix (complex pairs packed as adjacent re/im columns).
+struct EvdOutput {
+    s_re: Diag<f64>,
+    s_im: Diag<f64>,
+    u: Option<Mat<f64>>,
+}
+
+/// Runs faer's real nonsymmetric EVD (`Par::Seq`, default parameters).
+fn run_evd(a: &Mat<f64>, vectors: bool) -> Result<EvdOutput, EigenError> {
+    let dim = a.nrows();
+    let mut s_re = Diag::<f64>::zeros(dim);
+    let mut s_im = Diag::<f64>::zeros(dim);
+    let mut u = if vectors {
+        Some(Mat::<f64>::zeros(dim, dim))
+    } else {
+        None
+    };
+    let want = if vectors {
+        ComputeEigenvectors::Yes
+    } else {
+        ComputeEigenvectors::No
+    };
+    let mut buf = MemBuffer::new(evd::evd_scratch::<f64>(
+        dim,
+        ComputeEigenvectors::No,
+        want,
+        Par::Seq,
+        Default::default(),
+    ));
+    evd::evd_real(
+        a.as_ref(),
+        s_re.as_mut(),
+        s_im.as_mut(),
+        None,
+        u.as_mut().map(|u| u.as_mut()),
+        Par::Seq,
+        MemStack::new(&mut buf),
+        Default::default(),
+    )
+    .map_err(|_| EigenError::NoConvergence)?;
+    Ok(EvdOutput { s_re, s_im, u })
+}
+
+fn check_dims(n: usize, m: &[f64], c: &[f64], k: &[f64]) -> Result<(), EigenError> {
+    let expected = n.checked_mul(n).ok_or(EigenError::Dimension {
+        expected: usize::MAX,
+        found: m.len(),
+    })?;
+    // The 2n×2n state matrix must also be addressable.
+    if n.checked_mul(2).and_then(|d| d.checked_mul(d)).is_none() {
+        return Err(EigenError::Dimension {
+            expected,
+            found: m.len(),
+        });
+    }
+    for s in [m, c, k] {
+        if s.len() != expected {
+            return Err(EigenError::Dimension {
+                expected,
+                found: s.len(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Validates the inputs and builds `A = [[0, I], [-M⁻¹K, -M⁻¹C]]`.
+fn build_state(n: usize, m: &[f64], c: &[f64], k: &[f64]) -> Result<Mat<f64>, EigenError> {
+    check_dims(n, m, c, k)?;
+    if !m.iter().chain(c).chain(k).all(|x| x.is_finite()) {
+        return Err(EigenError::NonFinite);
+    }
+    if n == 0 {
+        return Ok(Mat::zeros(0, 0));
+    }
+
+    // LU with partial pivoting of M (faer is column-major; inputs row-major).
+    let mut lu = Mat::from_fn(n, n, |i, j| m[i * n + j]);
+    let m_norm1 = (0..n)
+        .map(|j| (0..n).map(|i| lu[(i, j)].abs()).sum::<f64>())
+        .fold(0.0, f64::max);
+    if m_norm1 == 0.0 {
+        return Err(EigenError::SingularMass);
+    }
+    let mut perm_fwd = vec![0usize; n];
+    let mut perm_bwd = vec![0usize; n];
+    let mut lu_buf = MemBuffer::new(lu_factor::lu_in_place_scratch::<usize, f64>(
+        n,
+        n,
+        Par::Seq,
+        Default::default(),
+    ));
+    let (_, perm) = lu_factor::lu_in_place(
+        lu.as_mut(),
+        &mut perm_fwd,
+        &mut perm_bwd,
+        Par::Seq,
+        MemStack::new(&mut lu_buf),
+        Default::default(),
+    );
+    if (0..n).any(|i| {
+        let p = lu[(i, i)];
+        p == 0.0 || !p.is_finite()
+    }) {
+        return Err(EigenError::SingularMass);
+    }
+
+    // Solve M [X | Y | Z] = [K | C | I] in one pass; Z = M⁻¹ gives the exact
+    // 1-norm condition number, used to reject ill-conditioned mass matrices.
+    let mut rhs = Mat::from_fn(n, 3 * n, |i, j| {
+        if j < n {
+            k[i * n + j]
+        } else if j < 2 * n {
+            c[i * n + (j - n)]
+        } else if j - 2 * n == i {
+            1.0
+        } else {
+            0.0
+        }
+    });
+    let mut solve_buf = MemBuffer::new(lu_solve::solve_in_place_scratch::<usize, f64>(
+        n,
+        3 * n,
+        Par::Seq,
+    ));
+    // The packed LU is passed for both factors: the unit-lower solve reads
+    // only the strict lower triangle and the upper solve only the upper one.
+    lu_solve::solve_in_place(
+        lu.as_ref(),
+        lu.as_ref(),
+        perm,
+        rhs.as_mut(),
+        Par::Seq,
+        MemStack::new(&mut solve_buf),
+    );
+    let inv_norm1 = (2 * n..3 * n)
+        .map(|j| (0..n).map(|i| rhs[(i, j)].abs()).sum::<f64>())
+        .fold(0.0, f64::max);
+    let rcond = 1.0 / (m_norm1 * inv_norm1);
+    if rcond.is_nan() || rcond < f64::EPSILON {
+        return Err(EigenError::SingularMass);
+    }
+    for j in 0..2 * n {
+        for i in 0..n {
+            if !rhs[(i, j)].is_finite() {
+                return Err(EigenError::NonFinite);
+            }
+        }
+    }
+
+    let dim = 2 * n;
+    let mut a = Mat::<f64>::zeros(dim, dim);
+    for i in 0..n {
+        a[(i, n + i)] = 1.0;
+        for j in 0..n {
+            a[(n + i, j)] = -rhs[(i, j)];
+            a[(n + i, n + j)] = -rhs[(i, n + j)];
+        }
+    }
+    Ok(a)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Deterministic pseudo-random numbers in [-1, 1) (64-bit LCG).
+    struct Lcg(u64);
+
+    impl Lcg {
+        fn next(&mut self) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        }
+    }
+
+    fn rel_close(a: f64, b: f64, tol: f64) -> bool {
+        (a - b).abs() <= tol * a.abs().max(b.abs()).max(f64::MIN_POSITIVE)
+    }
+
+    fn fro(a: &[f64]) -> f64 {
+        a.iter().map(|x| x * x).sum::<f64>().sqrt()
+    }
+
+    /// ‖(s²M + sC + K)x‖₂ for complex s and x.
+    fn qep_residual(n: usize, m: &[f64], c: &[f64], k: &[f64], e: &Eigen) -> f64 {
+        let (sr, si) = (e.re, e.im);
+        let (s2r, s2i) = (sr * sr - si * si, 2.0 * sr * si);
+        let mut r2 = 0.0;
+        for i in 0..n {
+            let (mut rr, mut ri) = (0.0, 0.0);
+            for j in 0..n {
+                let (xr, xi) = e.vector[j];
+                let ar = s2r * m[i * n + j] + sr * c[i * n + j] + k[i * n + j];
+                let ai = s2i * m[i * n + j] + si * c[i * n + j];
+                rr += ar * xr - ai * xi;
+                ri += ar * xi + ai * xr;
+            }
+            r2 += rr * rr + ri * ri;
+        }
+        r2.sqrt()
+    }
+
+    fn assert_sorted(v: &[(f64, f64)]) {
+        for w in v.windows(2) {
+            assert_ne!(cmp_value(w[0], w[1]), Ordering::Greater, "{w:?}");
+        }
+    }
+
+    #[test]
+    fn one_dof_oscillator_matches_analytic_roots() {
+        let (m, c, k): (f64, f64, f64) = (2.0, 0.4, 50.0);
+        let disc = c * c - 4.0 * m * k;
+        assert!(disc < 0.0);
+        let re = -c / (2.0 * m);
+        let im = (-disc).sqrt() / (2.0 * m);
+        let expected = [(re, -im), (re, im)];
+
+        let vals = eigenvalues(1, &[m], &[c], &[k]).unwrap();
+        assert_eq!(vals.len(), 2);
+        for (got, want) in vals.iter().zip(expected) {
+            assert!(rel_close(got.0, want.0, 1e-10), "{got:?} vs {want:?}");
+            assert!(rel_close(got.1, want.1, 1e-10), "{got:?} vs {want:?}");
+        }
+
+        let full = eigen(1, &[m], &[c], &[k]).unwrap();
+        assert_eq!(full.len(), 2);
+        for (e, want) in full.iter().zip(expected) {
+            assert!(rel_close(e.re, want.0, 1e-10));
+            assert!(rel_close(e.im, want.1, 1e-10));
+            assert_eq!(e.vector.len(), 1);
+            let (xr, xi) = e.vector[0];
+            assert!(xr.hypot(xi) > 0.0);
+        }
+    }
+
+    #[test]
+    fn one_dof_overdamped_real_roots() {
+        let (m, c, k) = (1.0, 5.0, 4.0);
+        let vals = eigenvalues(1, &[m], &[c], &[k]).unwrap();
+        // roots -4 and -1
+        assert!(rel_close(vals[0].0, -4.0, 1e-12) && vals[0].1 == 0.0);
+        assert!(rel_close(vals[1].0, -1.0, 1e-12) && vals[1].1 == 0.0);
+    }
+
+    #[test]
+    fn undamped_two_dof_chain_frequencies() {
+        // ground -k- m1 -k- m2, unit masses: ω² = k(3 ∓ √5)/2
+        let kk = 7.0;
+        let m = [1.0, 0.0, 0.0, 1.0];
+        let c = [0.0; 4];
+        let k = [2.0 * kk, -kk, -kk, kk];
+        let w1 = (kk * (3.0 - 5f64.sqrt()) / 2.0).sqrt();
+        let w2 = (kk * (3.0 + 5f64.sqrt()) / 2.0).sqrt();
+
+        let vals = eigenvalues(2, &m, &c, &k).unwrap();
+        assert_eq!(vals.len(), 4);
+        assert_sorted(&vals);
+        let mut ims: Vec<f64> = vals.iter().map(|v| v.1).collect();
+        ims.sort_by(f64::total_cmp);
+        for (got, want) in ims.iter().zip([-w2, -w1, w1, w2]) {
+            assert!(rel_close(*got, want, 1e-10), "{got} vs {want}");
+        }
+        for v in &vals {
+            assert!(v.0.abs() <= 1e-10 * w2, "{v:?}");
+        }
+
+        let full = eigen(2, &m, &c, &k).unwrap();
+        for e in &full {
+            let r = qep_residual(2, &m, &c, &k, e);
+            let xn = e
+                .vector
+                .iter()
+                .map(|&(a, b)| a * a + b * b)
+                .sum::<f64>()
+                .sqrt();
+            assert!(r <= 1e-10 * xn * (e.re.hypot(e.im).powi(2) + fro(&k)));
+        }
+    }
+
+    fn random_system(n: usize, seed: u64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+        let mut rng = Lcg(seed);
+        let mut m = vec![0.0; n * n];
+        let mut c = vec![0.0; n * n];
+        let mut k = vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..n {
+                m[i * n + j] = 0.2 * rng.next() + if i == j { 3.0 + rng.next() } else { 0.0 };
+                c[i * n + j] = 2.0 * rng.next();
+                k[i * n + j] = 20.0 * rng.next() + if i == j { 40.0 } else { 0.0 };
+            }
+        }
+        (m, c, k)
+    }
+
+    #[test]
+    fn random_six_dof_residuals() {
+        let n = 6;
+        let (m, c, k) = random_system(n, 0x5eed_1234);
+        let (nm, nc, nk) = (fro(&m), fro(&c), fro(&k));
+        let full = eigen(n, &m, &c, &k).unwrap();
+        assert_eq!(full.len(), 2 * n);
+        for e in &full {
+            assert_eq!(e.vector.len(), n);
+            let xn = e
+                .vector
+                .iter()
+                .map(|&(a, b)| a * a + b * b)
+                .sum::<f64>()
+                .sqrt();
+            assert!(xn > 0.0);
+            let s = e.re.hypot(e.im);
+            let r = qep_residual(n, &m, &c, &k, e);
+            let bound = 1e-9 * xn * (s * s * nm + s * nc + nk);
+            assert!(
+                r <= bound,
+                "s = ({}, {}), residual {r} > {bound}",
+                e.re,
+                e.im
+            );
+        }
+
+        // Sorted, conjugate-closed, and consistent with the values-only path.
+        let from_full: Vec<(f64, f64)> = full.iter().map(|e| (e.re, e.im)).collect();
+        assert_sorted(&from_full);
+        let vals = eigenvalues(n, &m, &c, &k).unwrap();
+        assert_eq!(vals.len(), 2 * n);
+        assert_sorted(&vals);
+        let scale = vals.iter().map(|v| v.0.hypot(v.1)).fold(0.0, f64::max);
+        for (a, b) in vals.iter().zip(&from_full) {
+            assert!(
+                (a.0 - b.0).hypot(a.1 - b.1) <= 1e-10 * scale,
+                "{a:?} vs {b:?}"
+            );
+        }
+        for v in &vals {
+            assert!(
+                vals.iter().any(|w| w.0 == v.0 && w.1 == -v.1),
+                "no conjugate for {v:?}"
+            );
+        }
+
+        // Deterministic across calls.
+        let again = eigenvalues(n, &m, &c, &k).unwrap();
+        assert_eq!(
+            vals.iter()
+                .map(|v| (v.0.to_bits(), v.1.to_bits()))
+                .collect::<Vec<_>>(),
+            again
+                .iter()
+                .map(|v| (v.0.to_bits(), v.1.to_bits()))
+                .collect::<Vec<_>>()
+        );
+    }
+
+    #[test]
+    fn critically_damped_defective_root() {
+        // m=1, c=2, k=1: double (defective) root s = -1.
+        let vals = eigenvalues(1, &[1.0], &[2.0], &[1.0]).unwrap();
+        for v in &vals {
+            assert!((v.0 + 1.0).hypot(v.1) <= 1e-7, "{v:?}");
+        }
+        let full = eigen(1, &[1.0], &[2.0], &[1.0]).unwrap();
+        assert_eq!(full.len(), 2);
+        for e in &full {
+            assert!((e.re + 1.0).hypot(e.im) <= 1e-7);
+        }
+        // Repeated undamped modes (two identical decoupled oscillators).
+        let m = [1.0, 0.0, 0.0, 1.0];
+        let k = [4.0, 0.0, 0.0, 4.0];
+        let full = eigen(2, &m, &[0.0; 4], &k).unwrap();
+        for e in &full {
+            assert!(e.re.abs() <= 1e-12 && (e.im.abs() - 2.0).abs() <= 1e-12);
+            assert!(qep_residual(2, &m, &[0.0; 4], &k, e) <= 1e-12);
+        }
+    }
+
+    #[test]
+    fn larger_random_system_residuals() {
+        for (n, seed) in [(30, 7u64), (45, 99)] {
+            let (m, c, k) = random_system(n, seed);
+            let (nm, nc, nk) = (fro(&m), fro(&c), fro(&k));
+            let full = eigen(n, &m, &c, &k).unwrap();
+            assert_eq!(full.len(), 2 * n);
+            assert!(full.iter().any(|e| e.im != 0.0));
+            for e in &full {
+                let xn = e
+                    .vector
+                    .iter()
+                    .map(|&(a, b)| a * a + b * b)
+                    .sum::<f64>()
+                    .sqrt();
+                let s = e.re.hypot(e.im);
+                let r = qep_residual(n, &m, &c, &k, e);
+                assert!(r <= 1e-9 * xn * (s * s * nm + s * nc + nk));
+            }
+            assert_eq!(eigenvalues(n, &m, &c, &k).unwrap().len(), 2 * n);
+        }
+    }
+
+    #[test]
+    fn state_matrix_layout() {
+        let m = [2.0, 0.0, 0.0, 4.0];
+        let c = [2.0, 4.0, 8.0, 12.0];
+        let k = [6.0, -2.0, -4.0, 20.0];
+        let a = state_matrix(2, &m, &c, &k).unwrap();
+        #[rustfmt::skip]
+        let want = [
+            0.0, 0.0, 1.0, 0.0,
+            0.0, 0.0, 0.0, 1.0,
+            -3.0, 1.0, -1.0, -2.0,
+            1.0, -5.0, -2.0, -3.0,
+        ];
+        assert_eq!(a.len(), 16);
+        for (g, w) in a.iter().zip(want) {
+            assert!((g - w).abs() <= 1e-14, "{a:?}");
+        }
+    }
+
+    #[test]
+    fn singular_mass_is_rejected() {
+        let c = [0.0; 4];
+        let k = [1.0, 0.0, 0.0, 1.0];
+        for m in [
+            [1.0, 2.0, 2.0, 4.0],
+            [1.0, 0.0, 0.0, 0.0],
+            [0.0; 4],
+            [1.0, 0.0, 0.0, 1e-20],
+        ] {
+            assert_eq!(eigenvalues(2, &m, &c, &k), Err(EigenError::SingularMass));
+            assert!(matches!(
+                eigen(2, &m, &c, &k),
+                Err(EigenError::SingularMass)
+            ));
+            assert_eq!(state_matrix(2, &m, &c, &k), Err(EigenError::SingularMass));
+        }
+    }
+
+    #[test]
+    fn non_finite_input_is_rejected() {
+        let m = [1.0, 0.0, 0.0, 1.0];
+        let ok = [0.0; 4];
+        let bad = [0.0, f64::NAN, 0.0, 0.0];
+        let inf = [0.0, 0.0, f64::INFINITY, 0.0];
+        assert_eq!(eigenvalues(2, &bad, &ok, &ok), Err(EigenError::NonFinite));
+        assert_eq!(eigenvalues(2, &m, &bad, &ok), Err(EigenError::NonFinite));
+        assert_eq!(eigenvalues(2, &m, &ok, &inf), Err(EigenError::NonFinite));
+        assert!(matches!(
+            eigen(2, &m, &ok, &bad),
+            Err(EigenError::NonFinite)
+        ));
+    }
+
+    #[test]
+    fn wrong_length_is_rejected() {
+        let m = [1.0, 0.0, 0.0, 1.0];
+        assert_eq!(
+            eigenvalues(2, &m, &[0.0; 3], &m),
+            Err(EigenError::Dimension {
+                expected: 4,
+                found: 3
+            })
+        );
+        assert!(matches!(
+            eigen(3, &m, &m, &m),
+            Err(EigenError::Dimension {
+                expected: 9,
+                found: 4
+            })
+        ));
+        assert!(matches!(
+            state_matrix(2, &m, &m, &[0.0; 5]),
+            Err(EigenError::Dimension { .. })
+        ));
+    }
+
+    #[test]
+    fn empty_system() {
+        assert_eq!(eigenvalues(0, &[], &[], &[]), Ok(Vec::new()));
+        assert!(eigen(0, &[], &[], &[]).unwrap().is_empty());
+        assert!(state_matrix(0, &[], &[], &[]).unwrap().is_empty());
+    }
+
+    #[test]
+    fn error_display() {
+        let e = EigenError::Dimension {
+            expected: 4,
+            found: 3,
+        };
+        assert!(e.to_string().contains('4'));
+        let _: &dyn std::error::Error = &EigenError::NoConvergence;
+    }
+}
