@@ -1,2 +1,33 @@
+//! railstab: lateral stability of railway vehicles from declarative models.
+//!
+//! The equations of motion are derived at build time from `models/` by
+//! `modelgen` (see ARCHITECTURE.md); this crate evaluates the generated
+//! matrices and analyses them: eigenvalues and modes, crossings of the
+//! imaginary axis over a speed range, and the report's cases side by side.
 
+pub mod analysis;
 pub mod eigen;
+pub mod model;
+pub mod params;
+pub mod reproduce;
+pub mod speed;
+
+use std::fmt;
+
+/// A user-facing error: one line that names the offending value.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Error(pub String);
+
+impl Error {
+    pub fn new(msg: impl Into<String>) -> Error {
+        Error(msg.into())
+    }
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for Error {}

@@ -1,1 +1,311 @@
-fn main() {}
+//! The `railstab` command line. Every command builds its whole output first and
+//! prints it at the end, so an error leaves no partial output.
+
+use std::fmt::Write as _;
+use std::process::ExitCode;
+
+use clap::{Args, Parser, Subcommand};
+use serde_json::{Value, json};
+
+use railstab::analysis::{self, ModeKind};
+use railstab::model::{self, Model};
+use railstab::params::{self, Override, Values};
+use railstab::speed::{self, fps_to_mph};
+use railstab::{Error, reproduce};
+
+#[derive(Parser)]
+#[command(name = "railstab", version, about = "Lateral stability of railway vehicles (after FRA/ORD-77/36)")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Args, Clone)]
+struct ParamArgs {
+    /// Parameter set (default: the model's first set).
+    #[arg(long = "params", value_name = "SET")]
+    set: Option<String>,
+    /// Override a parameter in its unit: NAME=VALUE (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    sets: Vec<String>,
+    /// Scale a parameter: NAME=FACTOR (repeatable).
+    #[arg(long = "scale", value_name = "NAME=FACTOR")]
+    scales: Vec<String>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// The built-in models, their coordinates and parameter sets.
+    Models {
+        #[arg(long)]
+        json: bool,
+    },
+    /// A model's parameters: name, value, unit, description and provenance.
+    Params {
+        model: String,
+        #[command(flatten)]
+        p: ParamArgs,
+        #[arg(long)]
+        json: bool,
+    },
+    /// The symbolic listing of a model, or with --speed its numeric M, C, K.
+    Matrices {
+        model: String,
+        #[command(flatten)]
+        p: ParamArgs,
+        /// Speed (mph by default; fps, m/s, km/h suffixes accepted).
+        #[arg(long)]
+        speed: Option<String>,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Eigenvalues, frequencies, damping ratios and mode shapes at one speed.
+    Eig {
+        model: String,
+        #[command(flatten)]
+        p: ParamArgs,
+        #[arg(long)]
+        speed: String,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Every crossing of the imaginary axis over a speed range, and the critical speed.
+    Critical {
+        model: String,
+        #[command(flatten)]
+        p: ParamArgs,
+        /// Speed range LO..HI (mph by default), e.g. 1..600mph.
+        #[arg(long, default_value = "1..600mph")]
+        speeds: String,
+        #[arg(long)]
+        json: bool,
+    },
+    /// The report's cases built so far: the report's figure, ours, the difference.
+    Reproduce {
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+fn values(m: &Model, p: &ParamArgs) -> Result<Values, Error> {
+    let mut ov = Vec::new();
+    for s in &p.sets {
+        ov.push(Override::parse(s, false)?);
+    }
+    for s in &p.scales {
+        ov.push(Override::parse(s, true)?);
+    }
+    params::resolve(m, p.set.as_deref(), &ov)
+}
+
+fn si_of(unit: &str) -> Option<(f64, &'static str)> {
+    // SI twins of the report's units, for display beside them.
+    const T: &[(&str, f64, &str)] = &[
+        ("slug", 14.593_902_937, "kg"),
+        ("slug*ft^2", 1.355_817_948, "kg*m^2"),
+        ("ft", 0.3048, "m"),
+        ("lb", 4.448_221_615, "N"),
+        ("lb/ft", 14.593_902_937, "N/m"),
+        ("lb*s/ft", 14.593_902_937, "N*s/m"),
+        ("lb*ft", 1.355_817_948, "N*m"),
+        ("lb*ft^2", 0.413_253_311, "N*m^2"),
+        ("lb*ft/rad", 1.355_817_948, "N*m/rad"),
+        ("lb*ft*s/rad", 1.355_817_948, "N*m*s/rad"),
+    ];
+    T.iter().find(|t| t.0 == unit).map(|t| (t.1, t.2))
+}
+
+fn cmd_models(json: bool) -> String {
+    let ms = model::models();
+    if json {
+        let v: Vec<Value> = ms
+            .iter()
+            .map(|m| {
+                json!({
+                    "name": m.name, "title": m.title, "source": m.source, "file": m.file,
+                    "variant": m.variant.as_ref().map(|v| json!({"name": v.name, "doc": v.doc})),
+                    "coordinates": m.coordinates.iter().map(|c| json!({"name": c.name, "unit": c.unit, "description": c.description})).collect::<Vec<_>>(),
+                    "sets": m.sets.iter().map(|s| json!({"name": s.name, "base": s.base, "source": s.source})).collect::<Vec<_>>(),
+                })
+            })
+            .collect();
+        return format!("{}\n", serde_json::to_string_pretty(&json!({ "models": v })).expect("json"));
+    }
+    let mut o = String::new();
+    for m in ms {
+        let _ = writeln!(o, "{} ({} DOF): {}", m.name, m.n(), m.title);
+        if let Some(v) = &m.variant {
+            let _ = writeln!(o, "  variant: {}", v.doc);
+        }
+        let _ = writeln!(o, "  report: {}", m.source);
+        let _ = writeln!(o, "  coordinates: {}", m.coordinates.iter().map(|c| format!("{} [{}]", c.name, c.unit)).collect::<Vec<_>>().join(", "));
+        let _ = writeln!(o, "  parameter sets: {}", m.sets.iter().map(|s| s.name).collect::<Vec<_>>().join(", "));
+    }
+    o
+}
+
+fn cmd_params(m: &Model, p: &ParamArgs, json: bool) -> Result<String, Error> {
+    let v = values(m, p)?;
+    let set = m.set(v.set).expect("resolved set exists");
+    let overridden: Vec<&str> = v.overrides.iter().map(|o| o.name()).collect();
+    let rows: Vec<(&model::Parameter, f64, String)> = m
+        .parameters
+        .iter()
+        .zip(&v.values)
+        .zip(set.values)
+        .map(|((par, &val), sv)| {
+            let src = if overridden.contains(&par.name) { "command line".to_string() } else { sv.source.to_string() };
+            (par, val, src)
+        })
+        .collect();
+    if json {
+        let ps: Vec<Value> = rows.iter().map(|(par, val, src)| json!({"name": par.name, "symbol": par.symbol, "value": val, "unit": par.unit, "description": par.description, "source": src})).collect();
+        return Ok(format!("{}\n", serde_json::to_string_pretty(&json!({"model": m.name, "params": v.set, "parameters": ps})).expect("json")));
+    }
+    let mut o = String::new();
+    let _ = writeln!(o, "{} parameters, set {} ({})", m.name, v.set, set.source);
+    for (par, val, src) in rows {
+        let si = si_of(par.unit).map(|(f, u)| format!(" ({:.4e} {u})", val * f)).unwrap_or_default();
+        let _ = writeln!(o, "  {:<8} {:<7} = {:<12} {:<12}{si}  {}  [{}]", par.name, par.symbol, format!("{val}"), par.unit, par.description, src);
+    }
+    Ok(o)
+}
+
+fn matrix_json(n: usize, a: &[f64]) -> Value {
+    json!((0..n).map(|i| a[i * n..(i + 1) * n].to_vec()).collect::<Vec<_>>())
+}
+
+fn cmd_matrices(m: &Model, p: &ParamArgs, speed_arg: &Option<String>, json: bool) -> Result<String, Error> {
+    let Some(sp) = speed_arg else {
+        if p.set.is_some() || !p.sets.is_empty() || !p.scales.is_empty() {
+            return Err(Error::new("numeric matrices need --speed V (with --params SET)"));
+        }
+        if json {
+            let els: Vec<Value> = m.elements.iter().map(|e| json!({"matrix": e.matrix.to_string(), "i": e.row + 1, "j": e.col + 1, "expression": e.text})).collect();
+            return Ok(format!("{}\n", serde_json::to_string_pretty(&json!({"model": m.name, "coordinates": m.coordinates.iter().map(|c| c.name).collect::<Vec<_>>(), "elements": els})).expect("json")));
+        }
+        return Ok(m.listing.to_string());
+    };
+    let v = values(m, p)?;
+    let fps = speed::parse(sp)?;
+    let mx = analysis::matrices(m, &v, fps);
+    if json {
+        return Ok(format!(
+            "{}\n",
+            serde_json::to_string_pretty(&json!({"model": m.name, "params": v.set, "speed_fps": fps, "coordinates": m.coordinates.iter().map(|c| c.name).collect::<Vec<_>>(), "M": matrix_json(mx.n, &mx.m), "C": matrix_json(mx.n, &mx.c), "K": matrix_json(mx.n, &mx.k)})).expect("json")
+        ));
+    }
+    let mut o = String::new();
+    let _ = writeln!(o, "{} with {} at {:.3} mph ({:.3} ft/s); units slug, ft, lb, s, rad", m.name, v.set, fps_to_mph(fps), fps);
+    for (name, a) in [("M", &mx.m), ("C", &mx.c), ("K", &mx.k)] {
+        let _ = writeln!(o, "{name}:");
+        for i in 0..mx.n {
+            let row: Vec<String> = a[i * mx.n..(i + 1) * mx.n].iter().map(|x| format!("{x:>13.5e}")).collect();
+            let _ = writeln!(o, "  {:<6} {}", m.coordinates[i].name, row.join(" "));
+        }
+    }
+    Ok(o)
+}
+
+fn mode_json(md: &analysis::Mode) -> Value {
+    json!({
+        "re": md.re, "im": md.im,
+        "kind": match md.kind { ModeKind::Oscillatory => "oscillatory", ModeKind::Real => "real", ModeKind::Zero => "zero" },
+        "frequency_hz": md.frequency_hz, "damping_ratio": md.damping_ratio, "reference": md.reference,
+        "mode": md.shape.iter().map(|s| json!({"coordinate": s.coordinate, "amplitude": s.amplitude, "phase_deg": s.phase_deg})).collect::<Vec<_>>(),
+    })
+}
+
+fn mode_text(md: &analysis::Mode) -> String {
+    let head = match md.kind {
+        ModeKind::Oscillatory => format!("s = {:>10.4} ± {:>9.4}i  f = {:>7.3} Hz  ζ = {:>7.4}", md.re, md.im, md.frequency_hz.unwrap_or(0.0), md.damping_ratio.unwrap_or(0.0)),
+        ModeKind::Real => format!("s = {:>10.4} (real: {})", md.re, if md.re < 0.0 { "subsidence" } else { "divergence" }),
+        ModeKind::Zero => "s = 0 (neutral mode)".to_string(),
+    };
+    let shape: Vec<String> = md.shape.iter().map(|s| format!("{} {:.3}∠{:+.0}°", s.coordinate, s.amplitude, s.phase_deg)).collect();
+    format!("{head}\n      shape (relative to {}): {}", md.reference, shape.join(", "))
+}
+
+fn cmd_eig(m: &Model, p: &ParamArgs, sp: &str, json: bool) -> Result<String, Error> {
+    let v = values(m, p)?;
+    let fps = speed::parse(sp)?;
+    let ms = analysis::modes(m, &v, fps)?;
+    if json {
+        return Ok(format!("{}\n", serde_json::to_string_pretty(&json!({"model": m.name, "params": v.set, "overrides": v.overrides.iter().map(|o| o.describe()).collect::<Vec<_>>(), "speed_fps": fps, "speed_mph": fps_to_mph(fps), "eigenvalues": ms.iter().map(mode_json).collect::<Vec<_>>()})).expect("json")));
+    }
+    let mut o = String::new();
+    let _ = writeln!(o, "{} with {} at {:.3} mph ({:.3} ft/s), least stable first:", m.name, v.set, fps_to_mph(fps), fps);
+    for md in &ms {
+        let _ = writeln!(o, "  {}", mode_text(md));
+    }
+    Ok(o)
+}
+
+fn cmd_critical(m: &Model, p: &ParamArgs, range: &str, json: bool) -> Result<String, Error> {
+    let v = values(m, p)?;
+    let (lo, hi) = speed::parse_range(range)?;
+    let st = analysis::stability(m, &v, lo, hi)?;
+    let crit = st.critical_fps();
+    if json {
+        let cr: Vec<Value> = st.crossings.iter().map(|c| json!({"speed_mph": fps_to_mph(c.speed_fps), "speed_fps": c.speed_fps, "frequency_hz": c.frequency_hz, "direction": c.direction.as_str(), "mode": mode_json(&c.mode)})).collect();
+        return Ok(format!(
+            "{}\n",
+            serde_json::to_string_pretty(&json!({
+                "model": m.name, "params": v.set, "overrides": v.overrides.iter().map(|o| o.describe()).collect::<Vec<_>>(),
+                "speed_range_mph": [fps_to_mph(lo), fps_to_mph(hi)],
+                "unstable_at_lower_end": st.unstable_at_lo > 0,
+                "critical_speed_mph": crit.map(fps_to_mph), "critical_speed_fps": crit,
+                "frequency_hz": st.critical().map(|c| c.frequency_hz),
+                "crossings": cr,
+            }))
+            .expect("json")
+        ));
+    }
+    let mut o = String::new();
+    let ov = if v.overrides.is_empty() { String::new() } else { format!(" ({})", v.overrides.iter().map(|o| o.describe()).collect::<Vec<_>>().join(", ")) };
+    let _ = writeln!(o, "{} with {}{ov}, {:.2}..{:.2} mph", m.name, v.set, fps_to_mph(lo), fps_to_mph(hi));
+    if st.unstable_at_lo > 0 {
+        let _ = writeln!(o, "  unstable at the lower end of the range ({} eigenvalue(s) with positive real part)", st.unstable_at_lo);
+    }
+    for c in &st.crossings {
+        let _ = writeln!(o, "  {:>8.2} mph ({:>8.2} ft/s)  becomes {:<8}  f = {:.3} Hz", fps_to_mph(c.speed_fps), c.speed_fps, c.direction.as_str(), c.frequency_hz);
+        let _ = writeln!(o, "      {}", mode_text(&c.mode).replace('\n', "\n    "));
+    }
+    match (crit, st.critical()) {
+        (Some(_), Some(c)) => {
+            let _ = writeln!(o, "critical speed: {:.2} mph ({:.2} ft/s, {:.2} m/s), {:.3} Hz", fps_to_mph(c.speed_fps), c.speed_fps, c.speed_fps * 0.3048, c.frequency_hz);
+        }
+        (Some(v0), None) => {
+            let _ = writeln!(o, "critical speed: at or below {:.2} mph (unstable at the lower end of the range)", fps_to_mph(v0));
+        }
+        _ => {
+            let _ = writeln!(o, "stable up to {:.2} mph", fps_to_mph(hi));
+        }
+    }
+    Ok(o)
+}
+
+fn run(cli: Cli) -> Result<String, Error> {
+    match cli.command {
+        Command::Models { json } => Ok(cmd_models(json)),
+        Command::Params { model, p, json } => cmd_params(model::find(&model)?, &p, json),
+        Command::Matrices { model, p, speed, json } => cmd_matrices(model::find(&model)?, &p, &speed, json),
+        Command::Eig { model, p, speed, json } => cmd_eig(model::find(&model)?, &p, &speed, json),
+        Command::Critical { model, p, speeds, json } => cmd_critical(model::find(&model)?, &p, &speeds, json),
+        Command::Reproduce { json } => reproduce::run(json),
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(out) => {
+            print!("{out}");
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}

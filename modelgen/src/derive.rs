@@ -41,7 +41,7 @@ pub struct Derived {
     /// Parameters that occur in M, C or K, in declaration order (indices into model.params).
     pub used_params: Vec<usize>,
     /// The neglect rules applied, as (small, against, why).
-    pub neglects: Vec<(String, String, String)>,
+    pub neglects: Vec<(Expr, Expr, String)>,
 }
 
 /// Per-body maps, 6 components each: lateral, vertical, longitudinal, spin, yaw, roll.
@@ -142,13 +142,18 @@ fn lin_sub(a: &Lin, b: &Lin) -> Lin {
     lin_add(a, &lin_scale(b, &Expr::int(-1)))
 }
 
-/// Derives one variant (`variant` = None: every option on).
+/// Derives one variant (`variant` = None: every option in its default state).
 pub fn derive(model: &Model, variant: Option<&str>) -> Result<Derived, Vec<Diagnostic>> {
-    let off: BTreeSet<String> = variant
-        .and_then(|v| model.variants.iter().find(|x| x.name == v))
-        .map(|v| v.off.iter().cloned().collect())
-        .unwrap_or_default();
-    let options_on: BTreeSet<String> = model.options.iter().map(|o| o.0.clone()).filter(|o| !off.contains(o)).collect();
+    let mut options_on: BTreeSet<String> = model.options.iter().filter(|o| o.1).map(|o| o.0.clone()).collect();
+    if let Some(v) = variant.and_then(|v| model.variants.iter().find(|x| x.name == v)) {
+        for o in &v.options {
+            if v.on {
+                options_on.insert(o.clone());
+            } else {
+                options_on.remove(o);
+            }
+        }
+    }
     let kin = kinematics(model, &options_on);
     let mut asm = Assembly { m: Sparse::new(), c: Sparse::new(), k: Sparse::new() };
 
@@ -206,7 +211,7 @@ pub fn derive(model: &Model, variant: Option<&str>) -> Result<Derived, Vec<Diagn
         used_params: Vec::new(),
         neglects: neglects
             .iter()
-            .map(|n| (Expr::term(crate::expr::Rational::ONE, n.small.clone()).to_string(), Expr::term(crate::expr::Rational::ONE, n.against.clone()).to_string(), n.why.clone()))
+            .map(|n| (Expr::term(crate::expr::Rational::ONE, n.small.clone()), Expr::term(crate::expr::Rational::ONE, n.against.clone()), n.why.clone()))
             .collect(),
     };
     for (src, dst) in [(asm.m, &mut out.m), (asm.c, &mut out.c), (asm.k, &mut out.k)] {

@@ -127,7 +127,7 @@ pub fn rust_module(model: &Model, d: &Derived) -> String {
     let options: Vec<TokenStream> = model
         .options
         .iter()
-        .map(|(o, doc)| {
+        .map(|(o, _, doc)| {
             let is_on = d.options_on.contains(o);
             let (o, doc) = (str_lit(o), str_lit(doc));
             quote!(crate::model::ModelOption { name: #o, doc: #doc, on: #is_on })
@@ -254,7 +254,7 @@ pub fn listing(model: &Model, d: &Derived) -> String {
     }
     if !model.options.is_empty() {
         out.push_str("Options:\n");
-        for (o, doc) in &model.options {
+        for (o, _, doc) in &model.options {
             let state = if d.options_on.contains(o) { "on " } else { "off" };
             out.push_str(&format!("  [{state}] {o}: {doc}\n"));
         }
@@ -273,7 +273,7 @@ pub fn listing(model: &Model, d: &Derived) -> String {
     if !d.neglects.is_empty() {
         out.push_str("\nTERMS NEGLECTED (each `x against y` drops a term x·u wherever y·u stands in the same element)\n");
         for (x, y, why) in &d.neglects {
-            out.push_str(&format!("  {x} against {y}: {why}\n"));
+            out.push_str(&format!("  {} against {}: {why}\n", to_report_text(x, &spell), to_report_text(y, &spell)));
         }
     }
     out.push_str("\nAll other elements are zero.\n");

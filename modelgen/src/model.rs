@@ -159,7 +159,9 @@ pub struct Neglect {
 #[derive(Clone, Debug)]
 pub struct Variant {
     pub name: String,
-    pub off: Vec<String>,
+    /// Whether the variant switches `options` on (else off).
+    pub on: bool,
+    pub options: Vec<String>,
     pub doc: String,
 }
 
@@ -170,7 +172,8 @@ pub struct Model {
     pub source: String,
     /// Path of the model file relative to the models directory.
     pub file: String,
-    pub options: Vec<(String, String)>,
+    /// (name, on by default, description).
+    pub options: Vec<(String, bool, String)>,
     pub variants: Vec<Variant>,
     pub params: Vec<Param>,
     pub coords: Vec<Coord>,
@@ -433,10 +436,10 @@ pub fn resolve(root: &Path, rel: &str) -> Result<Model, Vec<Diagnostic>> {
                 }
             }
             Item::Source(s) => model.source = s.clone(),
-            Item::Option { name, doc } => {
+            Item::Option { name, default_on, doc } => {
                 if declare(&mut r, name, "option") {
                     r.options.insert(name.text.clone());
-                    model.options.push((name.text.clone(), doc.clone()));
+                    model.options.push((name.text.clone(), *default_on, doc.clone()));
                 }
             }
             Item::Parameter { name, symbol, unit, doc } => {
@@ -512,8 +515,8 @@ pub fn resolve(root: &Path, rel: &str) -> Result<Model, Vec<Diagnostic>> {
     let mut set_index: BTreeMap<String, usize> = BTreeMap::new();
     for (_, item) in &items {
         match item {
-            Item::Variant { name, off, doc } => {
-                for o in off {
+            Item::Variant { name, on, options, doc } => {
+                for o in options {
                     if !r.options.contains(&o.text) {
                         r.err(&o.span, format!("found `{}`, expected a declared option", o.text));
                     }
@@ -521,7 +524,7 @@ pub fn resolve(root: &Path, rel: &str) -> Result<Model, Vec<Diagnostic>> {
                 if model.variants.iter().any(|v| v.name == name.text) {
                     r.err(&name.span, format!("found duplicate variant `{}`, expected a new variant name", name.text));
                 }
-                model.variants.push(Variant { name: name.text.clone(), off: off.iter().map(|o| o.text.clone()).collect(), doc: doc.clone() });
+                model.variants.push(Variant { name: name.text.clone(), on: *on, options: options.iter().map(|o| o.text.clone()).collect(), doc: doc.clone() });
             }
             Item::Set { name, base, source, entries } => {
                 if set_index.contains_key(&name.text) {

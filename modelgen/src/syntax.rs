@@ -243,8 +243,10 @@ pub enum Item {
     Model { name: Name, title: String },
     Source(String),
     Include(String, Span),
-    Option { name: Name, doc: String },
-    Variant { name: Name, off: Vec<Name>, doc: String },
+    /// `option NAME [off] "doc"`: on by default unless `off`.
+    Option { name: Name, default_on: bool, doc: String },
+    /// `variant NAME on|off OPTION, … "doc"`: the model derived again with those options switched.
+    Variant { name: Name, on: bool, options: Vec<Name>, doc: String },
     Parameter { name: Name, symbol: String, unit: UnitAst, doc: String },
     Coordinate { name: Name, unit: UnitAst, doc: String },
     Set { name: Name, base: Option<Name>, source: String, entries: Vec<SetEntry> },
@@ -507,19 +509,31 @@ impl Parser<'_> {
             }
             "option" => {
                 let name = self.name("the option's name")?;
+                let default_on = if self.is_keyword("off") {
+                    self.bump();
+                    false
+                } else {
+                    true
+                };
                 let doc = self.string("the option's description in quotes")?;
-                Item::Option { name, doc }
+                Item::Option { name, default_on, doc }
             }
             "variant" => {
                 let name = self.name("the variant's name")?;
-                self.keyword("off")?;
-                let mut off = vec![self.name("an option name")?];
+                let on = if self.is_keyword("on") {
+                    self.bump();
+                    true
+                } else {
+                    self.keyword("off")?;
+                    false
+                };
+                let mut options = vec![self.name("an option name")?];
                 while self.is_punct(',') {
                     self.bump();
-                    off.push(self.name("an option name")?);
+                    options.push(self.name("an option name")?);
                 }
                 let doc = self.string("the variant's description in quotes")?;
-                Item::Variant { name, off, doc }
+                Item::Variant { name, on, options, doc }
             }
             "parameter" => {
                 let name = self.name("the parameter's name")?;

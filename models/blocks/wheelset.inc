@@ -5,6 +5,10 @@
 
 option report_rows "rows formed as the report forms them: the roll equation eliminated through the normal forces into the lateral row (Eqs. A.42-A.45), the torsion row the difference of the two wheel equations (A.38-A.40)"
 variant consistent off report_rows "Lagrange's equations in the same coordinates (virtual work with the kinematic maps)"
+# A hypothesis about the report's own runs, off in the nominal model: see the
+# wheel bodies of the including model and `railstab reproduce`.
+option c21_delta1 off "hypothesis: the report's runs had Δ1 where Eq. A.49 and Table A.1 print a1 in c21 (the gyroscopic yaw moment of the rolling wheels); with Table 3.1's Δ1 = 0 that moment vanishes"
+variant c21_delta1 on c21_delta1 "the report's equations with Δ1 in place of a1 in c21 (hypothesis tested against Table 3.1's 415 fps)"
 
 body wheelset {
   mass m_w
