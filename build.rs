@@ -18,7 +18,10 @@ fn main() {
                 println!("cargo::warning=models/{d}");
                 eprintln!("models/{d}");
             }
-            eprintln!("modelgen: {} error(s) in models/; nothing generated", diags.len());
+            eprintln!(
+                "modelgen: {} error(s) in models/; nothing generated",
+                diags.len()
+            );
             exit(1);
         }
     };

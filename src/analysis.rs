@@ -20,8 +20,19 @@ pub struct Matrices {
 /// Evaluates the generated matrices at `speed_fps`.
 pub fn matrices(model: &Model, values: &Values, speed_fps: f64) -> Matrices {
     let n = model.n();
-    let mut out = Matrices { n, m: vec![0.0; n * n], c: vec![0.0; n * n], k: vec![0.0; n * n] };
-    (model.assemble)(&values.values, speed_fps, &mut out.m, &mut out.c, &mut out.k);
+    let mut out = Matrices {
+        n,
+        m: vec![0.0; n * n],
+        c: vec![0.0; n * n],
+        k: vec![0.0; n * n],
+    };
+    (model.assemble)(
+        &values.values,
+        speed_fps,
+        &mut out.m,
+        &mut out.c,
+        &mut out.k,
+    );
     out
 }
 
@@ -58,13 +69,20 @@ pub struct Mode {
 }
 
 fn eigen_error(model: &Model, v: f64, e: eigen::EigenError) -> Error {
-    Error::new(format!("eigen solution failed for {} at {:.3} mph: {e}", model.name, fps_to_mph(v)))
+    Error::new(format!(
+        "eigen solution failed for {} at {:.3} mph: {e}",
+        model.name,
+        fps_to_mph(v)
+    ))
 }
 
 fn check_finite(model: &Model, values: &Values) -> Result<(), Error> {
     for (p, v) in model.parameters.iter().zip(&values.values) {
         if !v.is_finite() {
-            return Err(Error::new(format!("parameter `{}` = {v} is not finite", p.name)));
+            return Err(Error::new(format!(
+                "parameter `{}` = {v} is not finite",
+                p.name
+            )));
         }
     }
     Ok(())
@@ -75,8 +93,13 @@ fn check_finite(model: &Model, values: &Values) -> Result<(), Error> {
 pub fn modes(model: &Model, values: &Values, speed_fps: f64) -> Result<Vec<Mode>, Error> {
     check_finite(model, values)?;
     let mx = matrices(model, values, speed_fps);
-    let sols = eigen::eigen(mx.n, &mx.m, &mx.c, &mx.k).map_err(|e| eigen_error(model, speed_fps, e))?;
-    let scale = sols.iter().map(|s| s.re.hypot(s.im)).fold(0.0, f64::max).max(1.0);
+    let sols =
+        eigen::eigen(mx.n, &mx.m, &mx.c, &mx.k).map_err(|e| eigen_error(model, speed_fps, e))?;
+    let scale = sols
+        .iter()
+        .map(|s| s.re.hypot(s.im))
+        .fold(0.0, f64::max)
+        .max(1.0);
     let mut out = Vec::new();
     for s in &sols {
         if s.im < 0.0 {
@@ -91,7 +114,10 @@ pub fn modes(model: &Model, values: &Values, speed_fps: f64) -> Result<Vec<Mode>
             ModeKind::Oscillatory
         };
         let (frequency_hz, damping_ratio) = match kind {
-            ModeKind::Oscillatory => (Some(s.im / (2.0 * std::f64::consts::PI)), Some(-s.re / modulus)),
+            ModeKind::Oscillatory => (
+                Some(s.im / (2.0 * std::f64::consts::PI)),
+                Some(-s.re / modulus),
+            ),
             _ => (None, None),
         };
         let (ri, (rr, rim)) = s
@@ -119,10 +145,22 @@ pub fn modes(model: &Model, values: &Values, speed_fps: f64) -> Result<Vec<Mode>
                 if amp < 1e-12 {
                     ph = 0.0;
                 }
-                ShapeEntry { coordinate: c.name, amplitude: amp, phase_deg: ph }
+                ShapeEntry {
+                    coordinate: c.name,
+                    amplitude: amp,
+                    phase_deg: ph,
+                }
             })
             .collect();
-        out.push(Mode { re: s.re, im: s.im, kind, frequency_hz, damping_ratio, reference: model.coordinates[ri].name, shape });
+        out.push(Mode {
+            re: s.re,
+            im: s.im,
+            kind,
+            frequency_hz,
+            damping_ratio,
+            reference: model.coordinates[ri].name,
+            shape,
+        });
     }
     out.sort_by(|a, b| b.re.total_cmp(&a.re).then(b.im.total_cmp(&a.im)));
     Ok(out)
@@ -130,11 +168,25 @@ pub fn modes(model: &Model, values: &Values, speed_fps: f64) -> Result<Vec<Mode>
 
 /// Each coordinate's share of the mode's kinetic energy, ½ M_ii |x_i|² over the
 /// sum (diagonal of M; a dimensionless way to say which coordinate a mode is "in").
-pub fn energy_shares(model: &Model, values: &Values, speed_fps: f64, mode: &Mode) -> Vec<(&'static str, f64)> {
+pub fn energy_shares(
+    model: &Model,
+    values: &Values,
+    speed_fps: f64,
+    mode: &Mode,
+) -> Vec<(&'static str, f64)> {
     let mx = matrices(model, values, speed_fps);
-    let e: Vec<f64> = mode.shape.iter().enumerate().map(|(i, s)| mx.m[i * mx.n + i].abs() * s.amplitude * s.amplitude).collect();
+    let e: Vec<f64> = mode
+        .shape
+        .iter()
+        .enumerate()
+        .map(|(i, s)| mx.m[i * mx.n + i].abs() * s.amplitude * s.amplitude)
+        .collect();
     let total: f64 = e.iter().sum::<f64>().max(f64::MIN_POSITIVE);
-    mode.shape.iter().zip(e).map(|(s, x)| (s.coordinate, x / total)).collect()
+    mode.shape
+        .iter()
+        .zip(e)
+        .map(|(s, x)| (s.coordinate, x / total))
+        .collect()
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -180,14 +232,19 @@ impl Stability {
         if self.unstable_at_lo > 0 {
             return Some(self.lo_fps);
         }
-        self.crossings.iter().find(|c| c.direction == Direction::Unstable).map(|c| c.speed_fps)
+        self.crossings
+            .iter()
+            .find(|c| c.direction == Direction::Unstable)
+            .map(|c| c.speed_fps)
     }
     /// The crossing that gives the critical speed, if it is a crossing.
     pub fn critical(&self) -> Option<&Crossing> {
         if self.unstable_at_lo > 0 {
             return None;
         }
-        self.crossings.iter().find(|c| c.direction == Direction::Unstable)
+        self.crossings
+            .iter()
+            .find(|c| c.direction == Direction::Unstable)
     }
 }
 
@@ -200,16 +257,30 @@ pub const SCAN_STEP_MPH: f64 = 0.5;
 fn unstable_count(model: &Model, values: &Values, v: f64) -> Result<usize, Error> {
     let mx = matrices(model, values, v);
     let ev = eigen::eigenvalues(mx.n, &mx.m, &mx.c, &mx.k).map_err(|e| eigen_error(model, v, e))?;
-    let scale = ev.iter().map(|s| s.0.hypot(s.1)).fold(0.0, f64::max).max(1.0);
+    let scale = ev
+        .iter()
+        .map(|s| s.0.hypot(s.1))
+        .fold(0.0, f64::max)
+        .max(1.0);
     Ok(ev.iter().filter(|s| s.0 > 1e-9 * scale).count())
 }
 
-fn refine(model: &Model, values: &Values, a: (f64, usize), b: (f64, usize), out: &mut Vec<(f64, Direction)>) -> Result<(), Error> {
+fn refine(
+    model: &Model,
+    values: &Values,
+    a: (f64, usize),
+    b: (f64, usize),
+    out: &mut Vec<(f64, Direction)>,
+) -> Result<(), Error> {
     if a.1 == b.1 {
         return Ok(());
     }
     if b.0 - a.0 <= mph_to_fps(CROSSING_TOL_MPH) / 2.0 {
-        let dir = if b.1 > a.1 { Direction::Unstable } else { Direction::Stable };
+        let dir = if b.1 > a.1 {
+            Direction::Unstable
+        } else {
+            Direction::Stable
+        };
         // A count change of 2 is one complex pair; more means coincident crossings.
         let steps = (b.1 as i64 - a.1 as i64).unsigned_abs().div_ceil(2).max(1);
         for _ in 0..steps {
@@ -226,9 +297,16 @@ fn refine(model: &Model, values: &Values, a: (f64, usize), b: (f64, usize), out:
 /// Every speed in [lo, hi] at which an eigenvalue's real part changes sign,
 /// refined to [`CROSSING_TOL_MPH`]; crossings closer together than the scan step
 /// that cancel in count can be missed.
-pub fn stability(model: &Model, values: &Values, lo_fps: f64, hi_fps: f64) -> Result<Stability, Error> {
+pub fn stability(
+    model: &Model,
+    values: &Values,
+    lo_fps: f64,
+    hi_fps: f64,
+) -> Result<Stability, Error> {
     check_finite(model, values)?;
-    let steps = ((fps_to_mph(hi_fps - lo_fps)) / SCAN_STEP_MPH).ceil().max(1.0) as usize;
+    let steps = ((fps_to_mph(hi_fps - lo_fps)) / SCAN_STEP_MPH)
+        .ceil()
+        .max(1.0) as usize;
     let mut prev = (lo_fps, unstable_count(model, values, lo_fps)?);
     let unstable_at_lo = prev.1;
     let mut found = Vec::new();
@@ -245,8 +323,24 @@ pub fn stability(model: &Model, values: &Values, lo_fps: f64, hi_fps: f64) -> Re
             .iter()
             .min_by(|a, b| a.re.abs().total_cmp(&b.re.abs()))
             .cloned()
-            .ok_or_else(|| Error::new(format!("no modes for {} at {:.3} mph", model.name, fps_to_mph(v))))?;
-        crossings.push(Crossing { speed_fps: v, direction, frequency_hz: mode.frequency_hz.unwrap_or(0.0), mode });
+            .ok_or_else(|| {
+                Error::new(format!(
+                    "no modes for {} at {:.3} mph",
+                    model.name,
+                    fps_to_mph(v)
+                ))
+            })?;
+        crossings.push(Crossing {
+            speed_fps: v,
+            direction,
+            frequency_hz: mode.frequency_hz.unwrap_or(0.0),
+            mode,
+        });
     }
-    Ok(Stability { lo_fps, hi_fps, unstable_at_lo, crossings })
+    Ok(Stability {
+        lo_fps,
+        hi_fps,
+        unstable_at_lo,
+        crossings,
+    })
 }

@@ -14,7 +14,11 @@ use railstab::speed::{self, fps_to_mph};
 use railstab::{Error, reproduce};
 
 #[derive(Parser)]
-#[command(name = "railstab", version, about = "Lateral stability of railway vehicles (after FRA/ORD-77/36)")]
+#[command(
+    name = "railstab",
+    version,
+    about = "Lateral stability of railway vehicles (after FRA/ORD-77/36)"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -54,7 +58,7 @@ enum Command {
         #[command(flatten)]
         p: ParamArgs,
         /// Speed (mph by default; fps, m/s, km/h suffixes accepted).
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         speed: Option<String>,
         #[arg(long)]
         json: bool,
@@ -64,7 +68,7 @@ enum Command {
         model: String,
         #[command(flatten)]
         p: ParamArgs,
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         speed: String,
         #[arg(long)]
         json: bool,
@@ -75,7 +79,7 @@ enum Command {
         #[command(flatten)]
         p: ParamArgs,
         /// Speed range LO..HI (mph by default), e.g. 1..600mph.
-        #[arg(long, default_value = "1..600mph")]
+        #[arg(long, default_value = "1..600mph", allow_hyphen_values = true)]
         speeds: String,
         #[arg(long)]
         json: bool,
@@ -129,7 +133,10 @@ fn cmd_models(json: bool) -> String {
                 })
             })
             .collect();
-        return format!("{}\n", serde_json::to_string_pretty(&json!({ "models": v })).expect("json"));
+        return format!(
+            "{}\n",
+            serde_json::to_string_pretty(&json!({ "models": v })).expect("json")
+        );
     }
     let mut o = String::new();
     for m in ms {
@@ -138,8 +145,20 @@ fn cmd_models(json: bool) -> String {
             let _ = writeln!(o, "  variant: {}", v.doc);
         }
         let _ = writeln!(o, "  report: {}", m.source);
-        let _ = writeln!(o, "  coordinates: {}", m.coordinates.iter().map(|c| format!("{} [{}]", c.name, c.unit)).collect::<Vec<_>>().join(", "));
-        let _ = writeln!(o, "  parameter sets: {}", m.sets.iter().map(|s| s.name).collect::<Vec<_>>().join(", "));
+        let _ = writeln!(
+            o,
+            "  coordinates: {}",
+            m.coordinates
+                .iter()
+                .map(|c| format!("{} [{}]", c.name, c.unit))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+        let _ = writeln!(
+            o,
+            "  parameter sets: {}",
+            m.sets.iter().map(|s| s.name).collect::<Vec<_>>().join(", ")
+        );
     }
     o
 }
@@ -154,31 +173,63 @@ fn cmd_params(m: &Model, p: &ParamArgs, json: bool) -> Result<String, Error> {
         .zip(&v.values)
         .zip(set.values)
         .map(|((par, &val), sv)| {
-            let src = if overridden.contains(&par.name) { "command line".to_string() } else { sv.source.to_string() };
+            let src = if overridden.contains(&par.name) {
+                "command line".to_string()
+            } else {
+                sv.source.to_string()
+            };
             (par, val, src)
         })
         .collect();
     if json {
         let ps: Vec<Value> = rows.iter().map(|(par, val, src)| json!({"name": par.name, "symbol": par.symbol, "value": val, "unit": par.unit, "description": par.description, "source": src})).collect();
-        return Ok(format!("{}\n", serde_json::to_string_pretty(&json!({"model": m.name, "params": v.set, "parameters": ps})).expect("json")));
+        return Ok(format!(
+            "{}\n",
+            serde_json::to_string_pretty(
+                &json!({"model": m.name, "params": v.set, "parameters": ps})
+            )
+            .expect("json")
+        ));
     }
     let mut o = String::new();
     let _ = writeln!(o, "{} parameters, set {} ({})", m.name, v.set, set.source);
     for (par, val, src) in rows {
-        let si = si_of(par.unit).map(|(f, u)| format!(" ({:.4e} {u})", val * f)).unwrap_or_default();
-        let _ = writeln!(o, "  {:<8} {:<7} = {:<12} {:<12}{si}  {}  [{}]", par.name, par.symbol, format!("{val}"), par.unit, par.description, src);
+        let si = si_of(par.unit)
+            .map(|(f, u)| format!(" ({:.4e} {u})", val * f))
+            .unwrap_or_default();
+        let _ = writeln!(
+            o,
+            "  {:<8} {:<7} = {:<12} {:<12}{si}  {}  [{}]",
+            par.name,
+            par.symbol,
+            format!("{val}"),
+            par.unit,
+            par.description,
+            src
+        );
     }
     Ok(o)
 }
 
 fn matrix_json(n: usize, a: &[f64]) -> Value {
-    json!((0..n).map(|i| a[i * n..(i + 1) * n].to_vec()).collect::<Vec<_>>())
+    json!(
+        (0..n)
+            .map(|i| a[i * n..(i + 1) * n].to_vec())
+            .collect::<Vec<_>>()
+    )
 }
 
-fn cmd_matrices(m: &Model, p: &ParamArgs, speed_arg: &Option<String>, json: bool) -> Result<String, Error> {
+fn cmd_matrices(
+    m: &Model,
+    p: &ParamArgs,
+    speed_arg: &Option<String>,
+    json: bool,
+) -> Result<String, Error> {
     let Some(sp) = speed_arg else {
         if p.set.is_some() || !p.sets.is_empty() || !p.scales.is_empty() {
-            return Err(Error::new("numeric matrices need --speed V (with --params SET)"));
+            return Err(Error::new(
+                "numeric matrices need --speed V (with --params SET)",
+            ));
         }
         if json {
             let els: Vec<Value> = m.elements.iter().map(|e| json!({"matrix": e.matrix.to_string(), "i": e.row + 1, "j": e.col + 1, "expression": e.text})).collect();
@@ -196,11 +247,21 @@ fn cmd_matrices(m: &Model, p: &ParamArgs, speed_arg: &Option<String>, json: bool
         ));
     }
     let mut o = String::new();
-    let _ = writeln!(o, "{} with {} at {:.3} mph ({:.3} ft/s); units slug, ft, lb, s, rad", m.name, v.set, fps_to_mph(fps), fps);
+    let _ = writeln!(
+        o,
+        "{} with {} at {:.3} mph ({:.3} ft/s); units slug, ft, lb, s, rad",
+        m.name,
+        v.set,
+        fps_to_mph(fps),
+        fps
+    );
     for (name, a) in [("M", &mx.m), ("C", &mx.c), ("K", &mx.k)] {
         let _ = writeln!(o, "{name}:");
         for i in 0..mx.n {
-            let row: Vec<String> = a[i * mx.n..(i + 1) * mx.n].iter().map(|x| format!("{x:>13.5e}")).collect();
+            let row: Vec<String> = a[i * mx.n..(i + 1) * mx.n]
+                .iter()
+                .map(|x| format!("{x:>13.5e}"))
+                .collect();
             let _ = writeln!(o, "  {:<6} {}", m.coordinates[i].name, row.join(" "));
         }
     }
@@ -218,12 +279,34 @@ fn mode_json(md: &analysis::Mode) -> Value {
 
 fn mode_text(md: &analysis::Mode) -> String {
     let head = match md.kind {
-        ModeKind::Oscillatory => format!("s = {:>10.4} ± {:>9.4}i  f = {:>7.3} Hz  ζ = {:>7.4}", md.re, md.im, md.frequency_hz.unwrap_or(0.0), md.damping_ratio.unwrap_or(0.0)),
-        ModeKind::Real => format!("s = {:>10.4} (real: {})", md.re, if md.re < 0.0 { "subsidence" } else { "divergence" }),
+        ModeKind::Oscillatory => format!(
+            "s = {:>10.4} ± {:>9.4}i  f = {:>7.3} Hz  ζ = {:>7.4}",
+            md.re,
+            md.im,
+            md.frequency_hz.unwrap_or(0.0),
+            md.damping_ratio.unwrap_or(0.0)
+        ),
+        ModeKind::Real => format!(
+            "s = {:>10.4} (real: {})",
+            md.re,
+            if md.re < 0.0 {
+                "subsidence"
+            } else {
+                "divergence"
+            }
+        ),
         ModeKind::Zero => "s = 0 (neutral mode)".to_string(),
     };
-    let shape: Vec<String> = md.shape.iter().map(|s| format!("{} {:.3}∠{:+.0}°", s.coordinate, s.amplitude, s.phase_deg)).collect();
-    format!("{head}\n      shape (relative to {}): {}", md.reference, shape.join(", "))
+    let shape: Vec<String> = md
+        .shape
+        .iter()
+        .map(|s| format!("{} {:.3}∠{:+.0}°", s.coordinate, s.amplitude, s.phase_deg))
+        .collect();
+    format!(
+        "{head}\n      shape (relative to {}): {}",
+        md.reference,
+        shape.join(", ")
+    )
 }
 
 fn cmd_eig(m: &Model, p: &ParamArgs, sp: &str, json: bool) -> Result<String, Error> {
@@ -234,7 +317,14 @@ fn cmd_eig(m: &Model, p: &ParamArgs, sp: &str, json: bool) -> Result<String, Err
         return Ok(format!("{}\n", serde_json::to_string_pretty(&json!({"model": m.name, "params": v.set, "overrides": v.overrides.iter().map(|o| o.describe()).collect::<Vec<_>>(), "speed_fps": fps, "speed_mph": fps_to_mph(fps), "eigenvalues": ms.iter().map(mode_json).collect::<Vec<_>>()})).expect("json")));
     }
     let mut o = String::new();
-    let _ = writeln!(o, "{} with {} at {:.3} mph ({:.3} ft/s), least stable first:", m.name, v.set, fps_to_mph(fps), fps);
+    let _ = writeln!(
+        o,
+        "{} with {} at {:.3} mph ({:.3} ft/s), least stable first:",
+        m.name,
+        v.set,
+        fps_to_mph(fps),
+        fps
+    );
     for md in &ms {
         let _ = writeln!(o, "  {}", mode_text(md));
     }
@@ -262,21 +352,61 @@ fn cmd_critical(m: &Model, p: &ParamArgs, range: &str, json: bool) -> Result<Str
         ));
     }
     let mut o = String::new();
-    let ov = if v.overrides.is_empty() { String::new() } else { format!(" ({})", v.overrides.iter().map(|o| o.describe()).collect::<Vec<_>>().join(", ")) };
-    let _ = writeln!(o, "{} with {}{ov}, {:.2}..{:.2} mph", m.name, v.set, fps_to_mph(lo), fps_to_mph(hi));
+    let ov = if v.overrides.is_empty() {
+        String::new()
+    } else {
+        format!(
+            " ({})",
+            v.overrides
+                .iter()
+                .map(|o| o.describe())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    };
+    let _ = writeln!(
+        o,
+        "{} with {}{ov}, {:.2}..{:.2} mph",
+        m.name,
+        v.set,
+        fps_to_mph(lo),
+        fps_to_mph(hi)
+    );
     if st.unstable_at_lo > 0 {
-        let _ = writeln!(o, "  unstable at the lower end of the range ({} eigenvalue(s) with positive real part)", st.unstable_at_lo);
+        let _ = writeln!(
+            o,
+            "  unstable at the lower end of the range ({} eigenvalue(s) with positive real part)",
+            st.unstable_at_lo
+        );
     }
     for c in &st.crossings {
-        let _ = writeln!(o, "  {:>8.2} mph ({:>8.2} ft/s)  becomes {:<8}  f = {:.3} Hz", fps_to_mph(c.speed_fps), c.speed_fps, c.direction.as_str(), c.frequency_hz);
+        let _ = writeln!(
+            o,
+            "  {:>8.2} mph ({:>8.2} ft/s)  becomes {:<8}  f = {:.3} Hz",
+            fps_to_mph(c.speed_fps),
+            c.speed_fps,
+            c.direction.as_str(),
+            c.frequency_hz
+        );
         let _ = writeln!(o, "      {}", mode_text(&c.mode).replace('\n', "\n    "));
     }
     match (crit, st.critical()) {
         (Some(_), Some(c)) => {
-            let _ = writeln!(o, "critical speed: {:.2} mph ({:.2} ft/s, {:.2} m/s), {:.3} Hz", fps_to_mph(c.speed_fps), c.speed_fps, c.speed_fps * 0.3048, c.frequency_hz);
+            let _ = writeln!(
+                o,
+                "critical speed: {:.2} mph ({:.2} ft/s, {:.2} m/s), {:.3} Hz",
+                fps_to_mph(c.speed_fps),
+                c.speed_fps,
+                c.speed_fps * 0.3048,
+                c.frequency_hz
+            );
         }
         (Some(v0), None) => {
-            let _ = writeln!(o, "critical speed: at or below {:.2} mph (unstable at the lower end of the range)", fps_to_mph(v0));
+            let _ = writeln!(
+                o,
+                "critical speed: at or below {:.2} mph (unstable at the lower end of the range)",
+                fps_to_mph(v0)
+            );
         }
         _ => {
             let _ = writeln!(o, "stable up to {:.2} mph", fps_to_mph(hi));
@@ -289,15 +419,48 @@ fn run(cli: Cli) -> Result<String, Error> {
     match cli.command {
         Command::Models { json } => Ok(cmd_models(json)),
         Command::Params { model, p, json } => cmd_params(model::find(&model)?, &p, json),
-        Command::Matrices { model, p, speed, json } => cmd_matrices(model::find(&model)?, &p, &speed, json),
-        Command::Eig { model, p, speed, json } => cmd_eig(model::find(&model)?, &p, &speed, json),
-        Command::Critical { model, p, speeds, json } => cmd_critical(model::find(&model)?, &p, &speeds, json),
+        Command::Matrices {
+            model,
+            p,
+            speed,
+            json,
+        } => cmd_matrices(model::find(&model)?, &p, &speed, json),
+        Command::Eig {
+            model,
+            p,
+            speed,
+            json,
+        } => cmd_eig(model::find(&model)?, &p, &speed, json),
+        Command::Critical {
+            model,
+            p,
+            speeds,
+            json,
+        } => cmd_critical(model::find(&model)?, &p, &speeds, json),
         Command::Reproduce { json } => reproduce::run(json),
     }
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) if !e.use_stderr() => {
+            // --help and --version.
+            let _ = e.print();
+            return ExitCode::SUCCESS;
+        }
+        Err(e) => {
+            // One line: clap's first, which names the offending argument.
+            let text = e.render().to_string();
+            let first = text
+                .lines()
+                .next()
+                .unwrap_or("invalid arguments")
+                .trim_start_matches("error: ");
+            eprintln!("error: {first} (see `railstab --help`)");
+            return ExitCode::from(2);
+        }
+    };
     match run(cli) {
         Ok(out) => {
             print!("{out}");

@@ -23,8 +23,11 @@ pub struct Model {
     /// The Appendix-style listing.
     pub listing: &'static str,
     /// Fills M, C, K (row-major n × n) for parameter values and a speed in ft/s.
-    pub assemble: fn(&[f64], f64, &mut [f64], &mut [f64], &mut [f64]),
+    pub assemble: AssembleFn,
 }
+
+/// `assemble(params, speed_fps, m_out, c_out, k_out)`: generated code that writes every element.
+pub type AssembleFn = fn(&[f64], f64, &mut [f64], &mut [f64], &mut [f64]);
 
 #[derive(Debug)]
 pub struct Variant {
@@ -108,8 +111,15 @@ impl Model {
 
 /// Looks a model up by name; the error names it and lists the models there are.
 pub fn find(name: &str) -> Result<&'static Model, crate::Error> {
-    models().iter().copied().find(|m| m.name == name).ok_or_else(|| {
-        let names: Vec<&str> = models().iter().map(|m| m.name).collect();
-        crate::Error::new(format!("unknown model `{name}` (built-in models: {})", names.join(", ")))
-    })
+    models()
+        .iter()
+        .copied()
+        .find(|m| m.name == name)
+        .ok_or_else(|| {
+            let names: Vec<&str> = models().iter().map(|m| m.name).collect();
+            crate::Error::new(format!(
+                "unknown model `{name}` (built-in models: {})",
+                names.join(", ")
+            ))
+        })
 }

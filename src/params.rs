@@ -15,14 +15,26 @@ impl Override {
     pub fn parse(text: &str, scale: bool) -> Result<Override, Error> {
         let flag = if scale { "--scale" } else { "--set" };
         let Some((name, value)) = text.split_once('=') else {
-            return Err(Error::new(format!("malformed {flag} `{text}` (expected NAME=VALUE, e.g. k_ax=1.5e5)")));
+            return Err(Error::new(format!(
+                "malformed {flag} `{text}` (expected NAME=VALUE, e.g. k_ax=1.5e5)"
+            )));
         };
-        let v: f64 = value.trim().parse().map_err(|_| Error::new(format!("malformed value `{value}` in {flag} `{text}` (expected a number)")))?;
+        let v: f64 = value.trim().parse().map_err(|_| {
+            Error::new(format!(
+                "malformed value `{value}` in {flag} `{text}` (expected a number)"
+            ))
+        })?;
         if !v.is_finite() {
-            return Err(Error::new(format!("value `{value}` in {flag} `{text}` is not finite")));
+            return Err(Error::new(format!(
+                "value `{value}` in {flag} `{text}` is not finite"
+            )));
         }
         let name = name.trim().to_string();
-        Ok(if scale { Override::Scale(name, v) } else { Override::Set(name, v) })
+        Ok(if scale {
+            Override::Scale(name, v)
+        } else {
+            Override::Set(name, v)
+        })
     }
     pub fn name(&self) -> &str {
         match self {
@@ -50,20 +62,36 @@ pub fn resolve(model: &Model, set: Option<&str>, overrides: &[Override]) -> Resu
     let s = match set {
         Some(name) => model.set(name).ok_or_else(|| {
             let names: Vec<&str> = model.sets.iter().map(|s| s.name).collect();
-            Error::new(format!("unknown parameter set `{name}` for model {} (sets: {})", model.name, names.join(", ")))
+            Error::new(format!(
+                "unknown parameter set `{name}` for model {} (sets: {})",
+                model.name,
+                names.join(", ")
+            ))
         })?,
-        None => model.sets.first().ok_or_else(|| Error::new(format!("model {} has no parameter set", model.name)))?,
+        None => model
+            .sets
+            .first()
+            .ok_or_else(|| Error::new(format!("model {} has no parameter set", model.name)))?,
     };
     let mut values: Vec<f64> = s.values.iter().map(|v| v.value).collect();
     for o in overrides {
         let i = model.parameter_index(o.name()).ok_or_else(|| {
             let names: Vec<&str> = model.parameters.iter().map(|p| p.name).collect();
-            Error::new(format!("unknown parameter `{}` for model {} (parameters: {})", o.name(), model.name, names.join(", ")))
+            Error::new(format!(
+                "unknown parameter `{}` for model {} (parameters: {})",
+                o.name(),
+                model.name,
+                names.join(", ")
+            ))
         })?;
         match o {
             Override::Set(_, v) => values[i] = *v,
             Override::Scale(_, f) => values[i] *= f,
         }
     }
-    Ok(Values { set: s.name, values, overrides: overrides.to_vec() })
+    Ok(Values {
+        set: s.name,
+        values,
+        overrides: overrides.to_vec(),
+    })
 }

@@ -58,7 +58,13 @@ pub struct Case {
 /// which is Table 3.1's nominal k_ax.
 pub const K_AX0: f64 = 2.26e6;
 
-fn stability(model_name: &str, set: &str, overrides: &[Override], lo_mph: f64, hi_mph: f64) -> Result<Stability, Error> {
+fn stability(
+    model_name: &str,
+    set: &str,
+    overrides: &[Override],
+    lo_mph: f64,
+    hi_mph: f64,
+) -> Result<Stability, Error> {
     let m = model::find(model_name)?;
     let v = params::resolve(m, Some(set), overrides)?;
     analysis::stability(m, &v, mph_to_fps(lo_mph), mph_to_fps(hi_mph))
@@ -66,7 +72,9 @@ fn stability(model_name: &str, set: &str, overrides: &[Override], lo_mph: f64, h
 
 fn critical_fps(model_name: &str, overrides: &[Override]) -> Result<(f64, f64), Error> {
     let st = stability(model_name, "table_3_1", overrides, 1.0, 600.0)?;
-    let c = st.critical().ok_or_else(|| Error::new(format!("{model_name}: no critical speed in 1..600 mph")))?;
+    let c = st
+        .critical()
+        .ok_or_else(|| Error::new(format!("{model_name}: no critical speed in 1..600 mph")))?;
     Ok((c.speed_fps, c.frequency_hz))
 }
 
@@ -76,14 +84,26 @@ fn kax(ratio: f64) -> Vec<Override> {
 
 /// A crossing of the wheelset's spin mode: a mode whose kinetic energy lies mostly
 /// in the axle torsion β (the hunting mode's lies in lateral and yaw motion).
-fn is_spin_crossing(model_name: &str, overrides: &[Override], c: &analysis::Crossing) -> Result<bool, Error> {
+fn is_spin_crossing(
+    model_name: &str,
+    overrides: &[Override],
+    c: &analysis::Crossing,
+) -> Result<bool, Error> {
     let m = model::find(model_name)?;
     let v = params::resolve(m, Some("table_3_1"), overrides)?;
     let shares = analysis::energy_shares(m, &v, c.speed_fps, &c.mode);
-    Ok(shares.iter().find(|s| s.0 == "beta").is_some_and(|s| s.1 > 0.5))
+    Ok(shares
+        .iter()
+        .find(|s| s.0 == "beta")
+        .is_some_and(|s| s.1 > 0.5))
 }
 
-fn crossings_text(model_name: &str, ratio: f64, lo: f64, hi: f64) -> Result<(String, Vec<(f64, Direction)>), Error> {
+fn crossings_text(
+    model_name: &str,
+    ratio: f64,
+    lo: f64,
+    hi: f64,
+) -> Result<(String, Vec<(f64, Direction)>), Error> {
     let ov = kax(ratio);
     let st = stability(model_name, "table_3_1", &ov, lo, hi)?;
     let mut spin = Vec::new();
@@ -101,7 +121,11 @@ fn crossings_text(model_name: &str, ratio: f64, lo: f64, hi: f64) -> Result<(Str
             c.frequency_hz
         ));
     }
-    let text = if parts.is_empty() { format!("no crossing in {lo}..{hi} mph") } else { parts.join("; ") };
+    let text = if parts.is_empty() {
+        format!("no crossing in {lo}..{hi} mph")
+    } else {
+        parts.join("; ")
+    };
     Ok((text, spin))
 }
 
@@ -126,10 +150,17 @@ pub fn chapter3() -> Result<Vec<Case>, Error> {
         reference: "p. 54",
         quantity: "wheelset hunting frequency at the critical speed (nominal k_AX)".into(),
         report: "about 8 Hz".into(),
-        ours: format!("{flex_f:.2} Hz at {:.2} mph (rigid wheelset: {rigid_f:.2} Hz)", fps_to_mph(flex)),
+        ours: format!(
+            "{flex_f:.2} Hz at {:.2} mph (rigid wheelset: {rigid_f:.2} Hz)",
+            fps_to_mph(flex)
+        ),
         difference: format!("{:+.2} Hz", flex_f - 8.0),
         tolerance: "'about 8': 7.5 to 9 Hz",
-        verdict: if (7.5..=9.0).contains(&flex_f) { Verdict::Reproduced } else { Verdict::NotReproduced },
+        verdict: if (7.5..=9.0).contains(&flex_f) {
+            Verdict::Reproduced
+        } else {
+            Verdict::NotReproduced
+        },
         hypotheses: vec![],
         note: String::new(),
     });
@@ -140,11 +171,23 @@ pub fn chapter3() -> Result<Vec<Case>, Error> {
         reference: "Figure 3.6, p. 58",
         quantity: "critical speed at k_AX/k_AX0 = 10 relative to the rigid 2-DOF wheelset".into(),
         report: "less than 1 % above".into(),
-        ours: format!("{:+.2} % ({:.2} vs {:.2} mph)", d10, fps_to_mph(flex10), fps_to_mph(rigid)),
+        ours: format!(
+            "{:+.2} % ({:.2} vs {:.2} mph)",
+            d10,
+            fps_to_mph(flex10),
+            fps_to_mph(rigid)
+        ),
         difference: "within the bound".into(),
         tolerance: "0 to 1 %",
-        verdict: if (0.0..1.0).contains(&d10) { Verdict::Reproduced } else { Verdict::NotReproduced },
-        hypotheses: vec![Hypothesis { name: "c21_delta1".into(), result: format!("{:+.2} %", pct(flex10_h, rigid_h)) }],
+        verdict: if (0.0..1.0).contains(&d10) {
+            Verdict::Reproduced
+        } else {
+            Verdict::NotReproduced
+        },
+        hypotheses: vec![Hypothesis {
+            name: "c21_delta1".into(),
+            result: format!("{:+.2} %", pct(flex10_h, rigid_h)),
+        }],
         note: String::new(),
     });
 
@@ -188,25 +231,39 @@ pub fn chapter3() -> Result<Vec<Case>, Error> {
     // Spin-mode crossings (Figure 3.5, loci from 25 mph). The report's α is read as a
     // decay rate: its "+ to -" at 138 and 16 mph is the mode becoming unstable, which
     // is what the text on p. 62 says ("the spin mode becomes unstable at very low speeds").
-    let spin_cases: [(f64, &str, Vec<(f64, Direction)>); 5] = [
-        (0.0015, "138 mph, becomes unstable", vec![(138.0, Direction::Unstable)]),
-        (0.070, "16 mph, becomes unstable", vec![(16.0, Direction::Unstable)]),
-        (0.088, "65 mph unstable, 146 mph stable again", vec![(65.0, Direction::Unstable), (146.0, Direction::Stable)]),
-        (0.15, "none: spin mode always stable", vec![]),
-        (1.0, "none: spin mode always stable", vec![]),
+    type Expected = Vec<(f64, Direction)>;
+    let spin_cases: Vec<(&'static str, f64, &str, Expected)> = vec![
+        (
+            "3.spin-0.0015",
+            0.0015,
+            "138 mph, becomes unstable",
+            vec![(138.0, Direction::Unstable)],
+        ),
+        (
+            "3.spin-0.070",
+            0.070,
+            "16 mph, becomes unstable",
+            vec![(16.0, Direction::Unstable)],
+        ),
+        (
+            "3.spin-0.088",
+            0.088,
+            "65 mph unstable, 146 mph stable again",
+            vec![(65.0, Direction::Unstable), (146.0, Direction::Stable)],
+        ),
+        ("3.spin-0.15", 0.15, "none: spin mode always stable", vec![]),
+        ("3.spin-1.0", 1.0, "none: spin mode always stable", vec![]),
     ];
-    for (ratio, report, expect) in spin_cases {
+    for (id, ratio, report, expect) in spin_cases {
         let (text, spin) = crossings_text("wheelset_3dof", ratio, 25.0, 300.0)?;
         let (text_h, _) = crossings_text("wheelset_3dof/c21_delta1", ratio, 25.0, 300.0)?;
-        let matches = spin.len() == expect.len() && spin.iter().zip(&expect).all(|(a, b)| (a.0 - b.0).abs() <= 2.0 && a.1 == b.1);
+        let matches = spin.len() == expect.len()
+            && spin
+                .iter()
+                .zip(&expect)
+                .all(|(a, b)| (a.0 - b.0).abs() <= 2.0 && a.1 == b.1);
         cases.push(Case {
-            id: match ratio {
-                r if r == 0.0015 => "3.spin-0.0015",
-                r if r == 0.070 => "3.spin-0.070",
-                r if r == 0.088 => "3.spin-0.088",
-                r if r == 0.15 => "3.spin-0.15",
-                _ => "3.spin-1.0",
-            },
+            id,
             reference: "Figure 3.5, p. 58",
             quantity: format!("spin-mode crossings, 25..300 mph, k_AX/k_AX0 = {ratio}"),
             report: report.into(),
@@ -243,13 +300,29 @@ pub fn cases_json(cases: &[Case]) -> Value {
 
 pub fn cases_text(cases: &[Case]) -> String {
     let mut o = String::new();
-    let _ = writeln!(o, "railstab reproduce: the report (FRA/ORD-77/36) beside railstab, case by case\n");
-    let _ = writeln!(o, "Chapter 3: torsionally flexible wheelset (wheelset_3dof) and rigid wheelset (wheelset_2dof), Table 3.1\n");
+    let _ = writeln!(
+        o,
+        "railstab reproduce: the report (FRA/ORD-77/36) beside railstab, case by case\n"
+    );
+    let _ = writeln!(
+        o,
+        "Chapter 3: torsionally flexible wheelset (wheelset_3dof) and rigid wheelset (wheelset_2dof), Table 3.1\n"
+    );
     for c in cases {
-        let _ = writeln!(o, "[{}] {} ({})", c.verdict.as_str(), c.quantity, c.reference);
+        let _ = writeln!(
+            o,
+            "[{}] {} ({})",
+            c.verdict.as_str(),
+            c.quantity,
+            c.reference
+        );
         let _ = writeln!(o, "    report:     {}", c.report);
         let _ = writeln!(o, "    railstab:   {}", c.ours);
-        let _ = writeln!(o, "    difference: {} (tolerance {})", c.difference, c.tolerance);
+        let _ = writeln!(
+            o,
+            "    difference: {} (tolerance {})",
+            c.difference, c.tolerance
+        );
         for h in &c.hypotheses {
             let _ = writeln!(o, "    hypothesis {}: {}", h.name, h.result);
         }
@@ -272,5 +345,12 @@ pub fn cases_text(cases: &[Case]) -> String {
 
 pub fn run(json: bool) -> Result<String, Error> {
     let cases = all_cases()?;
-    Ok(if json { format!("{}\n", serde_json::to_string_pretty(&cases_json(&cases)).expect("json")) } else { cases_text(&cases) })
+    Ok(if json {
+        format!(
+            "{}\n",
+            serde_json::to_string_pretty(&cases_json(&cases)).expect("json")
+        )
+    } else {
+        cases_text(&cases)
+    })
 }

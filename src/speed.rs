@@ -17,15 +17,22 @@ pub fn fps_to_mph(v: f64) -> f64 {
 /// Parses one speed to ft/s.
 pub fn parse(text: &str) -> Result<f64, Error> {
     let t = text.trim();
-    let (num, factor) = [("km/h", FPS_PER_KMH), ("m/s", FPS_PER_MS), ("mph", FPS_PER_MPH), ("fps", 1.0)]
-        .iter()
-        .find_map(|(suffix, f)| t.strip_suffix(suffix).map(|n| (n.trim(), *f)))
-        .unwrap_or((t, FPS_PER_MPH));
+    let (num, factor) = [
+        ("km/h", FPS_PER_KMH),
+        ("m/s", FPS_PER_MS),
+        ("mph", FPS_PER_MPH),
+        ("fps", 1.0),
+    ]
+    .iter()
+    .find_map(|(suffix, f)| t.strip_suffix(suffix).map(|n| (n.trim(), *f)))
+    .unwrap_or((t, FPS_PER_MPH));
     let v: f64 = num.parse().map_err(|_| {
         Error::new(format!("malformed speed `{text}` (expected a number with an optional unit mph, fps, m/s or km/h, e.g. `100mph`)"))
     })?;
     if !v.is_finite() || v <= 0.0 {
-        return Err(Error::new(format!("speed `{text}` must be positive and finite")));
+        return Err(Error::new(format!(
+            "speed `{text}` must be positive and finite"
+        )));
     }
     Ok(v * factor)
 }
@@ -33,14 +40,35 @@ pub fn parse(text: &str) -> Result<f64, Error> {
 /// Parses `LO..HI` (a unit after HI applies to both ends, e.g. `1..600mph`) to ft/s.
 pub fn parse_range(text: &str) -> Result<(f64, f64), Error> {
     let Some((lo, hi)) = text.split_once("..") else {
-        return Err(Error::new(format!("malformed speed range `{text}` (expected LO..HI, e.g. `1..600mph`)")));
+        return Err(Error::new(format!(
+            "malformed speed range `{text}` (expected LO..HI, e.g. `1..600mph`)"
+        )));
     };
-    let unit: String = hi.trim().trim_start_matches(|c: char| c.is_ascii_digit() || c == '.' || c == 'e' || c == '-' || c == '+').to_string();
-    let lo_text = if lo.trim().chars().last().is_some_and(|c| c.is_ascii_digit() || c == '.') { format!("{}{unit}", lo.trim()) } else { lo.trim().to_string() };
+    let unit: String = hi
+        .trim()
+        .trim_start_matches(|c: char| {
+            c.is_ascii_digit() || c == '.' || c == 'e' || c == '-' || c == '+'
+        })
+        .to_string();
+    let lo_text = if lo
+        .trim()
+        .chars()
+        .last()
+        .is_some_and(|c| c.is_ascii_digit() || c == '.')
+    {
+        format!("{}{unit}", lo.trim())
+    } else {
+        lo.trim().to_string()
+    };
     let (l, h) = (parse(&lo_text), parse(hi));
-    let (l, h) = (l.map_err(|e| Error::new(format!("in speed range `{text}`: {e}")))?, h.map_err(|e| Error::new(format!("in speed range `{text}`: {e}")))?);
+    let (l, h) = (
+        l.map_err(|e| Error::new(format!("in speed range `{text}`: {e}")))?,
+        h.map_err(|e| Error::new(format!("in speed range `{text}`: {e}")))?,
+    );
     if l >= h {
-        return Err(Error::new(format!("empty or reversed speed range `{text}` (expected LO < HI)")));
+        return Err(Error::new(format!(
+            "empty or reversed speed range `{text}` (expected LO < HI)"
+        )));
     }
     Ok((l, h))
 }

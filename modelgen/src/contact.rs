@@ -23,13 +23,26 @@ use crate::expr::Expr;
 use crate::model::{Contact, Lin, SPEED, lin_add, lin_scale};
 
 fn field(c: &Contact, name: &str, i: usize) -> Expr {
-    c.fields.get(name).and_then(|v| v.get(i)).cloned().unwrap_or_default()
+    c.fields
+        .get(name)
+        .and_then(|v| v.get(i))
+        .cloned()
+        .unwrap_or_default()
 }
 
 pub fn assemble(c: &Contact, j: &[[Lin; 6]], t: &[[Lin; 6]], asm: &mut Assembly) {
     let (a, r0) = (field(c, "gauge", 0), field(c, "radius", 0));
-    let (f11, f12, f22, f33) = (field(c, "creep", 0), field(c, "creep", 1), field(c, "creep", 2), field(c, "creep", 3));
-    let (lambda1, delta1, load) = (field(c, "conicity", 0), field(c, "contact_angle_difference", 0), field(c, "load", 0));
+    let (f11, f12, f22, f33) = (
+        field(c, "creep", 0),
+        field(c, "creep", 1),
+        field(c, "creep", 2),
+        field(c, "creep", 3),
+    );
+    let (lambda1, delta1, load) = (
+        field(c, "conicity", 0),
+        field(c, "contact_angle_difference", 0),
+        field(c, "load", 0),
+    );
     let v = Expr::symbol(SPEED);
     let inv_v = Expr::int(1).div(&v).expect("V is a symbol");
     let w = c.body;
@@ -49,13 +62,34 @@ pub fn assemble(c: &Contact, j: &[[Lin; 6]], t: &[[Lin; 6]], asm: &mut Assembly)
             }
             None => (Lin::new(), Lin::new()),
         };
-        let jc_long = lin_add(&lin_scale(jpsi, &s.mul(&a).neg()), &lin_scale(&jbeta, &r0.neg()));
-        let tc_long = lin_add(&lin_scale(tpsi, &s.mul(&a).neg()), &lin_scale(&tbeta, &r0.neg()));
+        let jc_long = lin_add(
+            &lin_scale(jpsi, &s.mul(&a).neg()),
+            &lin_scale(&jbeta, &r0.neg()),
+        );
+        let tc_long = lin_add(
+            &lin_scale(tpsi, &s.mul(&a).neg()),
+            &lin_scale(&tbeta, &r0.neg()),
+        );
 
         // Each creepage as (rate part, displacement part), both already divided by V.
         let xi_lat = (lin_scale(&jc_lat, &inv_v), lin_scale(jpsi, &Expr::int(-1)));
-        let xi_long = (lin_scale(&jc_long, &inv_v), lin_scale(jx, &s.mul(&lambda1).div(&r0).map(|e| e.neg()).unwrap_or_default()));
-        let xi_spin = (lin_scale(jpsi, &inv_v), lin_scale(jx, &delta1.div(&r0.mul(&a)).map(|e| e.neg()).unwrap_or_default()));
+        let xi_long = (
+            lin_scale(&jc_long, &inv_v),
+            lin_scale(
+                jx,
+                &s.mul(&lambda1)
+                    .div(&r0)
+                    .map(|e| e.neg())
+                    .unwrap_or_default(),
+            ),
+        );
+        let xi_spin = (
+            lin_scale(jpsi, &inv_v),
+            lin_scale(
+                jx,
+                &delta1.div(&r0.mul(&a)).map(|e| e.neg()).unwrap_or_default(),
+            ),
+        );
 
         // Row contribution of a force F = Σ coef·ξ acting through test map `tm`:
         // the equation reads … − tm·F = 0, so C += −coef tm ⊗ rate, K += −coef tm ⊗ disp.

@@ -76,7 +76,10 @@ fn on(option: &Option<String>, options_on: &BTreeSet<String>) -> bool {
 }
 
 fn kinematics(model: &Model, options_on: &BTreeSet<String>) -> Kin {
-    let mut kin = Kin { j: Vec::new(), t: Vec::new() };
+    let mut kin = Kin {
+        j: Vec::new(),
+        t: Vec::new(),
+    };
     for b in &model.bodies {
         let (mut j, mut t) = match &b.parent {
             Some((pi, at)) => (at_point(&kin.j[*pi], at), at_point(&kin.t[*pi], at)),
@@ -144,7 +147,12 @@ fn lin_sub(a: &Lin, b: &Lin) -> Lin {
 
 /// Derives one variant (`variant` = None: every option in its default state).
 pub fn derive(model: &Model, variant: Option<&str>) -> Result<Derived, Vec<Diagnostic>> {
-    let mut options_on: BTreeSet<String> = model.options.iter().filter(|o| o.1).map(|o| o.0.clone()).collect();
+    let mut options_on: BTreeSet<String> = model
+        .options
+        .iter()
+        .filter(|o| o.1)
+        .map(|o| o.0.clone())
+        .collect();
     if let Some(v) = variant.and_then(|v| model.variants.iter().find(|x| x.name == v)) {
         for o in &v.options {
             if v.on {
@@ -155,7 +163,11 @@ pub fn derive(model: &Model, variant: Option<&str>) -> Result<Derived, Vec<Diagn
         }
     }
     let kin = kinematics(model, &options_on);
-    let mut asm = Assembly { m: Sparse::new(), c: Sparse::new(), k: Sparse::new() };
+    let mut asm = Assembly {
+        m: Sparse::new(),
+        c: Sparse::new(),
+        k: Sparse::new(),
+    };
 
     for (bi, b) in model.bodies.iter().enumerate() {
         let (j, t) = (&kin.j[bi], &kin.t[bi]);
@@ -197,7 +209,12 @@ pub fn derive(model: &Model, variant: Option<&str>) -> Result<Derived, Vec<Diagn
         crate::contact::assemble(c, &kin.j, &kin.t, &mut asm);
     }
 
-    let neglects: Vec<_> = model.neglects.iter().filter(|g| on(&g.option, &options_on)).map(|g| &g.item).collect();
+    let neglects: Vec<_> = model
+        .neglects
+        .iter()
+        .filter(|g| on(&g.option, &options_on))
+        .map(|g| &g.item)
+        .collect();
     let mut out = Derived {
         name: match variant {
             Some(v) => format!("{}/{v}", model.name),
@@ -211,10 +228,20 @@ pub fn derive(model: &Model, variant: Option<&str>) -> Result<Derived, Vec<Diagn
         used_params: Vec::new(),
         neglects: neglects
             .iter()
-            .map(|n| (Expr::term(crate::expr::Rational::ONE, n.small.clone()), Expr::term(crate::expr::Rational::ONE, n.against.clone()), n.why.clone()))
+            .map(|n| {
+                (
+                    Expr::term(crate::expr::Rational::ONE, n.small.clone()),
+                    Expr::term(crate::expr::Rational::ONE, n.against.clone()),
+                    n.why.clone(),
+                )
+            })
             .collect(),
     };
-    for (src, dst) in [(asm.m, &mut out.m), (asm.c, &mut out.c), (asm.k, &mut out.k)] {
+    for (src, dst) in [
+        (asm.m, &mut out.m),
+        (asm.c, &mut out.c),
+        (asm.k, &mut out.k),
+    ] {
         for (ij, mut e) in src {
             for n in &neglects {
                 e = e.neglect(&n.small, &n.against);
@@ -234,14 +261,35 @@ pub fn derive(model: &Model, variant: Option<&str>) -> Result<Derived, Vec<Diagn
             ));
         }
     }
-    let used: BTreeSet<&str> = out.m.values().chain(out.c.values()).chain(out.k.values()).flat_map(|e| e.symbols()).collect();
-    out.used_params = model.params.iter().enumerate().filter(|(_, p)| used.contains(p.name.as_str())).map(|(i, _)| i).collect();
+    let used: BTreeSet<&str> = out
+        .m
+        .values()
+        .chain(out.c.values())
+        .chain(out.k.values())
+        .flat_map(|e| e.symbols())
+        .collect();
+    out.used_params = model
+        .params
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| used.contains(p.name.as_str()))
+        .map(|(i, _)| i)
+        .collect();
     for set in &model.sets {
-        let missing: Vec<&str> = out.used_params.iter().map(|&i| model.params[i].name.as_str()).filter(|p| !set.values.contains_key(*p)).collect();
+        let missing: Vec<&str> = out
+            .used_params
+            .iter()
+            .map(|&i| model.params[i].name.as_str())
+            .filter(|p| !set.values.contains_key(*p))
+            .collect();
         if !missing.is_empty() {
             diags.push(Diagnostic::new(set.span.clone(), format!("found set `{}` without {}, expected a value for every parameter the model uses", set.name, missing.join(", "))));
         }
     }
     let _ = SPEED;
-    if diags.is_empty() { Ok(out) } else { Err(diags) }
+    if diags.is_empty() {
+        Ok(out)
+    } else {
+        Err(diags)
+    }
 }

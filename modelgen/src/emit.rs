@@ -53,7 +53,11 @@ fn factors(list: &[(&str, i32)]) -> Vec<TokenStream> {
 /// `|c| · m` as a Rust expression: coefficient (omitted when 1), factors, and one division.
 fn term_tokens(c: Rational, m: &Monomial) -> TokenStream {
     let num: Vec<(&str, i32)> = m.powers().filter(|(_, p)| *p > 0).collect();
-    let den: Vec<(&str, i32)> = m.powers().filter(|(_, p)| *p < 0).map(|(s, p)| (s, -p)).collect();
+    let den: Vec<(&str, i32)> = m
+        .powers()
+        .filter(|(_, p)| *p < 0)
+        .map(|(s, p)| (s, -p))
+        .collect();
     let c = c.abs();
     let mut num = factors(&num);
     let den = factors(&den);
@@ -74,7 +78,11 @@ fn term_tokens(c: Rational, m: &Monomial) -> TokenStream {
         for f in rest {
             d = quote!(#d * #f);
         }
-        t = if rest.is_empty() { quote!(#t / #d) } else { quote!(#t / (#d)) };
+        t = if rest.is_empty() {
+            quote!(#t / #d)
+        } else {
+            quote!(#t / (#d))
+        };
     }
     t
 }
@@ -118,7 +126,12 @@ pub fn rust_module(model: &Model, d: &Derived) -> String {
     let file = str_lit(&format!("models/{}", model.file));
     let variant = match &d.variant {
         Some(v) => {
-            let doc = model.variants.iter().find(|x| &x.name == v).map(|x| x.doc.as_str()).unwrap_or("");
+            let doc = model
+                .variants
+                .iter()
+                .find(|x| &x.name == v)
+                .map(|x| x.doc.as_str())
+                .unwrap_or("");
             let (v, doc) = (str_lit(v), str_lit(doc));
             quote!(Some(crate::model::Variant { name: #v, doc: #doc }))
         }
@@ -191,7 +204,11 @@ pub fn rust_module(model: &Model, d: &Derived) -> String {
             quote!(let #id = params[#k];)
         })
         .collect();
-    let (am, ac, ak) = (assignments("m_out", n, &d.m), assignments("c_out", n, &d.c), assignments("k_out", n, &d.k));
+    let (am, ac, ak) = (
+        assignments("m_out", n, &d.m),
+        assignments("c_out", n, &d.c),
+        assignments("k_out", n, &d.k),
+    );
     let n_lit = n;
     let np = used.len();
     let tokens = quote! {
@@ -224,7 +241,8 @@ pub fn rust_module(model: &Model, d: &Derived) -> String {
             #(#ak)*
         }
     };
-    let file: syn::File = syn::parse2(tokens.clone()).unwrap_or_else(|e| panic!("modelgen emits valid Rust: {e}\n{tokens}"));
+    let file: syn::File = syn::parse2(tokens.clone())
+        .unwrap_or_else(|e| panic!("modelgen emits valid Rust: {e}\n{tokens}"));
     let listing_path = format!("{}.listing.txt", module_name(d));
     format!(
         "// {HEADER}\n// Source: models/{}\n\nconst LISTING: &str = include_str!(concat!(env!(\"OUT_DIR\"), \"/modelgen/{listing_path}\"));\n\n{}",
@@ -235,45 +253,81 @@ pub fn rust_module(model: &Model, d: &Derived) -> String {
 
 /// The report's symbol for a model symbol.
 pub fn spell(model: &Model, s: &str) -> String {
-    model.params.iter().find(|p| p.name == s).map(|p| p.symbol.clone()).unwrap_or_else(|| s.to_string())
+    model
+        .params
+        .iter()
+        .find(|p| p.name == s)
+        .map(|p| p.symbol.clone())
+        .unwrap_or_else(|| s.to_string())
 }
 
 /// `m11`, `c23`, or `k10,11` once an index passes 9.
 pub fn element_name(mat: char, i: usize, j: usize) -> String {
     let m = mat.to_ascii_lowercase();
-    if i >= 9 || j >= 9 { format!("{m}{},{}", i + 1, j + 1) } else { format!("{m}{}{}", i + 1, j + 1) }
+    if i >= 9 || j >= 9 {
+        format!("{m}{},{}", i + 1, j + 1)
+    } else {
+        format!("{m}{}{}", i + 1, j + 1)
+    }
 }
 
 /// The Appendix-style listing: every non-zero element in row order.
 pub fn listing(model: &Model, d: &Derived) -> String {
     let mut out = String::new();
     out.push_str(&format!("# {HEADER}\n# Source: models/{}\n\n", model.file));
-    out.push_str(&format!("MATRIX ELEMENTS FOR {} ({} DOF): {}\n", d.name, model.coords.len(), model.title));
+    out.push_str(&format!(
+        "MATRIX ELEMENTS FOR {} ({} DOF): {}\n",
+        d.name,
+        model.coords.len(),
+        model.title
+    ));
     if !model.source.is_empty() {
         out.push_str(&format!("Report: {}\n", model.source));
     }
     if !model.options.is_empty() {
         out.push_str("Options:\n");
         for (o, _, doc) in &model.options {
-            let state = if d.options_on.contains(o) { "on " } else { "off" };
+            let state = if d.options_on.contains(o) {
+                "on "
+            } else {
+                "off"
+            };
             out.push_str(&format!("  [{state}] {o}: {doc}\n"));
         }
     }
     out.push_str("\n(s^2 [M] + s [C] + [K]) {x} = {0}\n\nRow  Equation / column coordinate\n");
     for (i, c) in model.coords.iter().enumerate() {
-        out.push_str(&format!("{:>3}  {} [{}]: {}\n", i + 1, c.name, c.unit_text, c.doc));
+        out.push_str(&format!(
+            "{:>3}  {} [{}]: {}\n",
+            i + 1,
+            c.name,
+            c.unit_text,
+            c.doc
+        ));
     }
     let spell = |s: &str| spell(model, s);
-    for (title, mname, mat) in [("MASS", 'M', &d.m), ("DAMPING", 'C', &d.c), ("STIFFNESS", 'K', &d.k)] {
+    for (title, mname, mat) in [
+        ("MASS", 'M', &d.m),
+        ("DAMPING", 'C', &d.c),
+        ("STIFFNESS", 'K', &d.k),
+    ] {
         out.push_str(&format!("\nELEMENTS OF {title} MATRIX\n"));
         for ((i, j), e) in mat {
-            out.push_str(&format!("  {} = {}\n", element_name(mname, *i, *j), to_report_text(e, &spell)));
+            out.push_str(&format!(
+                "  {} = {}\n",
+                element_name(mname, *i, *j),
+                to_report_text(e, &spell)
+            ));
         }
     }
     if !d.neglects.is_empty() {
         out.push_str("\nTERMS NEGLECTED (each `x against y` drops a term x·u wherever y·u stands in the same element)\n");
         for (x, y, why) in &d.neglects {
-            out.push_str(&format!("  {} against {}: {why}\n", to_report_text(x, &spell), to_report_text(y, &spell)));
+            out.push_str(&format!(
+                "  {} against {}: {why}\n",
+                to_report_text(x, &spell),
+                to_report_text(y, &spell)
+            ));
         }
     }
     out.push_str("\nAll other elements are zero.\n");

@@ -87,7 +87,11 @@ impl Rational {
         if int_part.is_empty() && frac_part.is_empty() {
             return None;
         }
-        if !int_part.chars().chain(frac_part.chars()).all(|c| c.is_ascii_digit()) {
+        if !int_part
+            .chars()
+            .chain(frac_part.chars())
+            .all(|c| c.is_ascii_digit())
+        {
             return None;
         }
         let digits: i128 = format!("{int_part}{frac_part}").parse().ok()?;
@@ -320,13 +324,7 @@ impl Expr {
     pub fn eval(&self, value: &dyn Fn(&str) -> f64) -> f64 {
         self.0
             .iter()
-            .map(|(m, c)| {
-                c.to_f64()
-                    * m.0
-                        .iter()
-                        .map(|(s, p)| value(s).powi(*p))
-                        .product::<f64>()
-            })
+            .map(|(m, c)| c.to_f64() * m.0.iter().map(|(s, p)| value(s).powi(*p)).product::<f64>())
             .sum()
     }
 }
@@ -397,7 +395,9 @@ mod tests {
 
     #[test]
     fn canonical_collects_like_terms() {
-        let e = s("b").mul(&s("a")).add(&s("a").mul(&s("b")).scale(Rational::int(2)));
+        let e = s("b")
+            .mul(&s("a"))
+            .add(&s("a").mul(&s("b")).scale(Rational::int(2)));
         assert_eq!(e.to_string(), "3 a b");
         assert!(e.sub(&e).is_zero());
     }
@@ -405,19 +405,30 @@ mod tests {
     #[test]
     fn prints_report_style() {
         // 2 f12/V - I_W1 V δ0/(r0 a)
-        let e = Expr::int(2)
-            .mul(&s("f12"))
-            .div(&s("V"))
-            .unwrap()
-            .sub(&s("I_W1").mul(&s("V")).mul(&s("δ0")).div(&s("r0").mul(&s("a"))).unwrap());
+        let e = Expr::int(2).mul(&s("f12")).div(&s("V")).unwrap().sub(
+            &s("I_W1")
+                .mul(&s("V"))
+                .mul(&s("δ0"))
+                .div(&s("r0").mul(&s("a")))
+                .unwrap(),
+        );
         assert_eq!(e.to_string(), "-I_W1 V δ0/(a r0) + 2 f12/V");
     }
 
     #[test]
     fn decimal_literals_are_exact() {
-        assert_eq!(Rational::parse_decimal("0.0015"), Some(Rational::new(3, 2000)));
-        assert_eq!(Rational::parse_decimal("2.26e6"), Some(Rational::int(2_260_000)));
-        assert_eq!(Rational::parse_decimal("1e-3"), Some(Rational::new(1, 1000)));
+        assert_eq!(
+            Rational::parse_decimal("0.0015"),
+            Some(Rational::new(3, 2000))
+        );
+        assert_eq!(
+            Rational::parse_decimal("2.26e6"),
+            Some(Rational::int(2_260_000))
+        );
+        assert_eq!(
+            Rational::parse_decimal("1e-3"),
+            Some(Rational::new(1, 1000))
+        );
         assert_eq!(Rational::parse_decimal("x"), None);
     }
 
@@ -434,7 +445,11 @@ mod tests {
 
     #[test]
     fn split_by_power_of_speed() {
-        let e = s("f").div(&s("V")).unwrap().add(&s("g")).add(&s("h").mul(&s("V")));
+        let e = s("f")
+            .div(&s("V"))
+            .unwrap()
+            .add(&s("g"))
+            .add(&s("h").mul(&s("V")));
         let parts = e.split_by_power("V");
         assert_eq!(parts.keys().copied().collect::<Vec<_>>(), vec![-1, 0, 1]);
         assert_eq!(parts[&-1].to_string(), "f");

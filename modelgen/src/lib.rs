@@ -10,6 +10,7 @@
 //! models directory and returns the files to write; `build.rs` writes them to
 //! `OUT_DIR` and the test suite compares them with the checked-in `generated/`.
 
+pub mod appendix;
 pub mod contact;
 pub mod derive;
 pub mod diag;
@@ -41,21 +42,34 @@ pub fn derive_file(dir: &Path, rel: &str) -> Result<(Model, Vec<Derived>), Vec<D
     let model = model::resolve(dir, rel)?;
     let mut derived = Vec::new();
     let mut diags = Vec::new();
-    let variants: Vec<Option<&str>> = std::iter::once(None).chain(model.variants.iter().map(|v| Some(v.name.as_str()))).collect();
+    let variants: Vec<Option<&str>> = std::iter::once(None)
+        .chain(model.variants.iter().map(|v| Some(v.name.as_str())))
+        .collect();
     for v in variants {
         match derive::derive(&model, v) {
             Ok(d) => derived.push(d),
             Err(e) => diags.extend(e),
         }
     }
-    if diags.is_empty() { Ok((model, derived)) } else { Err(diags) }
+    if diags.is_empty() {
+        Ok((model, derived))
+    } else {
+        Err(diags)
+    }
 }
 
 /// Runs the pipeline on every model of `dir`; returns (file name, contents) pairs
 /// in a fixed order, or every diagnostic of every file.
 pub fn generate(dir: &Path) -> Result<Vec<(String, String)>, Vec<Diagnostic>> {
     let files = model_files(dir).map_err(|e| {
-        vec![Diagnostic::new(diag::Span { file: ".".into(), line: 1, col: 1 }, format!("cannot list the models directory: {e}"))]
+        vec![Diagnostic::new(
+            diag::Span {
+                file: ".".into(),
+                line: 1,
+                col: 1,
+            },
+            format!("cannot list the models directory: {e}"),
+        )]
     })?;
     let mut diags = Vec::new();
     let mut out = Vec::new();
@@ -65,7 +79,17 @@ pub fn generate(dir: &Path) -> Result<Vec<(String, String)>, Vec<Diagnostic>> {
         match derive_file(dir, f) {
             Ok((model, derived)) => {
                 if let Some(prev) = names.insert(model.name.clone(), f.clone()) {
-                    diags.push(Diagnostic::new(diag::Span { file: f.clone(), line: 1, col: 1 }, format!("found model name `{}` again, expected a name not used by {prev}", model.name)));
+                    diags.push(Diagnostic::new(
+                        diag::Span {
+                            file: f.clone(),
+                            line: 1,
+                            col: 1,
+                        },
+                        format!(
+                            "found model name `{}` again, expected a name not used by {prev}",
+                            model.name
+                        ),
+                    ));
                 }
                 for d in derived {
                     let m = emit::module_name(&d);

@@ -140,11 +140,23 @@ pub struct Contact {
 
 /// The fields a contact needs, with the number of values each takes.
 pub const CONTACT_FIELDS: &[(&str, usize, &str)] = &[
-    ("gauge", 1, "half the distance between the contact points, a"),
+    (
+        "gauge",
+        1,
+        "half the distance between the contact points, a",
+    ),
     ("radius", 1, "centred rolling radius, r0"),
-    ("creep", 4, "Kalker coefficients per wheel: f11, f12, f22, f33"),
+    (
+        "creep",
+        4,
+        "Kalker coefficients per wheel: f11, f12, f22, f33",
+    ),
     ("conicity", 1, "effective conicity, λ1"),
-    ("contact_angle_difference", 1, "contact-angle-difference coefficient, Δ1"),
+    (
+        "contact_angle_difference",
+        1,
+        "contact-angle-difference coefficient, Δ1",
+    ),
     ("load", 1, "axle load carried by the wheelset, W_APP"),
 ];
 
@@ -196,7 +208,11 @@ fn load_items(
         Ok(t) => t,
         Err(e) => {
             diags.push(Diagnostic::new(
-                Span { file: rel.into(), line: 1, col: 1 },
+                Span {
+                    file: rel.into(),
+                    line: 1,
+                    col: 1,
+                },
                 format!("cannot read the file: {e}"),
             ));
             return;
@@ -206,7 +222,10 @@ fn load_items(
     for item in syntax::parse(&toks, diags) {
         if let Item::Include(path, span) = &item {
             if depth > 8 {
-                diags.push(Diagnostic::new(span.clone(), "found includes nested deeper than 8, expected no include cycle"));
+                diags.push(Diagnostic::new(
+                    span.clone(),
+                    "found includes nested deeper than 8, expected no include cycle",
+                ));
                 continue;
             }
             let dir = Path::new(rel).parent().unwrap_or(Path::new(""));
@@ -227,11 +246,27 @@ fn unit_text(u: &UnitAst) -> String {
     let mut num = Vec::new();
     let mut den = Vec::new();
     for (a, p) in &u.factors {
-        let (list, p) = if *p > 0 { (&mut num, *p) } else { (&mut den, -*p) };
-        list.push(if p == 1 { a.text.clone() } else { format!("{}^{p}", a.text) });
+        let (list, p) = if *p > 0 {
+            (&mut num, *p)
+        } else {
+            (&mut den, -*p)
+        };
+        list.push(if p == 1 {
+            a.text.clone()
+        } else {
+            format!("{}^{p}", a.text)
+        });
     }
-    let n = if num.is_empty() { "1".to_string() } else { num.join("*") };
-    if den.is_empty() { n } else { format!("{n}/{}", den.join("/")) }
+    let n = if num.is_empty() {
+        "1".to_string()
+    } else {
+        num.join("*")
+    };
+    if den.is_empty() {
+        n
+    } else {
+        format!("{n}/{}", den.join("/"))
+    }
 }
 
 /// What a name in an expression may refer to.
@@ -284,7 +319,10 @@ impl Resolver<'_> {
                     } else {
                         "unknown name"
                     };
-                    self.err(&n.span, format!("found {kind} `{}`, expected {what}", n.text));
+                    self.err(
+                        &n.span,
+                        format!("found {kind} `{}`, expected {what}", n.text),
+                    );
                     return None;
                 }
                 Expr::symbol(&n.text)
@@ -295,7 +333,10 @@ impl Resolver<'_> {
                 match base.pow(*p) {
                     Some(e) => e,
                     None => {
-                        self.err(span, "found a negative power of a sum, expected a power of a single term");
+                        self.err(
+                            span,
+                            "found a negative power of a sum, expected a power of a single term",
+                        );
                         return None;
                     }
                 }
@@ -325,9 +366,16 @@ impl Resolver<'_> {
         let e = self.expr(ast, Scope::Motion)?;
         let mut out = Lin::new();
         for (m, c) in e.terms() {
-            let coords: Vec<(&str, i32)> = m.powers().filter(|(s, _)| self.coords.contains_key(*s)).collect();
+            let coords: Vec<(&str, i32)> = m
+                .powers()
+                .filter(|(s, _)| self.coords.contains_key(*s))
+                .collect();
             if coords.len() != 1 || coords[0].1 != 1 {
-                let found = if coords.is_empty() { "a term with no coordinate".to_string() } else { "a term that is not linear in one coordinate".to_string() };
+                let found = if coords.is_empty() {
+                    "a term with no coordinate".to_string()
+                } else {
+                    "a term that is not linear in one coordinate".to_string()
+                };
                 self.err(ast.span(), format!("found {found} ({}), expected a linear combination of coordinates such as `a1/a*x`", Expr::term(c, m.clone())));
                 return None;
             }
@@ -348,7 +396,11 @@ impl Resolver<'_> {
         match p {
             None => Some([Expr::zero(), Expr::zero(), Expr::zero()]),
             Some([a, b, c]) => {
-                let (a, b, c) = (self.expr(a, Scope::Params), self.expr(b, Scope::Params), self.expr(c, Scope::Params));
+                let (a, b, c) = (
+                    self.expr(a, Scope::Params),
+                    self.expr(b, Scope::Params),
+                    self.expr(c, Scope::Params),
+                );
                 Some([a?, b?, c?])
             }
         }
@@ -357,7 +409,10 @@ impl Resolver<'_> {
     fn guard(&mut self, g: &Guard) -> Option<String> {
         let n = g.0.as_ref()?;
         if !self.options.contains(&n.text) {
-            self.err(&n.span, format!("found `{}`, expected a declared option", n.text));
+            self.err(
+                &n.span,
+                format!("found `{}`, expected a declared option", n.text),
+            );
         }
         Some(n.text.clone())
     }
@@ -407,11 +462,23 @@ pub fn resolve(root: &Path, rel: &str) -> Result<Model, Vec<Diagnostic>> {
     let mut names: BTreeMap<String, Span> = BTreeMap::new();
     let mut declare = |r: &mut Resolver, n: &syntax::Name, kind: &str| -> bool {
         if RESERVED.contains(&n.text.as_str()) {
-            r.err(&n.span, format!("found reserved name `{}`, expected another {kind} name", n.text));
+            r.err(
+                &n.span,
+                format!(
+                    "found reserved name `{}`, expected another {kind} name",
+                    n.text
+                ),
+            );
             return false;
         }
         if syn::parse_str::<syn::Ident>(&n.text).is_err() {
-            r.err(&n.span, format!("found `{}`, expected a {kind} name that is not a Rust keyword", n.text));
+            r.err(
+                &n.span,
+                format!(
+                    "found `{}`, expected a {kind} name that is not a Rust keyword",
+                    n.text
+                ),
+            );
             return false;
         }
         if let Some(prev) = names.get(&n.text) {
@@ -436,13 +503,22 @@ pub fn resolve(root: &Path, rel: &str) -> Result<Model, Vec<Diagnostic>> {
                 }
             }
             Item::Source(s) => model.source = s.clone(),
-            Item::Option { name, default_on, doc } => {
-                if declare(&mut r, name, "option") {
-                    r.options.insert(name.text.clone());
-                    model.options.push((name.text.clone(), *default_on, doc.clone()));
-                }
+            Item::Option {
+                name,
+                default_on,
+                doc,
+            } if declare(&mut r, name, "option") => {
+                r.options.insert(name.text.clone());
+                model
+                    .options
+                    .push((name.text.clone(), *default_on, doc.clone()));
             }
-            Item::Parameter { name, symbol, unit, doc } => {
+            Item::Parameter {
+                name,
+                symbol,
+                unit,
+                doc,
+            } => {
                 let u = match Unit::from_ast(unit) {
                     Ok(u) => u,
                     Err((span, msg)) => {
@@ -489,68 +565,139 @@ pub fn resolve(root: &Path, rel: &str) -> Result<Model, Vec<Diagnostic>> {
         }
     }
     if model_decl.is_none() {
-        r.err(&Span { file: rel.into(), line: 1, col: 1 }, "found no `model NAME \"title\"` statement, expected one");
+        r.err(
+            &Span {
+                file: rel.into(),
+                line: 1,
+                col: 1,
+            },
+            "found no `model NAME \"title\"` statement, expected one",
+        );
     }
     let body_index: BTreeMap<String, usize> = items
         .iter()
-        .filter_map(|(_, i)| if let Item::Body(b) = i { Some(b.name.text.clone()) } else { None })
+        .filter_map(|(_, i)| {
+            if let Item::Body(b) = i {
+                Some(b.name.text.clone())
+            } else {
+                None
+            }
+        })
         .enumerate()
         .map(|(i, n)| (n, i))
         .collect();
-    let find_body = |r: &mut Resolver, n: &syntax::Name, allow_track: bool| -> Option<Option<usize>> {
-        if allow_track && n.text == "track" {
-            return Some(None);
-        }
-        match body_index.get(&n.text) {
-            Some(i) => Some(Some(*i)),
-            None => {
-                let also = if allow_track { " or `track`" } else { "" };
-                r.err(&n.span, format!("found unknown body `{}`, expected a declared body{also}", n.text));
-                None
+    let find_body =
+        |r: &mut Resolver, n: &syntax::Name, allow_track: bool| -> Option<Option<usize>> {
+            if allow_track && n.text == "track" {
+                return Some(None);
             }
-        }
-    };
+            match body_index.get(&n.text) {
+                Some(i) => Some(Some(*i)),
+                None => {
+                    let also = if allow_track { " or `track`" } else { "" };
+                    r.err(
+                        &n.span,
+                        format!(
+                            "found unknown body `{}`, expected a declared body{also}",
+                            n.text
+                        ),
+                    );
+                    None
+                }
+            }
+        };
 
     // Pass 2: everything else.
     let mut set_index: BTreeMap<String, usize> = BTreeMap::new();
     for (_, item) in &items {
         match item {
-            Item::Variant { name, on, options, doc } => {
+            Item::Variant {
+                name,
+                on,
+                options,
+                doc,
+            } => {
                 for o in options {
                     if !r.options.contains(&o.text) {
-                        r.err(&o.span, format!("found `{}`, expected a declared option", o.text));
+                        r.err(
+                            &o.span,
+                            format!("found `{}`, expected a declared option", o.text),
+                        );
                     }
                 }
                 if model.variants.iter().any(|v| v.name == name.text) {
-                    r.err(&name.span, format!("found duplicate variant `{}`, expected a new variant name", name.text));
+                    r.err(
+                        &name.span,
+                        format!(
+                            "found duplicate variant `{}`, expected a new variant name",
+                            name.text
+                        ),
+                    );
                 }
-                model.variants.push(Variant { name: name.text.clone(), on: *on, options: options.iter().map(|o| o.text.clone()).collect(), doc: doc.clone() });
+                model.variants.push(Variant {
+                    name: name.text.clone(),
+                    on: *on,
+                    options: options.iter().map(|o| o.text.clone()).collect(),
+                    doc: doc.clone(),
+                });
             }
-            Item::Set { name, base, source, entries } => {
+            Item::Set {
+                name,
+                base,
+                source,
+                entries,
+            } => {
                 if set_index.contains_key(&name.text) {
-                    r.err(&name.span, format!("found duplicate set `{}`, expected a new set name", name.text));
+                    r.err(
+                        &name.span,
+                        format!(
+                            "found duplicate set `{}`, expected a new set name",
+                            name.text
+                        ),
+                    );
                     continue;
                 }
                 let mut values = BTreeMap::new();
                 if let Some(b) = base {
                     match set_index.get(&b.text) {
                         Some(&i) => values = model.sets[i].values.clone(),
-                        None => r.err(&b.span, format!("found unknown set `{}`, expected a set declared above this one", b.text)),
+                        None => r.err(
+                            &b.span,
+                            format!(
+                                "found unknown set `{}`, expected a set declared above this one",
+                                b.text
+                            ),
+                        ),
                     }
                 }
                 let mut seen = BTreeSet::new();
                 for e in entries {
                     let Some(&pi) = r.params.get(&e.name.text) else {
-                        r.err(&e.name.span, format!("found unknown parameter `{}`, expected a declared parameter", e.name.text));
+                        r.err(
+                            &e.name.span,
+                            format!(
+                                "found unknown parameter `{}`, expected a declared parameter",
+                                e.name.text
+                            ),
+                        );
                         continue;
                     };
                     if !seen.insert(e.name.text.clone()) {
-                        r.err(&e.name.span, format!("found `{}` twice in set `{}`, expected each parameter once", e.name.text, name.text));
+                        r.err(
+                            &e.name.span,
+                            format!(
+                                "found `{}` twice in set `{}`, expected each parameter once",
+                                e.name.text, name.text
+                            ),
+                        );
                         continue;
                     }
                     let p = &model.params[pi];
                     let Some(v) = Rational::parse_decimal(&e.value.0) else {
-                        r.err(&e.value.1, format!("found `{}`, expected a decimal number", e.value.0));
+                        r.err(
+                            &e.value.1,
+                            format!("found `{}`, expected a decimal number", e.value.0),
+                        );
                         continue;
                     };
                     let v = if e.negative { -v.to_f64() } else { v.to_f64() };
@@ -576,7 +723,10 @@ pub fn resolve(root: &Path, rel: &str) -> Result<Model, Vec<Diagnostic>> {
                     };
                     values.insert(
                         e.name.text.clone(),
-                        SetValue { value: v * factor, source: e.source.clone().unwrap_or_else(|| source.clone()) },
+                        SetValue {
+                            value: v * factor,
+                            source: e.source.clone().unwrap_or_else(|| source.clone()),
+                        },
                     );
                 }
                 set_index.insert(name.text.clone(), model.sets.len());
@@ -629,15 +779,27 @@ pub fn resolve(root: &Path, rel: &str) -> Result<Model, Vec<Diagnostic>> {
                             };
                             body.inertia[slot] = r.expr(e, Scope::Params);
                         }
-                        syntax::BodyStmt::SpinRate(e) => body.spin_rate = r.expr(e, Scope::ParamsSpeed),
+                        syntax::BodyStmt::SpinRate(e) => {
+                            body.spin_rate = r.expr(e, Scope::ParamsSpeed)
+                        }
                         syntax::BodyStmt::Motion(c, e, g) | syntax::BodyStmt::Equation(c, e, g) => {
                             let Some(ci) = component_index(&c.text) else {
-                                r.err(&c.span, format!("found `{}`, expected a motion component ({})", c.text, COMPONENTS.join(", ")));
+                                r.err(
+                                    &c.span,
+                                    format!(
+                                        "found `{}`, expected a motion component ({})",
+                                        c.text,
+                                        COMPONENTS.join(", ")
+                                    ),
+                                );
                                 continue;
                             };
                             let option = r.guard(g);
                             if let Some(l) = r.lin(e) {
-                                let g = Guarded { option, item: (ci, l) };
+                                let g = Guarded {
+                                    option,
+                                    item: (ci, l),
+                                };
                                 if matches!(s, syntax::BodyStmt::Motion(..)) {
                                     body.motion.push(g);
                                 } else {
@@ -653,27 +815,49 @@ pub fn resolve(root: &Path, rel: &str) -> Result<Model, Vec<Diagnostic>> {
                 let option = r.guard(&e.guard);
                 let dir = match &e.direction {
                     None => {
-                        r.err(&e.name.span, format!("found element `{}` with no `direction`, expected one of {}", e.name.text, COMPONENTS.join(", ")));
+                        r.err(
+                            &e.name.span,
+                            format!(
+                                "found element `{}` with no `direction`, expected one of {}",
+                                e.name.text,
+                                COMPONENTS.join(", ")
+                            ),
+                        );
                         None
                     }
                     Some(d) => match component_index(&d.text) {
                         Some(i) => Some(i),
                         None => {
-                            r.err(&d.span, format!("found `{}`, expected a direction ({})", d.text, COMPONENTS.join(", ")));
+                            r.err(
+                                &d.span,
+                                format!(
+                                    "found `{}`, expected a direction ({})",
+                                    d.text,
+                                    COMPONENTS.join(", ")
+                                ),
+                            );
                             None
                         }
                     },
                 };
                 let ends = match &e.between {
                     None => {
-                        r.err(&e.name.span, format!("found element `{}` with no `between A and B`, expected one", e.name.text));
+                        r.err(
+                            &e.name.span,
+                            format!(
+                                "found element `{}` with no `between A and B`, expected one",
+                                e.name.text
+                            ),
+                        );
                         None
                     }
                     Some((a, b)) => {
                         let (ba, pa) = (find_body(&mut r, &a.body, true), r.point(&a.at));
                         let (bb, pb) = (find_body(&mut r, &b.body, true), r.point(&b.at));
                         match (ba, pa, bb, pb) {
-                            (Some(ba), Some(pa), Some(bb), Some(pb)) => Some((Attach { body: ba, at: pa }, Attach { body: bb, at: pb })),
+                            (Some(ba), Some(pa), Some(bb), Some(pb)) => {
+                                Some((Attach { body: ba, at: pa }, Attach { body: bb, at: pb }))
+                            }
                             _ => None,
                         }
                     }
@@ -690,15 +874,30 @@ pub fn resolve(root: &Path, rel: &str) -> Result<Model, Vec<Diagnostic>> {
                 if let (Some(direction), Some((a, b)), Some(count)) = (dir, ends, count) {
                     model.elements.push(Guarded {
                         option,
-                        item: Element { name: e.name.text.clone(), span: e.name.span.clone(), direction, a, b, spring, damper, count, pair: e.pair },
+                        item: Element {
+                            name: e.name.text.clone(),
+                            span: e.name.span.clone(),
+                            direction,
+                            a,
+                            b,
+                            spring,
+                            damper,
+                            count,
+                            pair: e.pair,
+                        },
                     });
                 }
             }
             Item::Contact(c) => {
-                let Some(Some(body)) = find_body(&mut r, &c.body, false) else { continue };
+                let Some(Some(body)) = find_body(&mut r, &c.body, false) else {
+                    continue;
+                };
                 let wheels = match &c.wheels {
                     None => None,
-                    Some((l, rr)) => match (find_body(&mut r, l, false).flatten(), find_body(&mut r, rr, false).flatten()) {
+                    Some((l, rr)) => match (
+                        find_body(&mut r, l, false).flatten(),
+                        find_body(&mut r, rr, false).flatten(),
+                    ) {
                         (Some(l), Some(rr)) => Some((l, rr)),
                         _ => None,
                     },
@@ -706,34 +905,116 @@ pub fn resolve(root: &Path, rel: &str) -> Result<Model, Vec<Diagnostic>> {
                 let mut fields = BTreeMap::new();
                 for (key, args) in &c.fields {
                     let Some(&(_, n, _)) = CONTACT_FIELDS.iter().find(|f| f.0 == key.text) else {
-                        let names: Vec<&str> = CONTACT_FIELDS.iter().map(|f| f.0).chain(["wheels"]).collect();
-                        r.err(&key.span, format!("found `{}`, expected a contact statement ({})", key.text, names.join(", ")));
+                        let names: Vec<&str> = CONTACT_FIELDS
+                            .iter()
+                            .map(|f| f.0)
+                            .chain(["wheels"])
+                            .collect();
+                        r.err(
+                            &key.span,
+                            format!(
+                                "found `{}`, expected a contact statement ({})",
+                                key.text,
+                                names.join(", ")
+                            ),
+                        );
                         continue;
                     };
                     if args.len() != n {
-                        r.err(&key.span, format!("found {} value(s) for `{}`, expected {n}", args.len(), key.text));
+                        r.err(
+                            &key.span,
+                            format!(
+                                "found {} value(s) for `{}`, expected {n}",
+                                args.len(),
+                                key.text
+                            ),
+                        );
                         continue;
                     }
-                    let vals: Vec<Option<Expr>> = args.iter().map(|a| r.expr(a, Scope::Params)).collect();
+                    let vals: Vec<Option<Expr>> =
+                        args.iter().map(|a| r.expr(a, Scope::Params)).collect();
                     if vals.iter().all(Option::is_some) {
-                        fields.insert(key.text.clone(), vals.into_iter().map(Option::unwrap).collect());
+                        fields.insert(
+                            key.text.clone(),
+                            vals.into_iter().map(Option::unwrap).collect(),
+                        );
                     }
                 }
                 for (f, _, what) in CONTACT_FIELDS {
                     if !fields.contains_key(*f) && !c.fields.iter().any(|(k, _)| k.text == *f) {
-                        r.err(&c.body.span, format!("found contact on `{}` without `{f}`, expected `{f}` ({what})", c.body.text));
+                        r.err(
+                            &c.body.span,
+                            format!(
+                                "found contact on `{}` without `{f}`, expected `{f}` ({what})",
+                                c.body.text
+                            ),
+                        );
                     }
                 }
-                model.contacts.push(Contact { span: c.body.span.clone(), body, wheels, fields });
+                model.contacts.push(Contact {
+                    span: c.body.span.clone(),
+                    body,
+                    wheels,
+                    fields,
+                });
             }
-            Item::Neglect { small, against, guard, why } => {
+            Item::Neglect {
+                small,
+                against,
+                guard,
+                why,
+            } => {
                 let option = r.guard(guard);
                 if let (Some(s), Some(a)) = (r.monomial(small), r.monomial(against)) {
-                    model.neglects.push(Guarded { option, item: Neglect { small: s, against: a, why: why.clone(), span: small.span().clone() } });
+                    model.neglects.push(Guarded {
+                        option,
+                        item: Neglect {
+                            small: s,
+                            against: a,
+                            why: why.clone(),
+                            span: small.span().clone(),
+                        },
+                    });
                 }
             }
             _ => {}
         }
     }
-    if diags.is_empty() { Ok(model) } else { Err(diags) }
+    if diags.is_empty() {
+        Ok(model)
+    } else {
+        Err(diags)
+    }
+}
+
+/// Parses one expression in model-file syntax over the given symbols (and `V`),
+/// e.g. a matrix element transcribed from the report for the audit.
+pub fn parse_expression(
+    file: &str,
+    line: usize,
+    text: &str,
+    symbols: &[&str],
+) -> Result<Expr, Vec<Diagnostic>> {
+    let mut diags = Vec::new();
+    let mut toks = syntax::lex(file, text, &mut diags);
+    for t in &mut toks {
+        t.span.line = line;
+    }
+    let ast = syntax::parse_expr(&toks, &mut diags);
+    let mut r = Resolver {
+        diags: &mut diags,
+        params: symbols
+            .iter()
+            .enumerate()
+            .map(|(i, s)| (s.to_string(), i))
+            .collect(),
+        coords: BTreeMap::new(),
+        coord_names: Vec::new(),
+        options: BTreeSet::new(),
+    };
+    let e = ast.and_then(|a| r.expr(&a, Scope::ParamsSpeed));
+    match e {
+        Some(e) if diags.is_empty() => Ok(e),
+        _ => Err(diags),
+    }
 }

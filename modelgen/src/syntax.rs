@@ -77,7 +77,9 @@ pub fn lex(file: &str, text: &str, diags: &mut Vec<Diagnostic>) -> Vec<Token> {
                 tok: Tok::Ident(chars[start..i].iter().collect()),
                 span: span(l0, c0),
             });
-        } else if c.is_ascii_digit() || (c == '.' && chars.get(i + 1).is_some_and(|d| d.is_ascii_digit())) {
+        } else if c.is_ascii_digit()
+            || (c == '.' && chars.get(i + 1).is_some_and(|d| d.is_ascii_digit()))
+        {
             let start = i;
             while i < chars.len() && (chars[i].is_ascii_digit() || chars[i] == '.') {
                 advance(&mut i, &mut col);
@@ -127,7 +129,9 @@ pub fn lex(file: &str, text: &str, diags: &mut Vec<Diagnostic>) -> Vec<Token> {
         } else {
             diags.push(Diagnostic::new(
                 span(l0, c0),
-                format!("found unexpected character `{c}`, expected a name, number, string or operator"),
+                format!(
+                    "found unexpected character `{c}`, expected a name, number, string or operator"
+                ),
             ));
             advance(&mut i, &mut col);
         }
@@ -240,20 +244,51 @@ pub struct SetEntry {
 
 #[derive(Clone, Debug)]
 pub enum Item {
-    Model { name: Name, title: String },
+    Model {
+        name: Name,
+        title: String,
+    },
     Source(String),
     Include(String, Span),
     /// `option NAME [off] "doc"`: on by default unless `off`.
-    Option { name: Name, default_on: bool, doc: String },
+    Option {
+        name: Name,
+        default_on: bool,
+        doc: String,
+    },
     /// `variant NAME on|off OPTION, … "doc"`: the model derived again with those options switched.
-    Variant { name: Name, on: bool, options: Vec<Name>, doc: String },
-    Parameter { name: Name, symbol: String, unit: UnitAst, doc: String },
-    Coordinate { name: Name, unit: UnitAst, doc: String },
-    Set { name: Name, base: Option<Name>, source: String, entries: Vec<SetEntry> },
-    Body(BodyAst),
-    Element(ElementAst),
-    Contact(ContactAst),
-    Neglect { small: Ast, against: Ast, guard: Guard, why: String },
+    Variant {
+        name: Name,
+        on: bool,
+        options: Vec<Name>,
+        doc: String,
+    },
+    Parameter {
+        name: Name,
+        symbol: String,
+        unit: UnitAst,
+        doc: String,
+    },
+    Coordinate {
+        name: Name,
+        unit: UnitAst,
+        doc: String,
+    },
+    Set {
+        name: Name,
+        base: Option<Name>,
+        source: String,
+        entries: Vec<SetEntry>,
+    },
+    Body(Box<BodyAst>),
+    Element(Box<ElementAst>),
+    Contact(Box<ContactAst>),
+    Neglect {
+        small: Ast,
+        against: Ast,
+        guard: Guard,
+        why: String,
+    },
 }
 
 struct Parser<'a> {
@@ -361,7 +396,9 @@ impl Parser<'_> {
         let mut lhs = self.product()?;
         while self.is_punct('+') || self.is_punct('-') {
             let op_span = self.span();
-            let Tok::Punct(op) = self.bump().tok else { unreachable!() };
+            let Tok::Punct(op) = self.bump().tok else {
+                unreachable!()
+            };
             let rhs = self.product()?;
             lhs = Ast::Bin(op, Box::new(lhs), Box::new(rhs), op_span);
         }
@@ -371,7 +408,9 @@ impl Parser<'_> {
         let mut lhs = self.unary()?;
         while self.is_punct('*') || self.is_punct('/') {
             let op_span = self.span();
-            let Tok::Punct(op) = self.bump().tok else { unreachable!() };
+            let Tok::Punct(op) = self.bump().tok else {
+                unreachable!()
+            };
             let rhs = self.unary()?;
             lhs = Ast::Bin(op, Box::new(lhs), Box::new(rhs), op_span);
         }
@@ -448,7 +487,10 @@ impl Parser<'_> {
                 }
                 Tok::Number(n) if n == "1" => {
                     let span = self.bump().span;
-                    Name { text: "1".into(), span }
+                    Name {
+                        text: "1".into(),
+                        span,
+                    }
                 }
                 _ => return self.error("a unit (for example `lb*s/ft`, `slug*ft^2` or `1`)"),
             };
@@ -516,7 +558,11 @@ impl Parser<'_> {
                     true
                 };
                 let doc = self.string("the option's description in quotes")?;
-                Item::Option { name, default_on, doc }
+                Item::Option {
+                    name,
+                    default_on,
+                    doc,
+                }
             }
             "variant" => {
                 let name = self.name("the variant's name")?;
@@ -533,14 +579,24 @@ impl Parser<'_> {
                     options.push(self.name("an option name")?);
                 }
                 let doc = self.string("the variant's description in quotes")?;
-                Item::Variant { name, on, options, doc }
+                Item::Variant {
+                    name,
+                    on,
+                    options,
+                    doc,
+                }
             }
             "parameter" => {
                 let name = self.name("the parameter's name")?;
                 let symbol = self.string("the report's symbol in quotes, e.g. \"I_W1\"")?;
                 let unit = self.unit()?;
                 let doc = self.string("the parameter's description in quotes")?;
-                Item::Parameter { name, symbol, unit, doc }
+                Item::Parameter {
+                    name,
+                    symbol,
+                    unit,
+                    doc,
+                }
             }
             "coordinate" => {
                 let name = self.name("the coordinate's name")?;
@@ -558,7 +614,12 @@ impl Parser<'_> {
                 let against = self.expr()?;
                 let guard = self.guard()?;
                 let why = self.string("the reason in quotes")?;
-                Item::Neglect { small, against, guard, why }
+                Item::Neglect {
+                    small,
+                    against,
+                    guard,
+                    why,
+                }
             }
             other => {
                 self.diags.push(Diagnostic::new(
@@ -596,7 +657,9 @@ impl Parser<'_> {
                 Tok::Number(n) => (n, p.bump().span),
                 _ => return p.error("a number"),
             };
-            let unit = if matches!(p.peek(), Tok::Ident(_)) || matches!(p.peek(), Tok::Number(n) if n == "1") {
+            let unit = if matches!(p.peek(), Tok::Ident(_))
+                || matches!(p.peek(), Tok::Number(n) if n == "1")
+            {
                 Some(p.unit()?)
             } else {
                 None
@@ -609,10 +672,21 @@ impl Parser<'_> {
                 _ => None,
             };
             p.end_of_line()?;
-            entries.push(SetEntry { name, value, negative, unit, source });
+            entries.push(SetEntry {
+                name,
+                value,
+                negative,
+                unit,
+                source,
+            });
             Ok(())
         })?;
-        Ok(Item::Set { name, base, source, entries })
+        Ok(Item::Set {
+            name,
+            base,
+            source,
+            entries,
+        })
     }
 
     fn body(&mut self) -> PResult<Item> {
@@ -664,7 +738,11 @@ impl Parser<'_> {
             stmts.push(stmt);
             Ok(())
         })?;
-        Ok(Item::Body(BodyAst { name, parent, stmts }))
+        Ok(Item::Body(Box::new(BodyAst {
+            name,
+            parent,
+            stmts,
+        })))
     }
 
     fn attach(&mut self) -> PResult<Attach> {
@@ -716,13 +794,17 @@ impl Parser<'_> {
             }
             p.end_of_line()
         })?;
-        Ok(Item::Element(el))
+        Ok(Item::Element(Box::new(el)))
     }
 
     fn contact(&mut self) -> PResult<Item> {
         let body = self.name("the wheelset body's name")?;
         self.block_open()?;
-        let mut c = ContactAst { body, fields: Vec::new(), wheels: None };
+        let mut c = ContactAst {
+            body,
+            fields: Vec::new(),
+            wheels: None,
+        };
         self.block(|p| {
             let key = p.name("a contact statement")?;
             if key.text == "wheels" {
@@ -739,13 +821,17 @@ impl Parser<'_> {
             }
             p.end_of_line()
         })?;
-        Ok(Item::Contact(c))
+        Ok(Item::Contact(Box::new(c)))
     }
 }
 
 /// Parses one file's tokens into items; every syntax error goes to `diags`.
 pub fn parse(tokens: &[Token], diags: &mut Vec<Diagnostic>) -> Vec<Item> {
-    let mut p = Parser { toks: tokens, pos: 0, diags };
+    let mut p = Parser {
+        toks: tokens,
+        pos: 0,
+        diags,
+    };
     let mut items = Vec::new();
     loop {
         p.skip_newlines();
@@ -771,4 +857,20 @@ pub fn parse(tokens: &[Token], diags: &mut Vec<Diagnostic>) -> Vec<Item> {
         }
     }
     items
+}
+
+/// Parses a whole token list as one expression (for transcribed elements).
+pub fn parse_expr(tokens: &[Token], diags: &mut Vec<Diagnostic>) -> Option<Ast> {
+    let mut p = Parser {
+        toks: tokens,
+        pos: 0,
+        diags,
+    };
+    let e = p.expr().ok()?;
+    p.skip_newlines();
+    if !matches!(p.peek(), Tok::Eof) {
+        let _ = p.error::<()>("the end of the expression");
+        return None;
+    }
+    Some(e)
 }

@@ -43,7 +43,11 @@ pub fn atom_names() -> String {
 
 impl Unit {
     pub fn one() -> Unit {
-        Unit { factor: 1.0, dim: [0; 3], rad: 0 }
+        Unit {
+            factor: 1.0,
+            dim: [0; 3],
+            rad: 0,
+        }
     }
     /// Resolves a written unit; `Err` names the first atom that is not a unit.
     pub fn from_ast(u: &UnitAst) -> Result<Unit, (crate::diag::Span, String)> {
@@ -56,8 +60,8 @@ impl Unit {
                 ));
             };
             out.factor *= f.powi(*p);
-            for i in 0..3 {
-                out.dim[i] += d[i] * p;
+            for (o, di) in out.dim.iter_mut().zip(d) {
+                *o += di * p;
             }
             out.rad += r * p;
         }
@@ -66,8 +70,8 @@ impl Unit {
     pub fn mul(&self, o: &Unit, p: i32) -> Unit {
         let mut out = self.clone();
         out.factor *= o.factor.powi(p);
-        for i in 0..3 {
-            out.dim[i] += o.dim[i] * p;
+        for (d, od) in out.dim.iter_mut().zip(o.dim) {
+            *d += od * p;
         }
         out.rad += o.rad * p;
         out
@@ -84,8 +88,20 @@ pub fn dim_text(d: &Dim) -> String {
         if p == 0 {
             continue;
         }
-        list.push(if p == 1 { names[i].to_string() } else { format!("{}^{p}", names[i]) });
+        list.push(if p == 1 {
+            names[i].to_string()
+        } else {
+            format!("{}^{p}", names[i])
+        });
     }
-    let n = if num.is_empty() { "1".to_string() } else { num.join("*") };
-    if den.is_empty() { n } else { format!("{n}/{}", den.join("/")) }
+    let n = if num.is_empty() {
+        "1".to_string()
+    } else {
+        num.join("*")
+    };
+    if den.is_empty() {
+        n
+    } else {
+        format!("{n}/{}", den.join("/"))
+    }
 }

@@ -1,0 +1,181 @@
+//! The command line as a user runs it: JSON shapes, and bad input that exits
+//! non-zero with one line naming the offending value and no other output.
+
+use std::process::Command;
+
+fn run(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_railstab"))
+        .args(args)
+        .output()
+        .expect("run railstab");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let (code, out, err) = run(args);
+    assert_eq!(code, 0, "{args:?}: {err}");
+    serde_json::from_str(&out).expect("one JSON document")
+}
+
+#[test]
+fn critical_json_lists_every_crossing() {
+    let v = json(&[
+        "critical",
+        "wheelset_3dof",
+        "--params",
+        "table_3_1",
+        "--scale",
+        "k_ax=0.088",
+        "--speeds",
+        "1..600mph",
+        "--json",
+    ]);
+    assert_eq!(v["model"], "wheelset_3dof");
+    assert_eq!(v["params"], "table_3_1");
+    let cr = v["crossings"].as_array().expect("crossings");
+    assert!(!cr.is_empty());
+    for c in cr {
+        let mph = c["speed_mph"].as_f64().expect("mph");
+        let fps = c["speed_fps"].as_f64().expect("fps");
+        assert!((mph * 5280.0 / 3600.0 - fps).abs() < 1e-9);
+        assert!(c["direction"] == "unstable" || c["direction"] == "stable");
+        assert!(c["frequency_hz"].as_f64().is_some());
+    }
+    assert_eq!(v["critical_speed_mph"], cr[0]["speed_mph"]);
+}
+
+#[test]
+fn critical_reports_stable_up_to_v_max() {
+    let v = json(&["critical", "wheelset_2dof", "--speeds", "10..100", "--json"]);
+    assert!(
+        v["critical_speed_mph"].is_null() && v["crossings"].as_array().expect("array").is_empty()
+    );
+    let (code, out, _) = run(&["critical", "wheelset_2dof", "--speeds", "10..100"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("stable up to 100.00 mph"), "{out}");
+}
+
+#[test]
+fn params_json_shape_and_overrides() {
+    let v = json(&[
+        "params",
+        "wheelset_3dof",
+        "--params",
+        "table_3_1",
+        "--set",
+        "k_ax=1.5e5",
+        "--json",
+    ]);
+    let ps = v["parameters"].as_array().expect("parameters");
+    let k = ps.iter().find(|p| p["name"] == "k_ax").expect("k_ax");
+    assert_eq!(k["value"], 1.5e5);
+    assert_eq!(k["unit"], "lb*ft/rad");
+    assert_eq!(k["source"], "command line");
+    let f = ps.iter().find(|p| p["name"] == "f11").expect("f11");
+    assert_eq!(f["source"], "Table 3.1, p. 51");
+    for p in ps {
+        for key in ["name", "value", "unit", "description", "source"] {
+            assert!(!p[key].is_null(), "{key} in {p}");
+        }
+    }
+}
+
+#[test]
+fn eig_and_matrices_json_shapes() {
+    let v = json(&[
+        "eig",
+        "wheelset_3dof",
+        "--params",
+        "table_3_1",
+        "--speed",
+        "100mph",
+        "--json",
+    ]);
+    assert!((v["speed_fps"].as_f64().expect("fps") - 146.666_666).abs() < 1e-3);
+    let ev = v["eigenvalues"].as_array().expect("eigenvalues");
+    assert!(
+        ev.iter().any(|e| e["frequency_hz"].as_f64().is_some()
+            && e["mode"].as_array().expect("mode").len() == 3)
+    );
+    let m = json(&[
+        "matrices",
+        "wheelset_3dof",
+        "--params",
+        "table_3_1",
+        "--speed",
+        "415fps",
+        "--json",
+    ]);
+    assert_eq!(m["coordinates"], serde_json::json!(["x", "psi", "beta"]));
+    assert_eq!(m["M"][2][2], 50.0, "m33 = I_W1/2 = 50 slug·ft²");
+    assert_eq!(m["K"][2][2], 4.52e6, "k33 = 2 k_AX");
+    let listing = run(&["matrices", "wheelset_3dof"]).1;
+    assert!(
+        listing.contains("c12 = 2 f12/V - V δ0 I_W1/(a r0)"),
+        "{listing}"
+    );
+}
+
+#[test]
+fn bad_input_is_one_line_and_no_output() {
+    let cases: &[(&[&str], &str)] = &[
+        (&["critical", "no_such_model"], "no_such_model"),
+        (
+            &["critical", "wheelset_3dof", "--params", "table_9"],
+            "table_9",
+        ),
+        (&["critical", "wheelset_3dof", "--set", "k_zz=3"], "k_zz"),
+        (&["critical", "wheelset_3dof", "--set", "k_ax=abc"], "abc"),
+        (&["critical", "wheelset_3dof", "--scale", "k_ax"], "k_ax"),
+        (
+            &["critical", "wheelset_3dof", "--speeds", "600..1mph"],
+            "600..1mph",
+        ),
+        (&["critical", "wheelset_3dof", "--speeds", "5..5"], "5..5"),
+        (
+            &["critical", "wheelset_3dof", "--speeds", "1..600furlongs"],
+            "furlongs",
+        ),
+        (&["eig", "wheelset_3dof", "--speed", "-3"], "-3"),
+        (&["eig", "wheelset_3dof", "--speed", "0mph"], "0mph"),
+        (
+            &["matrices", "wheelset_3dof", "--params", "table_3_1"],
+            "--speed",
+        ),
+        (&["critical", "wheelset_3dof", "--set", "k_ax=inf"], "inf"),
+    ];
+    for (args, needle) in cases {
+        let (code, out, err) = run(args);
+        assert_ne!(code, 0, "{args:?} succeeded");
+        assert!(out.is_empty(), "{args:?} printed {out}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+        assert!(
+            err.contains(needle),
+            "{args:?}: {err} does not name {needle}"
+        );
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn models_lists_every_model() {
+    let v = json(&["models", "--json"]);
+    let names: Vec<&str> = v["models"]
+        .as_array()
+        .expect("models")
+        .iter()
+        .map(|m| m["name"].as_str().expect("name"))
+        .collect();
+    for n in [
+        "wheelset_2dof",
+        "wheelset_3dof",
+        "wheelset_3dof/consistent",
+        "wheelset_3dof/c21_delta1",
+    ] {
+        assert!(names.contains(&n), "{n} in {names:?}");
+    }
+}

@@ -1,0 +1,134 @@
+//! The generator pipeline end to end: freshness of generated/, determinism, and
+//! editing a model file changes the matrices with no Rust edit.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use modelgen::expr::Expr;
+
+fn read_dir(dir: &Path) -> BTreeMap<String, String> {
+    let mut out = BTreeMap::new();
+    if let Ok(rd) = std::fs::read_dir(dir) {
+        for e in rd.flatten() {
+            let name = e.file_name().to_string_lossy().to_string();
+            if let Ok(text) = std::fs::read_to_string(e.path()) {
+                out.insert(name, text);
+            }
+        }
+    }
+    out
+}
+
+/// generated/ is a byte-identical mirror of what build.rs wrote to OUT_DIR (what
+/// was compiled). Outside CI a stale mirror is rewritten and the test fails so
+/// the change is reviewed and committed; on CI it fails naming the command.
+#[test]
+fn generated_mirror_is_fresh() {
+    let compiled = read_dir(&Path::new(env!("OUT_DIR")).join("modelgen"));
+    assert!(
+        compiled.contains_key("mod.rs"),
+        "build.rs wrote no modelgen output"
+    );
+    let mirror_dir = crate::root().join("generated");
+    let mirror = read_dir(&mirror_dir);
+    if compiled == mirror {
+        return;
+    }
+    let stale: Vec<String> = compiled
+        .keys()
+        .chain(mirror.keys())
+        .filter(|k| compiled.get(*k) != mirror.get(*k))
+        .cloned()
+        .collect();
+    if std::env::var_os("CI").is_some() {
+        panic!(
+            "generated/ is stale ({stale:?}): run `cargo test` outside CI (it rewrites generated/), review and commit"
+        );
+    }
+    let files: Vec<(String, String)> = compiled.into_iter().collect();
+    modelgen::write_dir(&mirror_dir, &files).expect("rewrite generated/");
+    panic!(
+        "generated/ was stale ({stale:?}) and has been rewritten: review the diff and commit it"
+    );
+}
+
+#[test]
+fn generation_is_deterministic() {
+    let a = modelgen::generate(&crate::root().join("models")).expect("models generate");
+    let b = modelgen::generate(&crate::root().join("models")).expect("models generate");
+    assert_eq!(a, b);
+    // A copy written in another order, from another path, gives the same bytes.
+    let d = crate::scratch("determinism");
+    crate::copy_models(&d);
+    let c = modelgen::generate(&d).expect("copied models generate");
+    assert_eq!(a, c);
+    for (name, text) in &a {
+        assert!(
+            !text.contains(d.to_string_lossy().as_ref())
+                && !text.contains(crate::root().to_string_lossy().as_ref()),
+            "{name} holds an absolute path"
+        );
+        assert!(!text.contains('\r'), "{name} has CR line endings");
+    }
+}
+
+fn derive(dir: &Path, file: &str) -> modelgen::Derived {
+    let (_, mut d) = modelgen::derive_file(dir, file)
+        .unwrap_or_else(|e| panic!("{}", modelgen::diag::render(&e)));
+    d.remove(0)
+}
+
+fn text(e: Option<&Expr>) -> String {
+    e.map(|e| e.to_string()).unwrap_or_else(|| "0".into())
+}
+
+fn sym(n: &str) -> Expr {
+    Expr::symbol(n)
+}
+
+fn get(m: &modelgen::derive::Sparse, i: usize, j: usize) -> Expr {
+    m.get(&(i, j)).cloned().unwrap_or_default()
+}
+
+/// Adding a damper and moving an attachment point are edits of data: the
+/// matrices change accordingly, with no Rust changed.
+#[test]
+fn editing_the_model_file_changes_the_matrices() {
+    let base = derive(&crate::root().join("models"), "wheelset_3dof.model");
+    let d = crate::scratch("edit");
+    crate::copy_models(&d);
+
+    // 1. A lateral damper D_XP between wheelset and track at the centre.
+    let path = d.join("wheelset_3dof.model");
+    let mut src = std::fs::read_to_string(&path).expect("read model");
+    src.push_str("\nelement added_damper {\n  direction lateral\n  between wheelset and track\n  damper d_xp\n}\n");
+    std::fs::write(&path, &src).expect("write model");
+    let damped = derive(&d, "wheelset_3dof.model");
+    assert_eq!(get(&damped.c, 0, 0), get(&base.c, 0, 0).add(&sym("d_xp")));
+    assert_eq!(text(damped.c.get(&(0, 0))), "2 f11/V + 3 d_xp");
+    assert_eq!(damped.k, base.k);
+    assert_eq!(damped.m, base.m);
+
+    // 2. The lateral suspension moved r0 ahead of the axle: its springs now resist yaw.
+    let block = d.join("blocks/wheelset.inc");
+    let b = std::fs::read_to_string(&block).expect("read block");
+    let moved = b.replacen(
+        "  between wheelset and track\n  spring k_xp",
+        "  between wheelset at (0, 0, r0) and track at (0, 0, r0)\n  spring k_xp",
+        1,
+    );
+    assert_ne!(
+        moved, b,
+        "the block's lateral suspension statement was found"
+    );
+    std::fs::write(&block, moved).expect("write block");
+    let shifted = derive(&d, "wheelset_3dof.model");
+    let two_k_r0 = Expr::int(2).mul(&sym("k_xp")).mul(&sym("r0"));
+    assert_eq!(get(&shifted.k, 0, 1), get(&base.k, 0, 1).add(&two_k_r0));
+    assert_eq!(get(&shifted.k, 1, 0), get(&base.k, 1, 0).add(&two_k_r0));
+    assert_eq!(
+        get(&shifted.k, 1, 1),
+        get(&base.k, 1, 1).add(&two_k_r0.mul(&sym("r0")))
+    );
+    assert_eq!(get(&shifted.k, 0, 0), get(&base.k, 0, 0));
+}

@@ -1,0 +1,174 @@
+//! Physical invariants of every built-in model.
+
+use railstab::analysis::{self, ModeKind};
+use railstab::model;
+use railstab::params::{self, Override};
+use railstab::speed::mph_to_fps;
+
+fn is_spd(n: usize, a: &[f64]) -> bool {
+    // Cholesky; fails on a non-positive pivot.
+    let mut l = vec![0.0; n * n];
+    for j in 0..n {
+        let mut d = a[j * n + j];
+        for k in 0..j {
+            d -= l[j * n + k] * l[j * n + k];
+        }
+        if d <= 0.0 {
+            return false;
+        }
+        l[j * n + j] = d.sqrt();
+        for i in j + 1..n {
+            let mut s = a[i * n + j];
+            for k in 0..j {
+                s -= l[i * n + k] * l[j * n + k];
+            }
+            l[i * n + j] = s / l[j * n + j];
+        }
+    }
+    true
+}
+
+fn max_asym(n: usize, a: &[f64]) -> f64 {
+    let scale = a.iter().fold(0.0f64, |m, x| m.max(x.abs())).max(1e-300);
+    let mut worst = 0.0f64;
+    for i in 0..n {
+        for j in 0..n {
+            worst = worst.max((a[i * n + j] - a[j * n + i]).abs() / scale);
+        }
+    }
+    worst
+}
+
+/// Lagrange's rows (the `consistent` variants): M symmetric positive definite;
+/// with the contact switched off (no creep, no load) C and K are symmetric apart
+/// from the gyroscopic terms, which are skew.
+#[test]
+fn lagrange_variants_have_spd_mass_and_symmetric_suspension() {
+    let mut checked = 0;
+    for m in model::models()
+        .iter()
+        .filter(|m| m.variant.as_ref().is_some_and(|v| v.name == "consistent"))
+    {
+        for set in m.sets {
+            let v = params::resolve(m, Some(set.name), &[]).expect("set");
+            for mph in [10.0, 100.0, 300.0] {
+                let mx = analysis::matrices(m, &v, mph_to_fps(mph));
+                assert!(max_asym(mx.n, &mx.m) < 1e-14, "{}: M not symmetric", m.name);
+                assert!(is_spd(mx.n, &mx.m), "{}: M not positive definite", m.name);
+            }
+            let no_contact: Vec<Override> = ["f11", "f12", "f22", "f33", "w_app", "i_w1"]
+                .iter()
+                .filter(|p| m.parameter_index(p).is_some())
+                .map(|p| Override::Set(p.to_string(), 0.0))
+                .collect();
+            let v0 = params::resolve(m, Some(set.name), &no_contact).expect("set");
+            let mx = analysis::matrices(m, &v0, mph_to_fps(100.0));
+            assert!(
+                max_asym(mx.n, &mx.c) < 1e-14,
+                "{}: suspension C not symmetric",
+                m.name
+            );
+            assert!(
+                max_asym(mx.n, &mx.k) < 1e-14,
+                "{}: suspension K not symmetric",
+                m.name
+            );
+            // The rolling wheels' gyroscopic terms are skew-symmetric.
+            let vg = params::resolve(m, Some(set.name), &no_contact[..no_contact.len() - 1])
+                .expect("set");
+            let g = analysis::matrices(m, &vg, mph_to_fps(100.0));
+            let n = g.n;
+            for i in 0..n {
+                for j in 0..n {
+                    let (gij, gji) = (
+                        g.c[i * n + j] - mx.c[i * n + j],
+                        g.c[j * n + i] - mx.c[j * n + i],
+                    );
+                    assert!(
+                        (gij + gji).abs() <= 1e-9 * (gij.abs() + 1.0),
+                        "{}: gyroscopic C not skew at ({i},{j})",
+                        m.name
+                    );
+                }
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked >= 2, "checked {checked} models");
+}
+
+/// The stiff-axle limit: with k_AX → ∞ the flexible wheelset's critical speed
+/// converges to the rigid wheelset's (report p. 49: "the wheelset lateral and yaw
+/// equations of motion are identical to those for the rigid wheelset").
+#[test]
+fn stiff_axle_converges_to_the_rigid_wheelset() {
+    let crit = |name: &str, ov: &[Override]| {
+        let m = model::find(name).expect("model");
+        let v = params::resolve(m, Some("table_3_1"), ov).expect("set");
+        analysis::stability(m, &v, mph_to_fps(100.0), mph_to_fps(500.0))
+            .expect("stability")
+            .critical_fps()
+            .expect("critical")
+    };
+    let rigid = crit("wheelset_2dof", &[]);
+    let mut prev = f64::INFINITY;
+    for scale in [1.0, 10.0, 100.0, 1e4] {
+        let flex = crit("wheelset_3dof", &[Override::Scale("k_ax".into(), scale)]);
+        let rel = (flex / rigid - 1.0).abs();
+        assert!(
+            rel <= prev + 1e-6,
+            "difference grows with k_AX: {rel} after {prev}"
+        );
+        prev = rel;
+    }
+    // 1e4 × nominal: within the 0.01 mph resolution of the crossing search.
+    assert!(
+        prev * rigid < railstab::speed::mph_to_fps(0.02),
+        "k_AX × 1e4 is {prev:e} off the rigid wheelset"
+    );
+}
+
+/// With no axle torsional stiffness the wheels turn independently: a zero
+/// eigenvalue, the neutral mode of p. 62, reported as such, not as a frequency.
+#[test]
+fn zero_torsional_stiffness_gives_a_neutral_mode() {
+    let m = model::find("wheelset_3dof").expect("model");
+    let v =
+        params::resolve(m, Some("table_3_1"), &[Override::Set("k_ax".into(), 0.0)]).expect("set");
+    let modes = analysis::modes(m, &v, mph_to_fps(100.0)).expect("modes");
+    let zero: Vec<_> = modes
+        .iter()
+        .filter(|md| md.kind == ModeKind::Zero)
+        .collect();
+    assert_eq!(zero.len(), 1, "{modes:#?}");
+    assert!(zero[0].frequency_hz.is_none() && zero[0].damping_ratio.is_none());
+    let z = &zero[0].shape;
+    assert_eq!(
+        zero[0].reference, "beta",
+        "the neutral mode is pure torsion: {z:?}"
+    );
+}
+
+/// Modes: frequency and damping ratio follow from the eigenvalue, and the shape is
+/// normalised to its largest entry.
+#[test]
+fn mode_shapes_are_normalised() {
+    let m = model::find("wheelset_3dof").expect("model");
+    let v = params::resolve(m, Some("table_3_1"), &[]).expect("set");
+    for md in analysis::modes(m, &v, mph_to_fps(200.0)).expect("modes") {
+        let top = md.shape.iter().map(|s| s.amplitude).fold(0.0, f64::max);
+        assert!((top - 1.0).abs() < 1e-12);
+        let r = md
+            .shape
+            .iter()
+            .find(|s| s.coordinate == md.reference)
+            .expect("reference");
+        assert!(r.amplitude == 1.0 && r.phase_deg == 0.0);
+        if md.kind == ModeKind::Oscillatory {
+            let f = md.frequency_hz.expect("f");
+            let z = md.damping_ratio.expect("ζ");
+            assert!((f * 2.0 * std::f64::consts::PI - md.im).abs() < 1e-9 * md.im);
+            assert!((z + md.re / md.re.hypot(md.im)).abs() < 1e-12);
+        }
+    }
+}

@@ -1,0 +1,44 @@
+//! railstab's integration tests: one binary, one module per concern.
+
+mod chapter3;
+mod cli;
+mod diagnostics;
+mod generator;
+mod invariants;
+mod table_a1;
+
+use std::path::{Path, PathBuf};
+
+/// The repository root.
+pub fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A fresh scratch directory under the target directory, unique per test.
+pub fn scratch(name: &str) -> PathBuf {
+    let d = root().join("target").join("test-scratch").join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).expect("create scratch dir");
+    d
+}
+
+/// Copies the models directory (with blocks/) to `dst`.
+pub fn copy_models(dst: &Path) {
+    fn copy(src: &Path, dst: &Path) {
+        std::fs::create_dir_all(dst).expect("mkdir");
+        let mut entries: Vec<_> = std::fs::read_dir(src)
+            .expect("read models")
+            .map(|e| e.expect("entry").path())
+            .collect();
+        entries.sort();
+        for p in entries {
+            let to = dst.join(p.file_name().expect("name"));
+            if p.is_dir() {
+                copy(&p, &to);
+            } else {
+                std::fs::copy(&p, &to).expect("copy");
+            }
+        }
+    }
+    copy(&root().join("models"), dst);
+}
