@@ -13,12 +13,12 @@ pub static MODEL: crate::model::Model = crate::model::Model {
     options: &[
         crate::model::ModelOption {
             name: "report_rows",
-            doc: "rows formed as the report forms them: the roll equation eliminated through the normal forces into the lateral row (Eqs. A.42-A.45), the torsion row the difference of the two wheel equations (A.38-A.40)",
+            doc: "rows formed as the report forms them: the roll equation eliminated through the normal forces into the lateral row (Eqs. A.42-A.45), the torsion row the difference of the two wheel equations (A.38-A.40), the truck rows the sum of sideframe and bolster equations (p. 80)",
             on: true,
         },
         crate::model::ModelOption {
             name: "c21_delta1",
-            doc: "hypothesis: the report's runs had Δ1 where Eq. A.49 and Table A.1 print a1 in c21 (the gyroscopic yaw moment of the rolling wheels); with Table 3.1's Δ1 = 0 that moment vanishes",
+            doc: "hypothesis: the report's runs had Δ1 where Eq. A.49 and Table A.1 print a1 in c21 (the gyroscopic yaw moment of the rolling wheels); with Δ1 = 0 that moment vanishes",
             on: false,
         },
     ],
@@ -92,22 +92,6 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             description: "lateral suspension damping, per side",
         },
         crate::model::Parameter {
-            name: "k_psi",
-            symbol: "k_ψ",
-            unit: "lb*ft/rad",
-            dim: [1i32, 1i32, 0i32],
-            rad: -1i32,
-            description: "yaw suspension stiffness of the wheelset",
-        },
-        crate::model::Parameter {
-            name: "d_psi",
-            symbol: "D_ψ",
-            unit: "lb*ft*s/rad",
-            dim: [1i32, 1i32, 1i32],
-            rad: -1i32,
-            description: "yaw suspension damping of the wheelset",
-        },
-        crate::model::Parameter {
             name: "lambda1",
             symbol: "λ1",
             unit: "1",
@@ -179,6 +163,22 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             rad: 0i32,
             description: "axle load carried by the wheelset (applied load plus wheelset weight, p. 172)",
         },
+        crate::model::Parameter {
+            name: "k_psi",
+            symbol: "k_ψ",
+            unit: "lb*ft/rad",
+            dim: [1i32, 1i32, 0i32],
+            rad: -1i32,
+            description: "yaw suspension stiffness of the wheelset",
+        },
+        crate::model::Parameter {
+            name: "d_psi",
+            symbol: "D_ψ",
+            unit: "lb*ft*s/rad",
+            dim: [1i32, 1i32, 1i32],
+            rad: -1i32,
+            description: "yaw suspension damping of the wheelset",
+        },
     ],
     sets: &[
         crate::model::ParamSet {
@@ -208,14 +208,6 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                 },
                 crate::model::SetValue {
                     value: 50000.0,
-                    source: "Table 3.1, p. 51",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 3.1, p. 51",
-                },
-                crate::model::SetValue {
-                    value: 1250000.0,
                     source: "Table 3.1, p. 51",
                 },
                 crate::model::SetValue {
@@ -256,6 +248,14 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                 },
                 crate::model::SetValue {
                     value: 10000.0,
+                    source: "Table 3.1, p. 51",
+                },
+                crate::model::SetValue {
+                    value: 1250000.0,
+                    source: "Table 3.1, p. 51",
+                },
+                crate::model::SetValue {
+                    value: 0.0,
                     source: "Table 3.1, p. 51",
                 },
             ],
@@ -346,17 +346,17 @@ pub fn assemble(
     let r0 = params[4usize];
     let k_xp = params[5usize];
     let d_xp = params[6usize];
-    let k_psi = params[7usize];
-    let d_psi = params[8usize];
-    let lambda1 = params[9usize];
-    let delta0 = params[10usize];
-    let delta1 = params[11usize];
-    let a1 = params[12usize];
-    let f11 = params[13usize];
-    let f12 = params[14usize];
-    let f22 = params[15usize];
-    let f33 = params[16usize];
-    let w_app = params[17usize];
+    let lambda1 = params[7usize];
+    let delta0 = params[8usize];
+    let delta1 = params[9usize];
+    let a1 = params[10usize];
+    let f11 = params[11usize];
+    let f12 = params[12usize];
+    let f22 = params[13usize];
+    let f33 = params[14usize];
+    let w_app = params[15usize];
+    let k_psi = params[16usize];
+    let d_psi = params[17usize];
     m_out.fill(0.0);
     c_out.fill(0.0);
     k_out.fill(0.0);

@@ -16,12 +16,12 @@ pub static MODEL: crate::model::Model = crate::model::Model {
     options: &[
         crate::model::ModelOption {
             name: "report_rows",
-            doc: "rows formed as the report forms them: the roll equation eliminated through the normal forces into the lateral row (Eqs. A.42-A.45), the torsion row the difference of the two wheel equations (A.38-A.40)",
+            doc: "rows formed as the report forms them: the roll equation eliminated through the normal forces into the lateral row (Eqs. A.42-A.45), the torsion row the difference of the two wheel equations (A.38-A.40), the truck rows the sum of sideframe and bolster equations (p. 80)",
             on: false,
         },
         crate::model::ModelOption {
             name: "c21_delta1",
-            doc: "hypothesis: the report's runs had Δ1 where Eq. A.49 and Table A.1 print a1 in c21 (the gyroscopic yaw moment of the rolling wheels); with Table 3.1's Δ1 = 0 that moment vanishes",
+            doc: "hypothesis: the report's runs had Δ1 where Eq. A.49 and Table A.1 print a1 in c21 (the gyroscopic yaw moment of the rolling wheels); with Δ1 = 0 that moment vanishes",
             on: false,
         },
     ],
@@ -95,22 +95,6 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             description: "lateral suspension damping, per side",
         },
         crate::model::Parameter {
-            name: "k_psi",
-            symbol: "k_ψ",
-            unit: "lb*ft/rad",
-            dim: [1i32, 1i32, 0i32],
-            rad: -1i32,
-            description: "yaw suspension stiffness of the wheelset",
-        },
-        crate::model::Parameter {
-            name: "d_psi",
-            symbol: "D_ψ",
-            unit: "lb*ft*s/rad",
-            dim: [1i32, 1i32, 1i32],
-            rad: -1i32,
-            description: "yaw suspension damping of the wheelset",
-        },
-        crate::model::Parameter {
             name: "lambda1",
             symbol: "λ1",
             unit: "1",
@@ -174,6 +158,22 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             rad: 0i32,
             description: "axle load carried by the wheelset (applied load plus wheelset weight, p. 172)",
         },
+        crate::model::Parameter {
+            name: "k_psi",
+            symbol: "k_ψ",
+            unit: "lb*ft/rad",
+            dim: [1i32, 1i32, 0i32],
+            rad: -1i32,
+            description: "yaw suspension stiffness of the wheelset",
+        },
+        crate::model::Parameter {
+            name: "d_psi",
+            symbol: "D_ψ",
+            unit: "lb*ft*s/rad",
+            dim: [1i32, 1i32, 1i32],
+            rad: -1i32,
+            description: "yaw suspension damping of the wheelset",
+        },
     ],
     sets: &[
         crate::model::ParamSet {
@@ -210,14 +210,6 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                     source: "Table 3.1, p. 51",
                 },
                 crate::model::SetValue {
-                    value: 1250000.0,
-                    source: "Table 3.1, p. 51",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 3.1, p. 51",
-                },
-                crate::model::SetValue {
                     value: 0.05,
                     source: "Table 3.1, p. 51",
                 },
@@ -247,6 +239,14 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                 },
                 crate::model::SetValue {
                     value: 10000.0,
+                    source: "Table 3.1, p. 51",
+                },
+                crate::model::SetValue {
+                    value: 1250000.0,
+                    source: "Table 3.1, p. 51",
+                },
+                crate::model::SetValue {
+                    value: 0.0,
                     source: "Table 3.1, p. 51",
                 },
             ],
@@ -337,16 +337,16 @@ pub fn assemble(
     let r0 = params[4usize];
     let k_xp = params[5usize];
     let d_xp = params[6usize];
-    let k_psi = params[7usize];
-    let d_psi = params[8usize];
-    let lambda1 = params[9usize];
-    let delta1 = params[10usize];
-    let a1 = params[11usize];
-    let f11 = params[12usize];
-    let f12 = params[13usize];
-    let f22 = params[14usize];
-    let f33 = params[15usize];
-    let w_app = params[16usize];
+    let lambda1 = params[7usize];
+    let delta1 = params[8usize];
+    let a1 = params[9usize];
+    let f11 = params[10usize];
+    let f12 = params[11usize];
+    let f22 = params[12usize];
+    let f33 = params[13usize];
+    let w_app = params[14usize];
+    let k_psi = params[15usize];
+    let d_psi = params[16usize];
     m_out.fill(0.0);
     c_out.fill(0.0);
     k_out.fill(0.0);

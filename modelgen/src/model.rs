@@ -196,10 +196,12 @@ pub struct Model {
     pub neglects: Vec<Guarded<Neglect>>,
 }
 
-/// Reads a file and the files it includes, in order.
+/// Reads a file and the files it includes, in order; `subst` replaces names
+/// (an `include … with …` of the including file, already substituted itself).
 fn load_items(
     root: &Path,
     rel: &str,
+    subst: &[(String, Vec<syntax::Token>)],
     depth: usize,
     diags: &mut Vec<Diagnostic>,
     out: &mut Vec<(String, Item)>,
@@ -218,9 +220,9 @@ fn load_items(
             return;
         }
     };
-    let toks = syntax::lex(rel, &text, diags);
+    let toks = syntax::substitute(syntax::lex(rel, &text, diags), subst);
     for item in syntax::parse(&toks, diags) {
-        if let Item::Include(path, span) = &item {
+        if let Item::Include(path, span, with) = &item {
             if depth > 8 {
                 diags.push(Diagnostic::new(
                     span.clone(),
@@ -235,7 +237,11 @@ fn load_items(
                 diags.push(Diagnostic::new(span.clone(), format!("found include \"{path}\", expected a file that exists (looked for models/{inc})")));
                 continue;
             }
-            load_items(root, &inc, depth + 1, diags, out);
+            let inner: Vec<(String, Vec<syntax::Token>)> = with
+                .iter()
+                .map(|(n, v)| (n.text.clone(), syntax::substitute(v.clone(), subst)))
+                .collect();
+            load_items(root, &inc, &inner, depth + 1, diags, out);
         } else {
             out.push((rel.to_string(), item));
         }
@@ -434,7 +440,7 @@ impl Resolver<'_> {
 pub fn resolve(root: &Path, rel: &str) -> Result<Model, Vec<Diagnostic>> {
     let mut diags = Vec::new();
     let mut items = Vec::new();
-    load_items(root, rel, 0, &mut diags, &mut items);
+    load_items(root, rel, &[], 0, &mut diags, &mut items);
 
     let mut model = Model {
         name: String::new(),

@@ -249,7 +249,9 @@ pub enum Item {
         title: String,
     },
     Source(String),
-    Include(String, Span),
+    /// `include "file" [with NAME = VALUE, …]`: the file's statements in place, each
+    /// NAME token replaced by VALUE (a name, a number, or a quoted expression).
+    Include(String, Span, Vec<(Name, Vec<Token>)>),
     /// `option NAME [off] "doc"`: on by default unless `off`.
     Option {
         name: Name,
@@ -547,7 +549,35 @@ impl Parser<'_> {
             "source" => Item::Source(self.string("the source in quotes")?),
             "include" => {
                 let span = self.span();
-                Item::Include(self.string("a file name in quotes")?, span)
+                let path = self.string("a file name in quotes")?;
+                let mut subst = Vec::new();
+                if self.is_keyword("with") {
+                    self.bump();
+                    loop {
+                        let name = self.name("a name to replace")?;
+                        self.punct('=')?;
+                        let value = match self.peek().clone() {
+                            Tok::Ident(_) | Tok::Number(_) => vec![self.bump()],
+                            Tok::Str(s) => {
+                                let t = self.bump();
+                                let mut toks = lex(&t.span.file, &s, self.diags);
+                                toks.retain(|x| !matches!(x.tok, Tok::Eof | Tok::Newline));
+                                for x in &mut toks {
+                                    x.span = t.span.clone();
+                                }
+                                toks
+                            }
+                            _ => return self.error("a name, a number or a quoted expression"),
+                        };
+                        subst.push((name, value));
+                        if !self.is_punct(',') {
+                            break;
+                        }
+                        self.bump();
+                        self.skip_newlines();
+                    }
+                }
+                Item::Include(path, span, subst)
             }
             "option" => {
                 let name = self.name("the option's name")?;
@@ -823,6 +853,43 @@ impl Parser<'_> {
         })?;
         Ok(Item::Contact(Box::new(c)))
     }
+}
+
+/// Replaces every name token that `subst` maps; a replacement of several tokens is
+/// parenthesised so it keeps its meaning inside an expression.
+pub fn substitute(tokens: Vec<Token>, subst: &[(String, Vec<Token>)]) -> Vec<Token> {
+    if subst.is_empty() {
+        return tokens;
+    }
+    let mut out = Vec::with_capacity(tokens.len());
+    for t in tokens {
+        let rep = match &t.tok {
+            Tok::Ident(s) => subst.iter().find(|(n, _)| n == s).map(|(_, v)| v),
+            _ => None,
+        };
+        match rep {
+            Some(v) if v.len() == 1 => out.push(Token {
+                tok: v[0].tok.clone(),
+                span: t.span.clone(),
+            }),
+            Some(v) => {
+                out.push(Token {
+                    tok: Tok::Punct('('),
+                    span: t.span.clone(),
+                });
+                out.extend(v.iter().map(|x| Token {
+                    tok: x.tok.clone(),
+                    span: t.span.clone(),
+                }));
+                out.push(Token {
+                    tok: Tok::Punct(')'),
+                    span: t.span.clone(),
+                });
+            }
+            None => out.push(t),
+        }
+    }
+    out
 }
 
 /// Parses one file's tokens into items; every syntax error goes to `diags`.

@@ -1,46 +1,64 @@
-# The wheelset block of Appendix A: a wheelset with lateral displacement x and
-# yaw psi on a suspension to a rigid truck that moves down tangent track at speed
-# V (the `track` frame), with wheel/rail contact. The including model declares
-# the coordinates x and psi and the two wheel bodies wheel_l and wheel_r.
+# The wheelset block of Appendix A: a wheelset body, its two wheels rolling at
+# Ω = V/r0, the axle's torsion spring and the wheel/rail contact.
+#
+# Include with:
+#   WS      the wheelset body's name;  WL, WR  its left and right wheels
+#   X, PSI  the wheelset's absolute lateral displacement and yaw (expressions)
+#   XROW, PSIROW   the coordinates whose rows hold the wheelset's own lateral
+#           and yaw equations in the report's rows (Appendix A: X and PSI; in a
+#           truck the relative coordinates, p. 80)
+#   BETA, BETAROW  the axle torsion (and its row), or 0 for a rigid axle
+# The including model declares the options of blocks/report_options.inc.
 
-option report_rows "rows formed as the report forms them: the roll equation eliminated through the normal forces into the lateral row (Eqs. A.42-A.45), the torsion row the difference of the two wheel equations (A.38-A.40)"
-variant consistent off report_rows "Lagrange's equations in the same coordinates (virtual work with the kinematic maps)"
-# A hypothesis about the report's own runs, off in the nominal model: see the
-# wheel bodies of the including model and `railstab reproduce`.
-option c21_delta1 off "hypothesis: the report's runs had Δ1 where Eq. A.49 and Table A.1 print a1 in c21 (the gyroscopic yaw moment of the rolling wheels); with Table 3.1's Δ1 = 0 that moment vanishes"
-variant c21_delta1 on c21_delta1 "the report's equations with Δ1 in place of a1 in c21 (hypothesis tested against Table 3.1's 415 fps)"
-
-body wheelset {
+body WS {
   mass m_w
   inertia yaw i_w2
   inertia roll i_w2
-  motion lateral = x
-  motion yaw = psi
+  motion lateral = X
+  motion yaw = PSI
   # The wheelset rolls as it moves laterally on the rails (Eq. A.47).
-  motion roll = a1/a*x
+  motion roll = a1/a*X
+  equation lateral = XROW if report_rows
+  equation yaw = PSIROW if report_rows
   # Newton-Euler: the roll equation fixes N_L - N_R (A.42, A.43), whose lateral
   # components through δ0 enter the lateral equation (A.45): the roll equation
-  # enters row x with weight δ0/a, not with the kinematic a1/a.
-  equation roll = delta0/a*x if report_rows
+  # enters the lateral row with weight δ0/a, not with the kinematic a1/a.
+  equation roll = delta0/a*XROW if report_rows
 }
 
-element lateral_suspension {
-  direction lateral
-  between wheelset and track
-  spring k_xp
-  damper d_xp
-  count 2
+# The wheels share the wheelset's motion and spin at Ω = V/r0; the torsion is
+# antisymmetric, β_L = -β_R = β/2 (p. 50), and the mean spin perturbation is
+# zero by symmetry (Eq. A.33).
+body WL on WS at (a, 0, 0) {
+  inertia spin i_w1/2
+  spin_rate V/r0
+  motion spin = BETA/2
+  # The report's torsion row is the left wheel equation minus the right (A.40).
+  equation spin = BETAROW if report_rows
+  # Hypothesis c21_delta1: the gyroscopic yaw moment of the rolling wheels sees a
+  # roll of Δ1 x/a instead of a1 x/a; the wheels' roll equation weights stay the wheelset's.
+  motion roll = (delta1 - a1)/a*X if c21_delta1
+  equation roll = 0 if c21_delta1
 }
 
-element yaw_suspension {
-  direction yaw
-  between wheelset and track
-  spring k_psi
-  damper d_psi
+body WR on WS at (-a, 0, 0) {
+  inertia spin i_w1/2
+  spin_rate V/r0
+  motion spin = -BETA/2
+  equation spin = -BETAROW if report_rows
+  motion roll = (delta1 - a1)/a*X if c21_delta1
+  equation roll = 0 if c21_delta1
 }
 
-contact wheelset {
-  wheels wheel_l wheel_r
+element axle_torsion {
+  direction spin
+  between WL and WR
+  spring k_ax
+  damper d_ax
+}
+
+contact WS {
+  wheels WL WR
   gauge a
   radius r0
   creep f11, f12, f22, f33
@@ -48,7 +66,3 @@ contact wheelset {
   contact_angle_difference delta1
   load w_app
 }
-
-neglect r0*a1/a against 1 "r0·a1/a dropped as small compared to unity (p. 174, before Eq. A.48)"
-neglect r0*delta0/a against 1 if report_rows "the normal-force route brings r0·δ0/a beside unity; small as r0·a1/a is (Eq. A.45: the other dynamic terms are small)"
-neglect i_w2*a1*delta0/a^2 against m_w if report_rows "the roll inertia reaches the lateral row through the normal forces; one of the dynamic terms of Eq. A.45 the report drops (p. 172)"

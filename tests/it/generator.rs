@@ -110,11 +110,11 @@ fn editing_the_model_file_changes_the_matrices() {
     assert_eq!(damped.m, base.m);
 
     // 2. The lateral suspension moved r0 ahead of the axle: its springs now resist yaw.
-    let block = d.join("blocks/wheelset.inc");
+    let block = d.join("blocks/track_suspension.inc");
     let b = std::fs::read_to_string(&block).expect("read block");
     let moved = b.replacen(
-        "  between wheelset and track\n  spring k_xp",
-        "  between wheelset at (0, 0, r0) and track at (0, 0, r0)\n  spring k_xp",
+        "  between WS and track\n  spring k_xp",
+        "  between WS at (0, 0, r0) and track at (0, 0, r0)\n  spring k_xp",
         1,
     );
     assert_ne!(
