@@ -8,9 +8,10 @@ use std::process::exit;
 fn main() {
     println!("cargo::rerun-if-changed=models");
     println!("cargo::rerun-if-changed=modelgen/src");
+    println!("cargo::rerun-if-changed=appendix");
     let models = Path::new("models");
     let out = Path::new(&std::env::var("OUT_DIR").expect("cargo sets OUT_DIR")).join("modelgen");
-    let files = match modelgen::generate(models) {
+    let files = match modelgen::generate_with(models, Some(Path::new("appendix"))) {
         Ok(files) => files,
         Err(diags) => {
             for d in &diags {

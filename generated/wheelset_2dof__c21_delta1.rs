@@ -327,6 +327,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         },
     ],
     listing: LISTING,
+    checks: &[],
     assemble,
 };
 /// Fills M, C and K (row-major, n × n, every element written) for the

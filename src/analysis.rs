@@ -253,8 +253,9 @@ pub const CROSSING_TOL_MPH: f64 = 0.01;
 /// Spacing of the first scan; crossings are then refined by bisection.
 pub const SCAN_STEP_MPH: f64 = 0.5;
 
-/// Number of eigenvalues (counting each of a pair) with positive real part.
-fn unstable_count(model: &Model, values: &Values, v: f64) -> Result<usize, Error> {
+/// The eigenvalues with positive real part (each of a pair counted), beyond a
+/// rounding tolerance relative to the spectrum.
+fn unstable_eigenvalues(model: &Model, values: &Values, v: f64) -> Result<Vec<(f64, f64)>, Error> {
     let mx = matrices(model, values, v);
     let ev = eigen::eigenvalues(mx.n, &mx.m, &mx.c, &mx.k).map_err(|e| eigen_error(model, v, e))?;
     let scale = ev
@@ -262,7 +263,11 @@ fn unstable_count(model: &Model, values: &Values, v: f64) -> Result<usize, Error
         .map(|s| s.0.hypot(s.1))
         .fold(0.0, f64::max)
         .max(1.0);
-    Ok(ev.iter().filter(|s| s.0 > 1e-9 * scale).count())
+    Ok(ev.into_iter().filter(|s| s.0 > 1e-9 * scale).collect())
+}
+
+fn unstable_count(model: &Model, values: &Values, v: f64) -> Result<usize, Error> {
+    Ok(unstable_eigenvalues(model, values, v)?.len())
 }
 
 fn refine(
@@ -270,7 +275,7 @@ fn refine(
     values: &Values,
     a: (f64, usize),
     b: (f64, usize),
-    out: &mut Vec<(f64, Direction)>,
+    out: &mut Vec<(f64, f64, Direction)>,
 ) -> Result<(), Error> {
     if a.1 == b.1 {
         return Ok(());
@@ -284,7 +289,7 @@ fn refine(
         // A count change of 2 is one complex pair; more means coincident crossings.
         let steps = (b.1 as i64 - a.1 as i64).unsigned_abs().div_ceil(2).max(1);
         for _ in 0..steps {
-            out.push((0.5 * (a.0 + b.0), dir));
+            out.push((a.0, b.0, dir));
         }
         return Ok(());
     }
@@ -317,11 +322,28 @@ pub fn stability(
         prev = cur;
     }
     let mut crossings = Vec::new();
-    for (v, direction) in found {
+    for (a, b, direction) in found {
+        // The crossing eigenvalue: on the unstable side of the bracket, the unstable
+        // one nearest the axis; at the crossing, the mode nearest to it.
+        let side = if direction == Direction::Unstable {
+            b
+        } else {
+            a
+        };
+        let target = unstable_eigenvalues(model, values, side)?
+            .into_iter()
+            .filter(|s| s.1 >= 0.0)
+            .min_by(|x, y| x.0.total_cmp(&y.0))
+            .unwrap_or((0.0, 0.0));
+        let v = 0.5 * (a + b);
         let ms = modes(model, values, v)?;
         let mode = ms
             .iter()
-            .min_by(|a, b| a.re.abs().total_cmp(&b.re.abs()))
+            .min_by(|x, y| {
+                (x.re - target.0)
+                    .hypot(x.im - target.1)
+                    .total_cmp(&(y.re - target.0).hypot(y.im - target.1))
+            })
             .cloned()
             .ok_or_else(|| {
                 Error::new(format!(

@@ -181,12 +181,13 @@ fn cmd_params(m: &Model, p: &ParamArgs, json: bool) -> Result<String, Error> {
             (par, val, src)
         })
         .collect();
+    let warnings: Vec<String> = params::check(m, &v).iter().map(|w| w.message()).collect();
     if json {
         let ps: Vec<Value> = rows.iter().map(|(par, val, src)| json!({"name": par.name, "symbol": par.symbol, "value": val, "unit": par.unit, "description": par.description, "source": src})).collect();
         return Ok(format!(
             "{}\n",
             serde_json::to_string_pretty(
-                &json!({"model": m.name, "params": v.set, "parameters": ps})
+                &json!({"model": m.name, "params": v.set, "parameters": ps, "warnings": warnings})
             )
             .expect("json")
         ));
@@ -207,6 +208,9 @@ fn cmd_params(m: &Model, p: &ParamArgs, json: bool) -> Result<String, Error> {
             par.description,
             src
         );
+    }
+    for w in &warnings {
+        let _ = writeln!(o, "warning: {w}");
     }
     Ok(o)
 }

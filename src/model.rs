@@ -22,6 +22,8 @@ pub struct Model {
     pub elements: &'static [Element],
     /// The Appendix-style listing.
     pub listing: &'static str,
+    /// Consistency relations between parameters (e.g. the axle load and the masses).
+    pub checks: &'static [Check],
     /// Fills M, C, K (row-major n × n) for parameter values and a speed in ft/s.
     pub assemble: AssembleFn,
 }
@@ -76,6 +78,15 @@ pub struct ParamSet {
 pub struct SetValue {
     pub value: f64,
     pub source: &'static str,
+}
+
+/// `parameter ≈ expected(params)` within a relative tolerance, declared in the model file.
+#[derive(Debug)]
+pub struct Check {
+    pub parameter: &'static str,
+    pub doc: &'static str,
+    pub within: f64,
+    pub expected: fn(&[f64]) -> f64,
 }
 
 #[derive(Debug)]

@@ -95,3 +95,44 @@ pub fn resolve(model: &Model, set: Option<&str>, overrides: &[Override]) -> Resu
         overrides: overrides.to_vec(),
     })
 }
+
+/// A declared consistency relation that a set's values break.
+#[derive(Clone, Debug)]
+pub struct CheckWarning {
+    pub parameter: &'static str,
+    pub value: f64,
+    pub expected: f64,
+    pub doc: &'static str,
+}
+
+impl CheckWarning {
+    pub fn message(&self) -> String {
+        format!(
+            "{} = {} differs by {:+.1} % from {:.6} ({})",
+            self.parameter,
+            self.value,
+            100.0 * (self.value / self.expected - 1.0),
+            self.expected,
+            self.doc
+        )
+    }
+}
+
+/// The model's checks that `values` fail.
+pub fn check(model: &Model, values: &Values) -> Vec<CheckWarning> {
+    model
+        .checks
+        .iter()
+        .filter_map(|c| {
+            let i = model.parameter_index(c.parameter)?;
+            let expected = (c.expected)(&values.values);
+            let value = values.values[i];
+            ((value - expected).abs() > c.within * expected.abs()).then_some(CheckWarning {
+                parameter: c.parameter,
+                value,
+                expected,
+                doc: c.doc,
+            })
+        })
+        .collect()
+}

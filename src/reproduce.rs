@@ -18,6 +18,9 @@ use crate::speed::{fps_to_mph, mph_to_fps};
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Verdict {
     Reproduced,
+    /// Not reproduced with the printed parameters, but reproduced under a named
+    /// hypothesis about the report's own runs (shown with the case).
+    Explained,
     NotReproduced,
     /// A question the report leaves open, answered with evidence.
     Answered,
@@ -27,6 +30,7 @@ impl Verdict {
     pub fn as_str(self) -> &'static str {
         match self {
             Verdict::Reproduced => "reproduced",
+            Verdict::Explained => "explained by a hypothesis",
             Verdict::NotReproduced => "not reproduced",
             Verdict::Answered => "answered",
         }
@@ -41,6 +45,8 @@ pub struct Hypothesis {
 
 #[derive(Clone, Debug)]
 pub struct Case {
+    /// The report's chapter the case belongs to.
+    pub chapter: u8,
     pub id: &'static str,
     /// Where the report states the figure.
     pub reference: &'static str,
@@ -146,6 +152,7 @@ pub fn chapter3() -> Result<Vec<Case>, Error> {
     let (rigid_c, _) = critical_fps("wheelset_2dof/consistent", &[])?;
 
     cases.push(Case {
+        chapter: 3,
         id: "3.hunting-frequency",
         reference: "p. 54",
         quantity: "wheelset hunting frequency at the critical speed (nominal k_AX)".into(),
@@ -167,6 +174,7 @@ pub fn chapter3() -> Result<Vec<Case>, Error> {
 
     let d10 = pct(flex10, rigid);
     cases.push(Case {
+        chapter: 3,
         id: "3.rigid-limit",
         reference: "Figure 3.6, p. 58",
         quantity: "critical speed at k_AX/k_AX0 = 10 relative to the rigid 2-DOF wheelset".into(),
@@ -193,6 +201,7 @@ pub fn chapter3() -> Result<Vec<Case>, Error> {
 
     let dn = pct(flex, rigid);
     cases.push(Case {
+        chapter: 3,
         id: "3.nominal-vs-rigid",
         reference: "p. 60",
         quantity: "critical speed at nominal k_AX relative to the rigid 2-DOF wheelset".into(),
@@ -210,6 +219,7 @@ pub fn chapter3() -> Result<Vec<Case>, Error> {
 
     let near = |v: f64| pct(v, 415.0);
     cases.push(Case {
+        chapter: 3,
         id: "3.table-3.1-415fps",
         reference: "Table 3.1, p. 51",
         quantity: "the table's last entry, 415 fps (126.5 m/s)".into(),
@@ -263,6 +273,7 @@ pub fn chapter3() -> Result<Vec<Case>, Error> {
                 .zip(&expect)
                 .all(|(a, b)| (a.0 - b.0).abs() <= 2.0 && a.1 == b.1);
         cases.push(Case {
+            chapter: 3,
             id,
             reference: "Figure 3.5, p. 58",
             quantity: format!("spin-mode crossings, 25..300 mph, k_AX/k_AX0 = {ratio}"),
@@ -284,7 +295,407 @@ pub fn chapter3() -> Result<Vec<Case>, Error> {
 
 /// Every case built so far.
 pub fn all_cases() -> Result<Vec<Case>, Error> {
-    chapter3()
+    let mut cases = chapter3()?;
+    cases.extend(chapter4()?);
+    Ok(cases)
+}
+
+/// The critical crossing (speed in mph, frequency, mode), `Ok(None)` when stable
+/// over the range, `Some((lo, 0, None))` when already unstable at its lower end.
+fn critical_of(
+    model_name: &str,
+    set: &str,
+    overrides: &[Override],
+    hi_mph: f64,
+) -> Result<Option<(f64, f64, Option<analysis::Mode>)>, Error> {
+    let st = stability(model_name, set, overrides, 1.0, hi_mph)?;
+    if st.unstable_at_lo > 0 {
+        return Ok(Some((fps_to_mph(st.lo_fps), 0.0, None)));
+    }
+    Ok(st.critical().map(|c| {
+        (
+            fps_to_mph(c.speed_fps),
+            c.frequency_hz,
+            Some(c.mode.clone()),
+        )
+    }))
+}
+
+fn crit_text(c: &Option<(f64, f64, Option<analysis::Mode>)>) -> String {
+    match c {
+        None => "stable over the range".into(),
+        Some((v, _, None)) => format!("unstable at {v:.0} mph already (critical speed zero)"),
+        Some((v, f, Some(_))) => format!("{v:.2} mph, {f:.3} Hz"),
+    }
+}
+
+fn set_overrides(pairs: &[(&str, f64)]) -> Vec<Override> {
+    pairs
+        .iter()
+        .map(|(n, v)| Override::Set(n.to_string(), *v))
+        .collect()
+}
+
+fn scale_overrides(pairs: &[(&str, f64)]) -> Vec<Override> {
+    pairs
+        .iter()
+        .map(|(n, v)| Override::Scale(n.to_string(), *v))
+        .collect()
+}
+
+/// The rigid-axle hypothesis: the report's Chapter 4 runs had torsionally rigid
+/// axles, k_AX 1000 × Table 4.1's (the value Table 4.3 prints).
+const RIGID_AXLE: f64 = 1000.0;
+
+fn phase_of(mode: &analysis::Mode, coord: &str) -> f64 {
+    mode.shape
+        .iter()
+        .find(|s| s.coordinate == coord)
+        .map(|s| s.phase_deg)
+        .unwrap_or(f64::NAN)
+}
+
+fn wrap_deg(x: f64) -> f64 {
+    let mut y = x % 360.0;
+    if y > 180.0 {
+        y -= 360.0;
+    }
+    if y <= -180.0 {
+        y += 360.0;
+    }
+    y
+}
+
+/// Chapter 4: the general truck under the pseudo car body (half_car_11dof), the
+/// ball-joint truck (ball_joint_5dof), Tables 4.1-4.3.
+pub fn chapter4() -> Result<Vec<Case>, Error> {
+    let mut cases = Vec::new();
+    let rigid_axle = scale_overrides(&[("k_ax", RIGID_AXLE)]);
+    let table42: [(&'static str, &str, &str, f64, f64); 4] = [
+        (
+            "4.table-4.2-rbt",
+            "rbt",
+            "roller bearing truck (RBT)",
+            83.2,
+            1.67,
+        ),
+        (
+            "4.table-4.2-pbt",
+            "pbt",
+            "plain bearing truck (PBT)",
+            76.4,
+            1.49,
+        ),
+        ("4.table-4.2-pt", "pt", "passenger truck (PT)", 87.0, 1.75),
+        (
+            "4.table-4.2-mft",
+            "mft",
+            "modified freight truck (MFT)",
+            93.2,
+            2.08,
+        ),
+    ];
+    let within = |c: &Option<(f64, f64, Option<analysis::Mode>)>, v: f64, f: f64| matches!(c, Some((cv, cf, Some(_))) if (cv - v).abs() <= 1.0 && (cf - f).abs() <= 0.03);
+    for (id, set, name, rv, rf) in table42 {
+        let ours = critical_of("half_car_11dof", set, &[], 200.0)?;
+        let rigid = critical_of("half_car_11dof", set, &rigid_axle, 200.0)?;
+        let cons = critical_of("half_car_11dof/consistent", set, &[], 200.0)?;
+        let c21 = critical_of("half_car_11dof/c21_delta1", set, &[], 200.0)?;
+        let mut hypotheses = vec![
+            Hypothesis {
+                name: "rigid axles (k_AX × 1000, the value of Table 4.3)".into(),
+                result: crit_text(&rigid),
+            },
+            Hypothesis {
+                name: "consistent (Lagrange rows)".into(),
+                result: crit_text(&cons),
+            },
+            Hypothesis {
+                name: "c21_delta1".into(),
+                result: crit_text(&c21),
+            },
+        ];
+        if set == "mft" {
+            let sw = critical_of("half_car_11dof", "mft_dampers_swapped", &[], 200.0)?;
+            hypotheses.push(Hypothesis {
+                name: "Table 4.1's two unlabelled yaw dampers swapped".into(),
+                result: crit_text(&sw),
+            });
+        }
+        let verdict = if within(&ours, rv, rf) {
+            Verdict::Reproduced
+        } else if within(&rigid, rv, rf) {
+            Verdict::Explained
+        } else {
+            Verdict::NotReproduced
+        };
+        let (ov, of) = ours
+            .as_ref()
+            .map(|c| (c.0, c.1))
+            .unwrap_or((f64::NAN, f64::NAN));
+        cases.push(Case {
+            chapter: 4,
+            id,
+            reference: "Table 4.2, p. 100; Figure 4.10",
+            quantity: format!("critical speed and frequency, {name}"),
+            report: format!("{rv} mph, {rf} Hz"),
+            ours: crit_text(&ours),
+            difference: format!("{:+.2} mph, {:+.3} Hz", ov - rv, of - rf),
+            tolerance: "±1 mph and ±0.03 Hz",
+            verdict,
+            hypotheses,
+            note: match (set, verdict) {
+                ("mft", _) => "With rigid axles the speed agrees (93.15 against 93.2 mph) but the frequency stays 0.06 Hz low, beyond the ±0.03 Hz a printed 2.08 allows; no hypothesis tested closes it.".into(),
+                ("pbt", _) => "The text (p. 87) puts the PBT about 10 mph below the RBT; the printed parameters give 10.2 mph below it, rigid axles 9.6 mph, while Table 4.2's own pair (83.2, 76.4) is 6.8 mph apart: the report's table and text disagree.".into(),
+                (_, Verdict::Explained) => "With the printed k_AX = 2.26e6 lb·ft/rad the axles' torsion lowers the critical speed by 3-4 %; Table 4.2 follows from torsionally rigid axles. The report calls the effect of nominal axle stiffness on the 11 DOF model \"practically negligible\" (p. 114), which holds for its runs only if their axles were stiff.".into(),
+                _ => String::new(),
+            },
+        });
+    }
+
+    // Table 4.1's V_c = 136.7 fps for the nominal (MFT) model.
+    let mft = critical_of("half_car_11dof", "mft", &[], 200.0)?;
+    let mft_r = critical_of("half_car_11dof", "mft", &rigid_axle, 200.0)?;
+    let fps = |c: &Option<(f64, f64, Option<analysis::Mode>)>| {
+        c.as_ref().map(|c| mph_to_fps(c.0)).unwrap_or(f64::NAN)
+    };
+    cases.push(Case {
+        chapter: 4,
+        id: "4.table-4.1-vc",
+        reference: "Table 4.1, p. 84",
+        quantity: "V_c of the nominal 11 DOF model".into(),
+        report: "136.7 fps".into(),
+        ours: format!("{:.1} fps", fps(&mft)),
+        difference: format!("{:+.1} fps", fps(&mft) - 136.7),
+        tolerance: "±0.5 fps",
+        verdict: if (fps(&mft) - 136.7).abs() <= 0.5 {
+            Verdict::Reproduced
+        } else if (fps(&mft_r) - 136.7).abs() <= 0.5 {
+            Verdict::Explained
+        } else {
+            Verdict::NotReproduced
+        },
+        hypotheses: vec![Hypothesis {
+            name: "rigid axles".into(),
+            result: format!("{:.1} fps", fps(&mft_r)),
+        }],
+        note: String::new(),
+    });
+
+    // Figure 4.4: 100 × primary stiffness within 1 % of the 5 DOF ball-joint model.
+    let five = critical_of("ball_joint_5dof", "mft", &[], 200.0)?;
+    let rbt = critical_of("half_car_11dof", "rbt", &[], 200.0)?;
+    let rbt_r = critical_of("half_car_11dof", "rbt", &rigid_axle, 200.0)?;
+    let rel = |a: &Option<(f64, f64, Option<analysis::Mode>)>,
+               b: &Option<(f64, f64, Option<analysis::Mode>)>| match (a, b) {
+        (Some(a), Some(b)) => 100.0 * (a.0 / b.0 - 1.0),
+        _ => f64::NAN,
+    };
+    let d_printed = rel(&rbt, &five);
+    let d_rigid = rel(&rbt_r, &five);
+    cases.push(Case {
+        chapter: 4,
+        id: "4.figure-4.4-ball-joint",
+        reference: "Figure 4.4, pp. 82-85",
+        quantity: "11 DOF model with 100 × primary stiffness (RBT) against the 5 DOF ball-joint model".into(),
+        report: "within 1 %".into(),
+        ours: format!("{d_printed:+.2} % ({} against {})", crit_text(&rbt), crit_text(&five)),
+        difference: format!("{d_printed:+.2} %"),
+        tolerance: "within ±1 %",
+        verdict: if d_printed.abs() <= 1.0 { Verdict::Reproduced } else if d_rigid.abs() <= 1.0 { Verdict::Explained } else { Verdict::NotReproduced },
+        hypotheses: vec![Hypothesis { name: "rigid axles in the 11 DOF model (the 5 DOF model's axles are rigid)".into(), result: format!("{d_rigid:+.2} % ({})", crit_text(&rbt_r)) }],
+        note: "The 5 DOF model has rigid axles by construction; the 11 DOF model converges to it as the primary stiffnesses and k_AX grow (test `invariants::stiff_primary_converges_to_the_ball_joint_truck`).".into(),
+    });
+
+    // RBT mode shape at the critical speed (p. 99).
+    if let Some((_, _, Some(mode))) = &rbt {
+        let xt = phase_of(mode, "x_t");
+        let yaw = wrap_deg(phase_of(mode, "psi_t") - xt);
+        let warp = wrap_deg(phase_of(mode, "psi_w") - xt);
+        let ok = (yaw - 90.0).abs() <= 30.0 && (warp.abs() - 180.0).abs() <= 30.0;
+        cases.push(Case {
+            chapter: 4,
+            id: "4.rbt-mode-shape",
+            reference: "p. 99, Table 4.2",
+            quantity: "RBT hunting mode: phase of truck yaw and warp relative to truck lateral"
+                .into(),
+            report: "yaw leads by about 90°, warp by about 180°".into(),
+            ours: format!("yaw {yaw:+.0}°, warp {warp:+.0}°"),
+            difference: format!("{:+.0}°, {:+.0}°", yaw - 90.0, warp.abs() - 180.0),
+            tolerance: "±30° ('about')",
+            verdict: if ok {
+                Verdict::Reproduced
+            } else {
+                Verdict::NotReproduced
+            },
+            hypotheses: vec![],
+            note: String::new(),
+        });
+    }
+
+    // Rigid trucks (p. 95).
+    let rigid = critical_of("half_car_11dof", "rigid", &[], 200.0)?;
+    let rigid_cp = critical_of("half_car_11dof", "rigid_k_cp", &[], 200.0)?;
+    let zero = matches!(rigid, Some((_, _, None)));
+    cases.push(Case {
+        chapter: 4,
+        id: "4.rigid-truck",
+        reference: "p. 95",
+        quantity: "rigid truck (stiff primary and warp): critical speed".into(),
+        report: "zero".into(),
+        ours: crit_text(&rigid),
+        difference: if zero {
+            "none".into()
+        } else {
+            "see railstab".into()
+        },
+        tolerance: "unstable from the lowest speed",
+        verdict: if zero {
+            Verdict::Reproduced
+        } else {
+            Verdict::NotReproduced
+        },
+        hypotheses: vec![],
+        note: String::new(),
+    });
+    let vcp = rigid_cp.as_ref().map(|c| c.0).unwrap_or(f64::NAN);
+    cases.push(Case {
+        chapter: 4,
+        id: "4.rigid-truck-centre-plate",
+        reference: "p. 95",
+        quantity: "rigid truck with k_θCP = 2.666e5 lb·ft/rad: critical speed".into(),
+        report: "about 30 mph".into(),
+        ours: crit_text(&rigid_cp),
+        difference: format!("{:+.2} mph", vcp - 30.0),
+        tolerance: "±3 mph ('about 30')",
+        verdict: if (vcp - 30.0).abs() <= 3.0 {
+            Verdict::Reproduced
+        } else {
+            Verdict::NotReproduced
+        },
+        hypotheses: vec![],
+        note: String::new(),
+    });
+
+    // Interconnected wheelsets (p. 108): k_XL = 1e10 lb/ft.
+    let mut inter = Vec::new();
+    for (id, ktl, rv) in [
+        ("4.interconnected-0", 0.0, 199.0),
+        ("4.interconnected-1.67e6", 1.67e6, 80.0),
+        ("4.interconnected-3.34e6", 3.34e6, 61.0),
+    ] {
+        let ov = set_overrides(&[("k_xl", 1e10), ("k_theta_l", ktl)]);
+        let ours = critical_of("half_car_11dof", "interconnected", &ov, 300.0)?;
+        let cons = critical_of("half_car_11dof/consistent", "interconnected", &ov, 300.0)?;
+        let c21 = critical_of("half_car_11dof/c21_delta1", "interconnected", &ov, 300.0)?;
+        inter.push((id, ktl, rv, ours, cons, c21));
+    }
+    let v0 = inter[0].3.as_ref().map(|c| c.0).unwrap_or(f64::NAN);
+    let ratios: Vec<String> = inter
+        .iter()
+        .map(|x| format!("{:.3}", x.3.as_ref().map(|c| c.0).unwrap_or(f64::NAN) / v0))
+        .collect();
+    let report_ratios: Vec<String> = inter
+        .iter()
+        .map(|x| format!("{:.3}", x.2 / inter[0].2))
+        .collect();
+    for (id, ktl, rv, ours, cons, c21) in inter {
+        let v = ours.as_ref().map(|c| c.0).unwrap_or(f64::NAN);
+        cases.push(Case {
+            chapter: 4,
+            id,
+            reference: "p. 108, Figure 4.13",
+            quantity: format!("interconnected wheelsets, k_XL = 1e10 lb/ft, k_θL = {ktl:e} lb·ft/rad"),
+            report: format!("{rv} mph"),
+            ours: crit_text(&ours),
+            difference: format!("{:+.2} mph ({:+.1} %)", v - rv, 100.0 * (v / rv - 1.0)),
+            tolerance: "±1 mph (a computed value)",
+            verdict: if (v - rv).abs() <= 1.0 { Verdict::Reproduced } else { Verdict::NotReproduced },
+            hypotheses: vec![
+                Hypothesis { name: "consistent (Lagrange rows)".into(), result: crit_text(&cons) },
+                Hypothesis { name: "c21_delta1".into(), result: crit_text(&c21) },
+            ],
+            note: format!(
+                "Table 4.3's axles are already rigid (k_AX = 2.26e9), so the rigid-axle hypothesis does not apply. The three cases relative to the first: ours {}, the report's {}.",
+                ratios.join(" : "),
+                report_ratios.join(" : ")
+            ),
+        });
+    }
+    let ov = set_overrides(&[("k_xl", 1e8)]);
+    let full = critical_of("half_car_11dof", "interconnected", &ov, 300.0)?;
+    let mut half_ov = ov.clone();
+    half_ov.extend(scale_overrides(&[
+        ("f11", 0.5),
+        ("f12", 0.5),
+        ("f22", 0.5),
+        ("f33", 0.5),
+    ]));
+    let half = critical_of("half_car_11dof", "interconnected", &half_ov, 300.0)?;
+    let full_c = critical_of("half_car_11dof/consistent", "interconnected", &ov, 300.0)?;
+    let half_c = critical_of(
+        "half_car_11dof/consistent",
+        "interconnected",
+        &half_ov,
+        300.0,
+    )?;
+    let (vf, vh) = (
+        full.as_ref().map(|c| c.0).unwrap_or(f64::NAN),
+        half.as_ref().map(|c| c.0).unwrap_or(f64::NAN),
+    );
+    cases.push(Case {
+        chapter: 4,
+        id: "4.interconnected-half-creep",
+        reference: "p. 107",
+        quantity: "k_XL = 1e8 lb/ft, k_θL = 0: full Kalker creep, then half".into(),
+        report: "about 198 mph, falling to about 70 mph".into(),
+        ours: format!("{vf:.2} mph, falling to {vh:.2} mph"),
+        difference: format!("{:+.2} mph, {:+.2} mph", vf - 198.0, vh - 70.0),
+        tolerance: "±2 % ('about')",
+        verdict: if (vf / 198.0 - 1.0).abs() <= 0.02 && (vh / 70.0 - 1.0).abs() <= 0.02 { Verdict::Reproduced } else { Verdict::NotReproduced },
+        hypotheses: vec![Hypothesis { name: "consistent (Lagrange rows)".into(), result: format!("{}, falling to {}", crit_text(&full_c), crit_text(&half_c)) }],
+        note: "The halving is reproduced (70 mph); the full-creep value is 3 % low, as for the k_XL = 1e10 cases.".into(),
+    });
+
+    // Figure 4.11: zero critical speed below the stiffness of a 2.5-inch axle
+    // (k_AX ∝ d⁴, k_AX0 that of a 6-inch axle, Eq. A.41).
+    let unstable_low = |ratio: f64| -> Result<bool, Error> {
+        Ok(matches!(
+            critical_of(
+                "half_car_11dof",
+                "mft",
+                &scale_overrides(&[("k_ax", ratio)]),
+                200.0
+            )?,
+            Some((_, _, None))
+        ))
+    };
+    let (mut lo, mut hi) = (0.005f64, 0.5f64);
+    if unstable_low(lo)? && !unstable_low(hi)? {
+        for _ in 0..20 {
+            let mid = (lo * hi).sqrt();
+            if unstable_low(mid)? {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+    }
+    let diameter = 6.0 * hi.powf(0.25);
+    cases.push(Case {
+        chapter: 4,
+        id: "4.figure-4.11-axle",
+        reference: "Figure 4.11, p. 102",
+        quantity: "axle diameter below which the nominal model's critical speed is zero".into(),
+        report: "about 2.5 inches".into(),
+        ours: format!("{diameter:.2} inches (k_AX/k_AX0 = {hi:.4})"),
+        difference: format!("{:+.2} inches", diameter - 2.5),
+        tolerance: "±0.25 inch ('about 2.5')",
+        verdict: if (diameter - 2.5).abs() <= 0.25 { Verdict::Reproduced } else { Verdict::NotReproduced },
+        hypotheses: vec![],
+        note: "Diameter from k_AX ∝ d⁴ (Eq. A.41) with k_AX0 = 2.26e6 lb·ft/rad for a 6-inch axle; \"zero\" is unstable at 1 mph.".into(),
+    });
+    Ok(cases)
 }
 
 pub fn cases_json(cases: &[Case]) -> Value {
@@ -304,11 +715,21 @@ pub fn cases_text(cases: &[Case]) -> String {
         o,
         "railstab reproduce: the report (FRA/ORD-77/36) beside railstab, case by case\n"
     );
-    let _ = writeln!(
-        o,
-        "Chapter 3: torsionally flexible wheelset (wheelset_3dof) and rigid wheelset (wheelset_2dof), Table 3.1\n"
-    );
+    let mut chapter = 0;
     for c in cases {
+        if c.chapter != chapter {
+            chapter = c.chapter;
+            let title = match chapter {
+                3 => {
+                    "Chapter 3: torsionally flexible wheelset (wheelset_3dof) and rigid wheelset (wheelset_2dof), Table 3.1"
+                }
+                4 => {
+                    "Chapter 4: general truck and pseudo car body (half_car_11dof), ball-joint truck (ball_joint_5dof), Tables 4.1-4.3"
+                }
+                _ => "",
+            };
+            let _ = writeln!(o, "{title}\n");
+        }
         let _ = writeln!(
             o,
             "[{}] {} ({})",
@@ -334,9 +755,10 @@ pub fn cases_text(cases: &[Case]) -> String {
     let n = |v: Verdict| cases.iter().filter(|c| c.verdict == v).count();
     let _ = writeln!(
         o,
-        "{} cases: {} reproduced, {} answered, {} not reproduced (each explained above)",
+        "{} cases: {} reproduced, {} explained by a hypothesis, {} answered, {} not reproduced (each with its hypotheses above)",
         cases.len(),
         n(Verdict::Reproduced),
+        n(Verdict::Explained),
         n(Verdict::Answered),
         n(Verdict::NotReproduced)
     );

@@ -129,3 +129,202 @@ pub fn parse(file: &str, text: &str, symbols: &[&str]) -> Result<Table, Vec<Diag
     }
     if diags.is_empty() { Ok(t) } else { Err(diags) }
 }
+
+/// How one element of a derived model compares with its transcription.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Status {
+    Match,
+    Mismatch,
+    /// Derived, but zero (not printed) in the table.
+    DerivedOnly,
+    /// Printed in the table, zero in the derivation.
+    AppendixOnly,
+    /// Printed but lost from this copy.
+    MissingInSource,
+}
+
+impl Status {
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Status::Match => "match",
+            Status::Mismatch => "mismatch",
+            Status::DerivedOnly => "derived only",
+            Status::AppendixOnly => "appendix only",
+            Status::MissingInSource => "missing in source",
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct Compared {
+    pub matrix: char,
+    pub row: usize,
+    pub col: usize,
+    pub status: Status,
+    pub derived: Expr,
+    /// The table's element after the row scale (None where missing or absent).
+    pub appendix: Option<Expr>,
+    pub note: String,
+}
+
+/// The comparison of one derived model with one table.
+#[derive(Clone, Debug)]
+pub struct Comparison {
+    /// Per row: the factor the derived row is multiplied by to stand as printed.
+    pub row_scale: Vec<crate::expr::Rational>,
+    pub elements: Vec<Compared>,
+}
+
+/// Compares derived M, C, K with a transcription element by element (exact,
+/// canonical equality), after finding for each row the constant factor (from 1,
+/// 2, 1/2 and their negatives) under which most of its elements agree: the
+/// report writes some rows as multiples of the Lagrange rows.
+pub fn compare(d: &crate::derive::Derived, table: &Table) -> Comparison {
+    use crate::expr::Rational;
+    use std::collections::BTreeMap;
+    let n = table.coordinates.len();
+    let mats = [('M', &d.m), ('C', &d.c), ('K', &d.k)];
+    let printed: BTreeMap<(char, usize, usize), &Entry> = table
+        .entries
+        .iter()
+        .map(|e| ((e.matrix, e.row, e.col), e))
+        .collect();
+    let candidates = [
+        Rational::ONE,
+        Rational::int(2),
+        Rational::new(1, 2),
+        -Rational::ONE,
+        Rational::int(-2),
+        Rational::new(-1, 2),
+    ];
+    let mut row_scale = vec![Rational::ONE; n];
+    for (i, scale) in row_scale.iter_mut().enumerate() {
+        let mut best = (0usize, Rational::ONE);
+        for f in candidates {
+            let hits = mats
+                .iter()
+                .flat_map(|(name, m)| {
+                    m.iter()
+                        .filter(move |((r, _), _)| *r == i)
+                        .map(move |((_, c), e)| (*name, *c, e))
+                })
+                .filter(|(name, c, e)| {
+                    printed.get(&(*name, i, *c)).and_then(|p| p.expr.as_ref()) == Some(&e.scale(f))
+                })
+                .count();
+            if hits > best.0 {
+                best = (hits, f);
+            }
+        }
+        *scale = best.1;
+    }
+    let mut keys: Vec<(char, usize, usize)> = printed.keys().copied().collect();
+    for (name, m) in mats {
+        keys.extend(m.keys().map(|(r, c)| (name, *r, *c)));
+    }
+    let order = |m: char| "MCK".find(m).unwrap_or(3);
+    keys.sort_by_key(|k| (order(k.0), k.1, k.2));
+    keys.dedup();
+    let mut elements = Vec::new();
+    for (name, r, c) in keys {
+        let m = mats.iter().find(|x| x.0 == name).expect("M, C or K").1;
+        let derived = m
+            .get(&(r, c))
+            .map(|e| e.scale(row_scale[r]))
+            .unwrap_or_default();
+        let entry = printed.get(&(name, r, c));
+        let (status, appendix) = match entry {
+            None => (Status::DerivedOnly, None),
+            Some(e) => match &e.expr {
+                None => (Status::MissingInSource, None),
+                Some(x) if derived.is_zero() => (Status::AppendixOnly, Some(x.clone())),
+                Some(x) if *x == derived => (Status::Match, Some(x.clone())),
+                Some(x) => (Status::Mismatch, Some(x.clone())),
+            },
+        };
+        elements.push(Compared {
+            matrix: name,
+            row: r,
+            col: c,
+            status,
+            derived,
+            appendix,
+            note: entry.map(|e| e.note.clone()).unwrap_or_default(),
+        });
+    }
+    Comparison {
+        row_scale,
+        elements,
+    }
+}
+
+/// A side-by-side listing of a comparison, in the report's notation.
+pub fn side_by_side(
+    model: &crate::model::Model,
+    d: &crate::derive::Derived,
+    table: &Table,
+    file: &str,
+    cmp: &Comparison,
+) -> String {
+    use crate::expr::to_report_text;
+    let spell = |s: &str| crate::emit::spell(model, s);
+    let mut out = format!(
+        "# {}\n# Derived: models/{}; transcription: {file}\n\n",
+        crate::emit::HEADER,
+        model.file
+    );
+    out.push_str(&format!(
+        "{} AGAINST TABLE {} (as transcribed)\n\n",
+        d.name, table.name
+    ));
+    let scaled: Vec<String> = cmp
+        .row_scale
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| !s.is_one())
+        .map(|(i, s)| format!("row {} ({}) × {s}", i + 1, model.coords[i].name))
+        .collect();
+    out.push_str(&format!(
+        "Row scales (derived row × factor = printed row): {}\n",
+        if scaled.is_empty() {
+            "none".to_string()
+        } else {
+            scaled.join(", ")
+        }
+    ));
+    let count = |s: Status| cmp.elements.iter().filter(|e| e.status == s).count();
+    out.push_str(&format!(
+        "Counts: {} match, {} mismatch, {} derived only, {} appendix only, {} missing in source\n",
+        count(Status::Match),
+        count(Status::Mismatch),
+        count(Status::DerivedOnly),
+        count(Status::AppendixOnly),
+        count(Status::MissingInSource)
+    ));
+    for e in &cmp.elements {
+        let name = crate::emit::element_name(e.matrix, e.row, e.col);
+        out.push_str(&format!(
+            "\n{name} [{}]\n  derived:   {}\n",
+            e.status.as_str(),
+            to_report_text(&e.derived, &spell)
+        ));
+        if let Some(a) = &e.appendix {
+            out.push_str(&format!(
+                "  Table {}: {}\n",
+                table.name,
+                to_report_text(a, &spell)
+            ));
+            if e.status == Status::Mismatch {
+                let diff = e.derived.sub(a);
+                out.push_str(&format!(
+                    "  derived - table: {}\n",
+                    to_report_text(&diff, &spell)
+                ));
+            }
+        }
+        if !e.note.is_empty() {
+            out.push_str(&format!("  note: {}\n", e.note));
+        }
+    }
+    out
+}

@@ -48,6 +48,9 @@ pub struct Derived {
 struct Kin {
     j: Vec<[Lin; 6]>,
     t: Vec<[Lin; 6]>,
+    /// Each body's origin from the origin of the root body it moves with: the
+    /// lever arm of second-order (geometric) effects of rotation.
+    root_offset: Vec<[Expr; 3]>,
 }
 
 fn empty6() -> [Lin; 6] {
@@ -79,8 +82,17 @@ fn kinematics(model: &Model, options_on: &BTreeSet<String>) -> Kin {
     let mut kin = Kin {
         j: Vec::new(),
         t: Vec::new(),
+        root_offset: Vec::new(),
     };
     for b in &model.bodies {
+        let offset = match &b.parent {
+            Some((pi, at)) => {
+                let po = &kin.root_offset[*pi];
+                [po[0].add(&at[0]), po[1].add(&at[1]), po[2].add(&at[2])]
+            }
+            None => Default::default(),
+        };
+        kin.root_offset.push(offset);
         let (mut j, mut t) = match &b.parent {
             Some((pi, at)) => (at_point(&kin.j[*pi], at), at_point(&kin.t[*pi], at)),
             None => (empty6(), empty6()),
@@ -141,6 +153,25 @@ fn attach_maps(kin: &Kin, a: &Attach, mirror: bool) -> ([Lin; 6], [Lin; 6]) {
     }
 }
 
+/// Geometric stiffness of a force `f` fixed in space acting at `r` (from the
+/// root origin) on a body whose rotation vector has maps `tr` (test) and `jr`
+/// (kinematic): from U = -f·(½ θ×(θ×r)) = -½[(f·θ)(θ·r) - (f·r)(θ·θ)],
+/// K = -½[(f·θT)⊗(r·θJ) + (r·θT)⊗(f·θJ)] + (f·r) θT⊗θJ.
+fn add_geometric(k: &mut Sparse, f: &[Expr; 3], r: &[Expr; 3], t: &[Lin; 6], j: &[Lin; 6]) {
+    let dot = |v: &[Expr; 3], m: &[Lin; 6]| -> Lin {
+        (0..3).fold(Lin::new(), |acc, c| {
+            lin_add(&acc, &lin_scale(&m[3 + c], &v[c]))
+        })
+    };
+    let half = Expr::constant(crate::expr::Rational::new(-1, 2));
+    add_outer(k, &half, &dot(f, t), &dot(r, j));
+    add_outer(k, &half, &dot(r, t), &dot(f, j));
+    let fr = f[0].mul(&r[0]).add(&f[1].mul(&r[1])).add(&f[2].mul(&r[2]));
+    for c in 3..6 {
+        add_outer(k, &fr, &t[c], &j[c]);
+    }
+}
+
 fn lin_sub(a: &Lin, b: &Lin) -> Lin {
     lin_add(a, &lin_scale(b, &Expr::int(-1)))
 }
@@ -181,6 +212,10 @@ pub fn derive(model: &Model, variant: Option<&str>) -> Result<Derived, Vec<Diagn
                 add_outer(&mut asm.m, i, &t[comp], &j[comp]);
             }
         }
+        if let Some(w) = &b.weight {
+            let f = [Expr::zero(), w.neg(), Expr::zero()];
+            add_geometric(&mut asm.k, &f, &kin.root_offset[bi], t, j);
+        }
         if let (Some(omega), Some(i_spin)) = (&b.spin_rate, &b.inertia[0]) {
             let h = i_spin.mul(omega);
             add_outer(&mut asm.c, &h, &t[4], &j[5]);
@@ -201,6 +236,20 @@ pub fn derive(model: &Model, variant: Option<&str>) -> Result<Derived, Vec<Diagn
             }
             if let Some(c) = &e.damper {
                 add_outer(&mut asm.c, &c.mul(&e.count), &tr, &jr);
+            }
+            if let Some(p) = &e.preload {
+                for (end, sign) in [(&e.a, 1), (&e.b, -1)] {
+                    let Some(body) = end.body else { continue };
+                    let mut f = [Expr::zero(), Expr::zero(), Expr::zero()];
+                    f[d] = p.mul(&e.count).mul(&Expr::int(sign));
+                    let mut at = end.at.clone();
+                    if mirror {
+                        at[0] = at[0].neg();
+                    }
+                    let o = &kin.root_offset[body];
+                    let r = [o[0].add(&at[0]), o[1].add(&at[1]), o[2].add(&at[2])];
+                    add_geometric(&mut asm.k, &f, &r, &kin.t[body], &kin.j[body]);
+                }
             }
         }
     }
@@ -261,13 +310,19 @@ pub fn derive(model: &Model, variant: Option<&str>) -> Result<Derived, Vec<Diagn
             ));
         }
     }
-    let used: BTreeSet<&str> = out
+    let mut used: BTreeSet<&str> = out
         .m
         .values()
         .chain(out.c.values())
         .chain(out.k.values())
         .flat_map(|e| e.symbols())
         .collect();
+    // A check of a used parameter brings the parameters it is checked against.
+    for ch in &model.checks {
+        if used.contains(model.params[ch.param].name.as_str()) {
+            used.extend(ch.expected.symbols());
+        }
+    }
     out.used_params = model
         .params
         .iter()

@@ -204,6 +204,37 @@ pub fn rust_module(model: &Model, d: &Derived) -> String {
             quote!(let #id = params[#k];)
         })
         .collect();
+    let mut check_fns = Vec::new();
+    let mut check_items = Vec::new();
+    for (i, ch) in model.checks.iter().enumerate() {
+        let p = &model.params[ch.param];
+        if !d.used_params.contains(&ch.param) {
+            continue;
+        }
+        let f = format_ident!("check_{}", i);
+        let body = expr_tokens(&ch.expected);
+        let names: Vec<proc_macro2::Ident> = used
+            .iter()
+            .filter(|q| ch.expected.symbols().any(|s| s == q.name))
+            .map(|q| format_ident!("{}", q.name))
+            .collect();
+        let idx: Vec<usize> = used
+            .iter()
+            .enumerate()
+            .filter(|(_, q)| ch.expected.symbols().any(|s| s == q.name))
+            .map(|(k, _)| k)
+            .collect();
+        check_fns.push(quote! {
+            fn #f(params: &[f64]) -> f64 {
+                #(let #names = params[#idx];)*
+                #body
+            }
+        });
+        let (pn, doc, w) = (str_lit(&p.name), str_lit(&ch.doc), f64_lit(ch.within));
+        check_items.push(
+            quote!(crate::model::Check { parameter: #pn, doc: #doc, within: #w, expected: #f }),
+        );
+    }
     let (am, ac, ak) = (
         assignments("m_out", n, &d.m),
         assignments("c_out", n, &d.c),
@@ -225,8 +256,11 @@ pub fn rust_module(model: &Model, d: &Derived) -> String {
             sets: &[#(#sets),*],
             elements: &[#(#elements),*],
             listing: LISTING,
+            checks: &[#(#check_items),*],
             assemble,
         };
+
+        #(#check_fns)*
 
         /// Fills M, C and K (row-major, n × n, every element written) for the
         /// parameter values `params` (in `MODEL.parameters` order) and speed `speed` (ft/s).

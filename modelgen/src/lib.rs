@@ -59,8 +59,13 @@ pub fn derive_file(dir: &Path, rel: &str) -> Result<(Model, Vec<Derived>), Vec<D
 }
 
 /// Runs the pipeline on every model of `dir`; returns (file name, contents) pairs
-/// in a fixed order, or every diagnostic of every file.
-pub fn generate(dir: &Path) -> Result<Vec<(String, String)>, Vec<Diagnostic>> {
+/// in a fixed order, or every diagnostic of every file. With `appendix`, each
+/// transcription there (`*.txt`) is also compared with its model and a
+/// side-by-side listing added (the transcription never feeds the derivation).
+pub fn generate_with(
+    dir: &Path,
+    appendix: Option<&Path>,
+) -> Result<Vec<(String, String)>, Vec<Diagnostic>> {
     let files = model_files(dir).map_err(|e| {
         vec![Diagnostic::new(
             diag::Span {
@@ -105,6 +110,70 @@ pub fn generate(dir: &Path) -> Result<Vec<(String, String)>, Vec<Diagnostic>> {
         diags.sort();
         return Err(diags);
     }
+    if let Some(app) = appendix {
+        let mut tables: Vec<String> = std::fs::read_dir(app)
+            .map(|rd| {
+                rd.filter_map(|e| e.ok())
+                    .filter_map(|e| e.file_name().into_string().ok())
+                    .filter(|n| n.ends_with(".txt"))
+                    .collect()
+            })
+            .unwrap_or_default();
+        tables.sort();
+        for t in tables {
+            let rel = format!("appendix/{t}");
+            let span = diag::Span {
+                file: rel.clone(),
+                line: 1,
+                col: 1,
+            };
+            let text = match std::fs::read_to_string(app.join(&t)) {
+                Ok(x) => x,
+                Err(e) => {
+                    diags.push(Diagnostic::new(
+                        span,
+                        format!("cannot read the transcription: {e}"),
+                    ));
+                    continue;
+                }
+            };
+            let model_name = text
+                .lines()
+                .find_map(|l| l.trim().strip_prefix("model "))
+                .map(str::trim)
+                .unwrap_or("");
+            let Some(file) = names.get(model_name) else {
+                diags.push(Diagnostic::new(
+                    span,
+                    format!("found model `{model_name}`, expected the name of a built-in model"),
+                ));
+                continue;
+            };
+            let (model, derived) = match derive_file(dir, file) {
+                Ok(x) => x,
+                Err(e) => {
+                    diags.extend(e);
+                    continue;
+                }
+            };
+            let symbols: Vec<&str> = model.params.iter().map(|p| p.name.as_str()).collect();
+            match appendix::parse(&rel, &text, &symbols) {
+                Ok(table) => {
+                    let cmp = appendix::compare(&derived[0], &table);
+                    let stem = t.trim_end_matches(".txt");
+                    out.push((
+                        format!("{}.{stem}.txt", model.name),
+                        appendix::side_by_side(&model, &derived[0], &table, &rel, &cmp),
+                    ));
+                }
+                Err(e) => diags.extend(e),
+            }
+        }
+        if !diags.is_empty() {
+            diags.sort();
+            return Err(diags);
+        }
+    }
     out.push(("mod.rs".into(), emit::registry(&all)));
     let mut manifest: Vec<&str> = out.iter().map(|(n, _)| n.as_str()).collect();
     manifest.sort();
@@ -112,6 +181,11 @@ pub fn generate(dir: &Path) -> Result<Vec<(String, String)>, Vec<Diagnostic>> {
     out.push(("MANIFEST".into(), manifest));
     out.sort_by(|a, b| a.0.cmp(&b.0));
     Ok(out)
+}
+
+/// [`generate_with`] without transcriptions.
+pub fn generate(dir: &Path) -> Result<Vec<(String, String)>, Vec<Diagnostic>> {
+    generate_with(dir, None)
 }
 
 /// Replaces the contents of `dir` with `files`, each written to a temporary name

@@ -103,6 +103,7 @@ pub struct Body {
     /// Moments of inertia about spin, yaw, roll axes through the body's origin.
     pub inertia: [Option<Expr>; 3],
     pub spin_rate: Option<Expr>,
+    pub weight: Option<Expr>,
     /// Own motion per component (relative to the parent, if any).
     pub motion: Vec<Guarded<(usize, Lin)>>,
     /// Weights with which this body's equation of each component enters the rows.
@@ -127,6 +128,8 @@ pub struct Element {
     pub damper: Option<Expr>,
     pub count: Expr,
     pub pair: bool,
+    /// Compressive force: +preload along the direction on `a`, −preload on `b`.
+    pub preload: Option<Expr>,
 }
 
 #[derive(Clone, Debug)]
@@ -159,6 +162,15 @@ pub const CONTACT_FIELDS: &[(&str, usize, &str)] = &[
     ),
     ("load", 1, "axle load carried by the wheelset, W_APP"),
 ];
+
+#[derive(Clone, Debug)]
+pub struct Check {
+    /// Index of the parameter checked.
+    pub param: usize,
+    pub expected: Expr,
+    pub within: f64,
+    pub doc: String,
+}
 
 #[derive(Clone, Debug)]
 pub struct Neglect {
@@ -194,6 +206,7 @@ pub struct Model {
     pub elements: Vec<Guarded<Element>>,
     pub contacts: Vec<Contact>,
     pub neglects: Vec<Guarded<Neglect>>,
+    pub checks: Vec<Check>,
 }
 
 /// Reads a file and the files it includes, in order; `subst` replaces names
@@ -456,6 +469,7 @@ pub fn resolve(root: &Path, rel: &str) -> Result<Model, Vec<Diagnostic>> {
         elements: Vec::new(),
         contacts: Vec::new(),
         neglects: Vec::new(),
+        checks: Vec::new(),
     };
     let mut r = Resolver {
         diags: &mut diags,
@@ -767,6 +781,7 @@ pub fn resolve(root: &Path, rel: &str) -> Result<Model, Vec<Diagnostic>> {
                     mass: None,
                     inertia: [None, None, None],
                     spin_rate: None,
+                    weight: None,
                     motion: Vec::new(),
                     equation: Vec::new(),
                 };
@@ -788,6 +803,7 @@ pub fn resolve(root: &Path, rel: &str) -> Result<Model, Vec<Diagnostic>> {
                         syntax::BodyStmt::SpinRate(e) => {
                             body.spin_rate = r.expr(e, Scope::ParamsSpeed)
                         }
+                        syntax::BodyStmt::Weight(e) => body.weight = r.expr(e, Scope::Params),
                         syntax::BodyStmt::Motion(c, e, g) | syntax::BodyStmt::Equation(c, e, g) => {
                             let Some(ci) = component_index(&c.text) else {
                                 r.err(
@@ -870,8 +886,12 @@ pub fn resolve(root: &Path, rel: &str) -> Result<Model, Vec<Diagnostic>> {
                 };
                 let spring = e.spring.as_ref().and_then(|x| r.expr(x, Scope::Params));
                 let damper = e.damper.as_ref().and_then(|x| r.expr(x, Scope::Params));
-                if e.spring.is_none() && e.damper.is_none() {
-                    r.err(&e.name.span, format!("found element `{}` with neither `spring` nor `damper`, expected at least one", e.name.text));
+                let preload = e.preload.as_ref().and_then(|x| r.expr(x, Scope::Params));
+                if e.spring.is_none() && e.damper.is_none() && e.preload.is_none() {
+                    r.err(&e.name.span, format!("found element `{}` with neither `spring`, `damper` nor `preload`, expected at least one", e.name.text));
+                }
+                if e.preload.is_some() && dir.is_some_and(|d| d >= 3) {
+                    r.err(&e.name.span, format!("found `preload` on the rotational element `{}`, expected it on a lateral, vertical or longitudinal element", e.name.text));
                 }
                 let count = match &e.count {
                     Some(c) => r.expr(c, Scope::Params),
@@ -890,6 +910,7 @@ pub fn resolve(root: &Path, rel: &str) -> Result<Model, Vec<Diagnostic>> {
                             damper,
                             count,
                             pair: e.pair,
+                            preload,
                         },
                     });
                 }
@@ -981,6 +1002,40 @@ pub fn resolve(root: &Path, rel: &str) -> Result<Model, Vec<Diagnostic>> {
                             span: small.span().clone(),
                         },
                     });
+                }
+            }
+            Item::Check {
+                name,
+                expected,
+                within,
+                doc,
+            } => {
+                let Some(&param) = r.params.get(&name.text) else {
+                    r.err(
+                        &name.span,
+                        format!(
+                            "found unknown parameter `{}`, expected a declared parameter",
+                            name.text
+                        ),
+                    );
+                    continue;
+                };
+                let tol = Rational::parse_decimal(&within.0).map(|x| x.to_f64());
+                if let (Some(e), Some(tol)) = (r.expr(expected, Scope::Params), tol) {
+                    model.checks.push(Check {
+                        param,
+                        expected: e,
+                        within: tol,
+                        doc: doc.clone(),
+                    });
+                } else if tol.is_none() {
+                    r.err(
+                        &within.1,
+                        format!(
+                            "found `{}`, expected a relative tolerance such as 0.01",
+                            within.0
+                        ),
+                    );
                 }
             }
             _ => {}

@@ -193,6 +193,8 @@ pub enum BodyStmt {
     Inertia(Name, Ast),
     /// `spin_rate EXPR`: nominal rolling rate about the lateral axis (e.g. `V/r0`).
     SpinRate(Ast),
+    /// `weight EXPR`: a constant downward force at the body's origin.
+    Weight(Ast),
     /// `motion COMPONENT = EXPR [if OPTION]`
     Motion(Name, Ast, Guard),
     /// `equation COMPONENT = EXPR [if OPTION]`
@@ -221,6 +223,8 @@ pub struct ElementAst {
     pub damper: Option<Ast>,
     pub count: Option<Ast>,
     pub pair: bool,
+    /// `preload EXPR`: the element pushes its first body along `direction`, its second against it.
+    pub preload: Option<Ast>,
     pub guard: Guard,
 }
 
@@ -290,6 +294,14 @@ pub enum Item {
         against: Ast,
         guard: Guard,
         why: String,
+    },
+    /// `check NAME = EXPR within FRACTION "doc"`: a consistency relation between
+    /// parameters that `railstab params` verifies for every set.
+    Check {
+        name: Name,
+        expected: Ast,
+        within: (String, Span),
+        doc: String,
     },
 }
 
@@ -539,7 +551,7 @@ impl Parser<'_> {
     }
 
     fn item(&mut self) -> PResult<Item> {
-        let kw = self.name("a statement keyword (model, parameter, coordinate, set, body, element, contact, option, variant, neglect, include, source)")?;
+        let kw = self.name("a statement keyword (model, parameter, coordinate, set, body, element, contact, option, variant, neglect, check, include, source)")?;
         let item = match kw.text.as_str() {
             "model" => {
                 let name = self.name("the model's name")?;
@@ -638,6 +650,23 @@ impl Parser<'_> {
             "body" => return self.body(),
             "element" => return self.element(),
             "contact" => return self.contact(),
+            "check" => {
+                let name = self.name("the parameter to check")?;
+                self.punct('=')?;
+                let expected = self.expr()?;
+                self.keyword("within")?;
+                let within = match self.peek().clone() {
+                    Tok::Number(n) => (n, self.bump().span),
+                    _ => return self.error("a relative tolerance such as 0.01"),
+                };
+                let doc = self.string("the relation's source in quotes")?;
+                Item::Check {
+                    name,
+                    expected,
+                    within,
+                    doc,
+                }
+            }
             "neglect" => {
                 let small = self.expr()?;
                 self.keyword("against")?;
@@ -654,7 +683,7 @@ impl Parser<'_> {
             other => {
                 self.diags.push(Diagnostic::new(
                     kw.span.clone(),
-                    format!("found `{other}`, expected a statement keyword (model, parameter, coordinate, set, body, element, contact, option, variant, neglect, include, source)"),
+                    format!("found `{other}`, expected a statement keyword (model, parameter, coordinate, set, body, element, contact, option, variant, neglect, check, include, source)"),
                 ));
                 return Err(());
             }
@@ -737,7 +766,7 @@ impl Parser<'_> {
         self.block_open()?;
         let mut stmts = Vec::new();
         self.block(|p| {
-            let kw = p.name("a body statement (mass, inertia, spin_rate, motion, equation)")?;
+            let kw = p.name("a body statement (mass, inertia, spin_rate, weight, motion, equation)")?;
             let stmt = match kw.text.as_str() {
                 "mass" => BodyStmt::Mass(p.expr()?),
                 "inertia" => {
@@ -745,6 +774,7 @@ impl Parser<'_> {
                     BodyStmt::Inertia(axis, p.expr()?)
                 }
                 "spin_rate" => BodyStmt::SpinRate(p.expr()?),
+                "weight" => BodyStmt::Weight(p.expr()?),
                 "motion" | "equation" => {
                     let comp = p.name("a motion component (lateral, vertical, longitudinal, roll, yaw, spin)")?;
                     p.punct('=')?;
@@ -759,7 +789,7 @@ impl Parser<'_> {
                 other => {
                     p.diags.push(Diagnostic::new(
                         kw.span.clone(),
-                        format!("found `{other}`, expected a body statement (mass, inertia, spin_rate, motion, equation)"),
+                        format!("found `{other}`, expected a body statement (mass, inertia, spin_rate, weight, motion, equation)"),
                     ));
                     return Err(());
                 }
@@ -798,10 +828,11 @@ impl Parser<'_> {
             damper: None,
             count: None,
             pair: false,
+            preload: None,
             guard,
         };
         self.block(|p| {
-            let kw = p.name("an element statement (direction, between, spring, damper, count, pair)")?;
+            let kw = p.name("an element statement (direction, between, spring, damper, count, pair, preload)")?;
             match kw.text.as_str() {
                 "direction" => el.direction = Some(p.name("a direction (lateral, vertical, longitudinal, roll, yaw, spin)")?),
                 "between" => {
@@ -813,11 +844,12 @@ impl Parser<'_> {
                 "spring" => el.spring = Some(p.expr()?),
                 "damper" => el.damper = Some(p.expr()?),
                 "count" => el.count = Some(p.expr()?),
+                "preload" => el.preload = Some(p.expr()?),
                 "pair" => el.pair = true,
                 other => {
                     p.diags.push(Diagnostic::new(
                         kw.span.clone(),
-                        format!("found `{other}`, expected an element statement (direction, between, spring, damper, count, pair)"),
+                        format!("found `{other}`, expected an element statement (direction, between, spring, damper, count, pair, preload)"),
                     ));
                     return Err(());
                 }
@@ -856,15 +888,34 @@ impl Parser<'_> {
 }
 
 /// Replaces every name token that `subst` maps; a replacement of several tokens is
-/// parenthesised so it keeps its meaning inside an expression.
+/// parenthesised so it keeps its meaning inside an expression. The names being
+/// defined by a nested `include … with NAME = …` are left alone, so a block can
+/// pass its own placeholders on under the same names.
 pub fn substitute(tokens: Vec<Token>, subst: &[(String, Vec<Token>)]) -> Vec<Token> {
     if subst.is_empty() {
         return tokens;
     }
+    let is_with_key = |i: usize| -> bool {
+        if !matches!(tokens.get(i + 1).map(|t| &t.tok), Some(Tok::Punct('='))) {
+            return false;
+        }
+        let mut j = i;
+        while j > 0 {
+            j -= 1;
+            match &tokens[j].tok {
+                Tok::Newline => continue,
+                Tok::Punct(',') => return true,
+                Tok::Ident(k) => return k == "with",
+                _ => return false,
+            }
+        }
+        false
+    };
+    let keys: Vec<bool> = (0..tokens.len()).map(is_with_key).collect();
     let mut out = Vec::with_capacity(tokens.len());
-    for t in tokens {
+    for (i, t) in tokens.into_iter().enumerate() {
         let rep = match &t.tok {
-            Tok::Ident(s) => subst.iter().find(|(n, _)| n == s).map(|(_, v)| v),
+            Tok::Ident(s) if !keys[i] => subst.iter().find(|(n, _)| n == s).map(|(_, v)| v),
             _ => None,
         };
         match rep {

@@ -94,8 +94,8 @@ fn crossings_are_refined_to_the_axis() {
 
 /// The whole comparison, pinned: a change in any figure shows in review.
 #[test]
-fn reproduce_chapter3_snapshot() {
-    let cases = reproduce::chapter3().expect("cases");
+fn reproduce_snapshot() {
+    let cases = reproduce::all_cases().expect("cases");
     for c in &cases {
         if c.verdict == Verdict::NotReproduced {
             assert!(
@@ -116,7 +116,25 @@ fn reproduce_chapter3_snapshot() {
             "3.hunting-frequency",
             "3.rigid-limit",
             "3.spin-0.15",
-            "3.spin-1.0"
+            "3.spin-1.0",
+            "4.rbt-mode-shape",
+            "4.rigid-truck",
+            "4.rigid-truck-centre-plate",
+            "4.figure-4.11-axle",
+        ]
+    );
+    let explained: Vec<&str> = cases
+        .iter()
+        .filter(|c| c.verdict == Verdict::Explained)
+        .map(|c| c.id)
+        .collect();
+    assert_eq!(
+        explained,
+        [
+            "4.table-4.2-rbt",
+            "4.table-4.2-pt",
+            "4.table-4.1-vc",
+            "4.figure-4.4-ball-joint"
         ]
     );
     insta::assert_snapshot!(reproduce::cases_text(&cases));

@@ -54,13 +54,16 @@ fn generated_mirror_is_fresh() {
 
 #[test]
 fn generation_is_deterministic() {
-    let a = modelgen::generate(&crate::root().join("models")).expect("models generate");
-    let b = modelgen::generate(&crate::root().join("models")).expect("models generate");
+    let app = crate::root().join("appendix");
+    let a = modelgen::generate_with(&crate::root().join("models"), Some(&app))
+        .expect("models generate");
+    let b = modelgen::generate_with(&crate::root().join("models"), Some(&app))
+        .expect("models generate");
     assert_eq!(a, b);
     // A copy written in another order, from another path, gives the same bytes.
     let d = crate::scratch("determinism");
     crate::copy_models(&d);
-    let c = modelgen::generate(&d).expect("copied models generate");
+    let c = modelgen::generate_with(&d, Some(&app)).expect("copied models generate");
     assert_eq!(a, c);
     for (name, text) in &a {
         assert!(

@@ -1,6 +1,7 @@
 //! railstab's integration tests: one binary, one module per concern.
 
 mod chapter3;
+mod chapter4;
 mod cli;
 mod diagnostics;
 mod generator;

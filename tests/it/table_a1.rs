@@ -1,20 +1,20 @@
-//! The derived wheelset matrices against Table A.1 as transcribed from this copy
-//! (appendix/table_a1.txt): every element equal exactly, none extra.
+//! The derived matrices against the report's tables as transcribed from this
+//! copy (appendix/): every element equal exactly, or a known discrepancy listed
+//! here with the physics or the evidence that justifies it.
 
-use std::collections::BTreeSet;
+use modelgen::appendix::{self, Status};
 
-#[test]
-fn wheelset_listing_reproduces_table_a1() {
+/// (element, status, justification) of each element that is not a match.
+type Known = &'static [(&'static str, &'static str, &'static str)];
+
+fn check(table_file: &str, model_file: &str, known: Known) -> (usize, usize) {
     let dir = crate::root().join("models");
-    let (model, derived) = modelgen::derive_file(&dir, "wheelset_3dof.model").expect("derives");
-    let d = &derived[0];
-    assert_eq!(d.name, "wheelset_3dof");
+    let (model, derived) = modelgen::derive_file(&dir, model_file).expect("derives");
     let symbols: Vec<&str> = model.params.iter().map(|p| p.name.as_str()).collect();
-    let text = std::fs::read_to_string(crate::root().join("appendix/table_a1.txt"))
-        .expect("transcription");
-    let table = modelgen::appendix::parse("appendix/table_a1.txt", &text, &symbols)
+    let text = std::fs::read_to_string(crate::root().join(table_file)).expect("transcription");
+    let table = appendix::parse(table_file, &text, &symbols)
         .unwrap_or_else(|e| panic!("{}", modelgen::diag::render(&e)));
-    assert_eq!(table.model, "wheelset_3dof");
+    assert_eq!(table.model, derived[0].name);
     assert_eq!(
         table.coordinates,
         model
@@ -22,39 +22,69 @@ fn wheelset_listing_reproduces_table_a1() {
             .iter()
             .map(|c| c.name.clone())
             .collect::<Vec<_>>(),
-        "Table A.1's order (x, ψ, β)"
+        "coordinates in the table's order"
     );
-    let mut seen = BTreeSet::new();
-    let mut mismatches = Vec::new();
-    for e in &table.entries {
-        let mat = match e.matrix {
-            'M' => &d.m,
-            'C' => &d.c,
-            _ => &d.k,
-        };
-        seen.insert((e.matrix, e.row, e.col));
-        let derived = mat.get(&(e.row, e.col)).cloned().unwrap_or_default();
-        let printed = e.expr.clone().expect("Table A.1 has no missing element");
-        if derived != printed {
-            mismatches.push(format!(
-                "{}{}{}: derived {derived}, Table A.1 {printed}",
-                e.matrix,
-                e.row + 1,
-                e.col + 1
-            ));
-        }
+    let cmp = appendix::compare(&derived[0], &table);
+    let odd: Vec<(String, &'static str)> = cmp
+        .elements
+        .iter()
+        .filter(|e| e.status != Status::Match)
+        .map(|e| {
+            (
+                modelgen::emit::element_name(e.matrix, e.row, e.col),
+                e.status.as_str(),
+            )
+        })
+        .collect();
+    let expected: Vec<(String, &'static str)> =
+        known.iter().map(|k| (k.0.to_string(), k.1)).collect();
+    assert_eq!(odd, expected, "non-matching elements of {table_file}");
+    for k in known {
+        assert!(
+            k.2.len() > 40,
+            "{}: a known discrepancy needs its justification",
+            k.0
+        );
     }
-    for (name, mat) in [('M', &d.m), ('C', &d.c), ('K', &d.k)] {
-        for (i, j) in mat.keys() {
-            if !seen.contains(&(name, *i, *j)) {
-                mismatches.push(format!("{name}{}{}: derived only", i + 1, j + 1));
-            }
-        }
-    }
-    assert!(
-        mismatches.is_empty(),
-        "differences from Table A.1:\n{}",
-        mismatches.join("\n")
-    );
-    assert_eq!(table.entries.len(), 16);
+    let matches = cmp
+        .elements
+        .iter()
+        .filter(|e| e.status == Status::Match)
+        .count();
+    (matches, cmp.elements.len())
+}
+
+#[test]
+fn wheelset_reproduces_table_a1() {
+    let (matches, total) = check("appendix/table_a1.txt", "wheelset_3dof.model", &[]);
+    assert_eq!((matches, total), (16, 16));
+}
+
+const NO_BENDING_DAMPER: &str = "the report's truck has no interconnection bending damper: Table 4.1 prints none and Table B.1 has D_θL in no element; railstab declares D_θL beside k_θL (zero in every set, so no result changes)";
+
+#[test]
+fn half_car_reproduces_table_b1() {
+    let known: Known = &[
+        (
+            "m66",
+            "missing in source",
+            "m66's value and subscript are lost from this copy's OCR; the derivation gives I_W1/2, as m33 and Table C.1's m66 read",
+        ),
+        ("c22", "mismatch", NO_BENDING_DAMPER),
+        ("c25", "derived only", NO_BENDING_DAMPER),
+        ("c52", "derived only", NO_BENDING_DAMPER),
+        ("c55", "mismatch", NO_BENDING_DAMPER),
+        (
+            "k41",
+            "derived only",
+            "the printed line holding k41 = -k_XL and k42 = k_XL ℓ is lost from the OCR (page 191's elements pair two to a line from k44); k14 and k15, the shear spring's reciprocal terms, are printed, as are both in Table C.1",
+        ),
+        (
+            "k42",
+            "derived only",
+            "lost with k41 (see there): the shear spring between the wheelsets' arms gives k42 = k_XL ℓ, the reciprocal of k24",
+        ),
+    ];
+    let (matches, total) = check("appendix/table_b1.txt", "half_car_11dof.model", known);
+    assert_eq!((matches, total), (130, 137));
 }

@@ -1,0 +1,80 @@
+# The general truck block of Chapter 4 (Figures 4.1-4.3, Appendix B): a truck
+# frame of two sideframes that move together laterally and in yaw and can warp
+# (a parallelogram in plan view), and a bolster on the car body that yaws with
+# the lines through the sideframe ends. Secondary springs of zero height with
+# guided ends (Chapter 2, p. 39) join bolster and sideframes; the warp and the
+# centre plate resist yaw.
+#
+# Include with:
+#   TF, SFL, SFR, BO   names of the truck frame and its two sideframes, and the bolster
+#   CB                 the car body the bolster rides on;  ZB  the truck's position on it
+#   XT, PSIT, PSIW     truck lateral, yaw and warp coordinates
+#   XW1A, XW2A         absolute lateral displacements of the front and rear wheelsets
+
+# The truck frame: lateral x_T and yaw ψ_T are those of the sideframes; it rolls
+# as the wheelsets under the sideframe ends roll (φ = a1 x/a each, averaged).
+# That roll reaches the vertical secondary springs; the report neglects its
+# reaction on the wheelsets (the roll moment M_sz of Eq. A.52).
+body TF {
+  motion lateral = XT
+  motion yaw = PSIT
+  motion roll = a1/(2*a)*(XW1A + XW2A)
+  equation roll = 0 if report_rows
+}
+
+# Warp: the sideframes shift longitudinally, the lines through their ends turning
+# by ψ_W relative to the sideframes.
+body SFL on TF at (d, 0, 0) {
+  mass m_s
+  inertia yaw i_s2
+  motion longitudinal = -d*PSIW
+}
+
+body SFR on TF at (-d, 0, 0) {
+  mass m_s
+  inertia yaw i_s2
+  motion longitudinal = d*PSIW
+}
+
+# The bolster moves laterally and rolls with the car body, at the level of the
+# secondary springs, h below the car body's centroid; it stays parallel to the
+# lines through the sideframe ends.
+body BO on CB at (0, -h, ZB) {
+  mass m_b
+  inertia yaw i_b2
+  inertia roll i_b3
+  weight m_b*g
+  motion yaw = PSIT + PSIW
+}
+
+element secondary_lateral {
+  direction lateral
+  between BO at (d, 0, 0) and TF at (d, 0, 0)
+  spring k_x
+  damper d_x
+  pair
+}
+
+# The vertical spring groups carry the car body and the bolster.
+element secondary_vertical {
+  direction vertical
+  between BO at (d, 0, 0) and TF at (d, 0, 0)
+  spring k_y
+  damper d_y
+  preload (m_c + m_b)*g/2
+  pair
+}
+
+element warp {
+  direction yaw
+  between BO and TF
+  spring k_theta_w
+  damper d_theta_w
+}
+
+element centre_plate {
+  direction yaw
+  between BO and CB
+  spring k_psi_cp
+  damper d_psi_cp
+}

@@ -1,0 +1,32 @@
+# Parameters of the general truck block and the pseudo car body (Chapter 4,
+# Appendix B), report symbols in snake case. Included once, after
+# blocks/wheelset_parameters.inc.
+
+parameter m_s       "m_S"    slug         "mass of one sideframe"
+parameter i_s2      "I_S2"   slug*ft^2    "yaw moment of inertia of one sideframe"
+parameter m_b       "m_B"    slug         "bolster mass"
+parameter i_b2      "I_B2"   slug*ft^2    "bolster yaw moment of inertia"
+parameter i_b3      "I_B3"   slug*ft^2    "bolster roll moment of inertia"
+parameter m_c       "m_C"    slug         "car body mass carried by the truck (pseudo car body)"
+parameter i_c3      "I_C3"   slug*ft^2    "car body roll moment of inertia about its centroid"
+parameter l         "ℓ"      ft           "half the truck wheelbase"
+parameter d         "d"      ft           "half the lateral distance between the sideframes (and the primary and secondary springs)"
+parameter h         "h"      ft           "height of the car body centroid above the secondary springs"
+parameter g         "g"      ft/s^2       "acceleration of gravity"
+parameter k_zp      "k_ZP"   lb/ft        "longitudinal primary stiffness, per journal"
+parameter d_zp      "D_ZP"   lb*s/ft      "longitudinal primary damping, per journal"
+parameter k_x       "k_X"    lb/ft        "lateral secondary stiffness, per spring group"
+parameter d_x       "D_X"    lb*s/ft      "lateral secondary damping, per spring group"
+parameter k_y       "k_Y"    lb/ft        "vertical secondary stiffness, per spring group"
+parameter d_y       "D_Y"    lb*s/ft      "vertical secondary damping, per spring group"
+parameter k_theta_w "k_θW"   lb*ft/rad    "truck warp stiffness"
+parameter d_theta_w "D_θW"   lb*ft*s/rad  "truck warp damping"
+parameter k_psi_cp  "k_ψCP"  lb*ft/rad    "centre-plate yaw stiffness"
+parameter d_psi_cp  "D_ψCP"  lb*ft*s/rad  "centre-plate yaw damping"
+parameter k_xl      "k_XL"   lb/ft        "wheelset interconnection shear stiffness"
+parameter k_theta_l "k_θL"   lb*ft/rad    "wheelset interconnection bending stiffness"
+parameter d_theta_l "D_θL"   lb*ft*s/rad  "wheelset interconnection bending damping"
+
+# The axle load is a parameter, as the report prints it; its consistency with the
+# masses it carries is checked (`railstab params` warns beyond 1 %).
+check w_app = m_w*g + (m_c + m_b + 2*m_s)*g/2 within 0.01 "W_APP = m_W g + W'_APP (Appendix A, p. 172): each axle carries its wheelset and half the truck's share of the car body, the bolster and the sideframes"
