@@ -203,22 +203,6 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             description: "bolster roll moment of inertia",
         },
         crate::model::Parameter {
-            name: "m_c",
-            symbol: "m_C",
-            unit: "slug",
-            dim: [1i32, -1i32, 2i32],
-            rad: 0i32,
-            description: "car body mass carried by the truck (pseudo car body)",
-        },
-        crate::model::Parameter {
-            name: "i_c3",
-            symbol: "I_C3",
-            unit: "slug*ft^2",
-            dim: [1i32, 1i32, 2i32],
-            rad: 0i32,
-            description: "car body roll moment of inertia about its centroid",
-        },
-        crate::model::Parameter {
             name: "l",
             symbol: "ℓ",
             unit: "ft",
@@ -233,14 +217,6 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             dim: [0i32, 1i32, 0i32],
             rad: 0i32,
             description: "half the lateral distance between the sideframes (and the primary and secondary springs)",
-        },
-        crate::model::Parameter {
-            name: "h",
-            symbol: "h",
-            unit: "ft",
-            dim: [0i32, 1i32, 0i32],
-            rad: 0i32,
-            description: "height of the car body centroid above the secondary springs",
         },
         crate::model::Parameter {
             name: "g",
@@ -314,11 +290,35 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             rad: -1i32,
             description: "centre-plate yaw damping",
         },
+        crate::model::Parameter {
+            name: "m_c",
+            symbol: "m_C",
+            unit: "slug",
+            dim: [1i32, -1i32, 2i32],
+            rad: 0i32,
+            description: "car body mass carried by the truck (pseudo car body)",
+        },
+        crate::model::Parameter {
+            name: "i_c3",
+            symbol: "I_C3",
+            unit: "slug*ft^2",
+            dim: [1i32, 1i32, 2i32],
+            rad: 0i32,
+            description: "car body roll moment of inertia about its centroid",
+        },
+        crate::model::Parameter {
+            name: "h",
+            symbol: "h",
+            unit: "ft",
+            dim: [0i32, 1i32, 0i32],
+            rad: 0i32,
+            description: "height of the car body centroid above the secondary springs",
+        },
     ],
     sets: &[
         crate::model::ParamSet {
             name: "mft",
-            base: None,
+            base: Some("table_4_1_truck"),
             source: "Table 4.1, pp. 83-84",
             values: &[
                 crate::model::SetValue {
@@ -398,23 +398,11 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
                     value: 2.8,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
                     value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
@@ -452,6 +440,18 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                 crate::model::SetValue {
                     value: 2409.0,
                     source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
+                },
+                crate::model::SetValue {
+                    value: 551.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 6500.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 2.994,
+                    source: "Table 4.1, pp. 83-84",
                 },
             ],
         },
@@ -537,23 +537,11 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
                     value: 2.8,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
                     value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
@@ -591,6 +579,18 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                 crate::model::SetValue {
                     value: 9318.0,
                     source: "Table 4.1 with the two unlabelled yaw dampers the other way round (hypothesis)",
+                },
+                crate::model::SetValue {
+                    value: 551.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 6500.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 2.994,
+                    source: "Table 4.1, pp. 83-84",
                 },
             ],
         },
@@ -676,23 +676,11 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
                     value: 2.8,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
                     value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
@@ -730,6 +718,18 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                 crate::model::SetValue {
                     value: 2409.0,
                     source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
+                },
+                crate::model::SetValue {
+                    value: 551.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 6500.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 2.994,
+                    source: "Table 4.1, pp. 83-84",
                 },
             ],
         },
@@ -815,23 +815,11 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
                     value: 2.8,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
                     value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
@@ -869,6 +857,18 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                 crate::model::SetValue {
                     value: 2409.0,
                     source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
+                },
+                crate::model::SetValue {
+                    value: 551.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 6500.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 2.994,
+                    source: "Table 4.1, pp. 83-84",
                 },
             ],
         },
@@ -954,23 +954,11 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
                     value: 2.8,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
                     value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
@@ -1008,6 +996,18 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                 crate::model::SetValue {
                     value: 2409.0,
                     source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
+                },
+                crate::model::SetValue {
+                    value: 551.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 6500.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 2.994,
+                    source: "Table 4.1, pp. 83-84",
                 },
             ],
         },
@@ -1093,23 +1093,11 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
                     value: 2.8,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
                     value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
@@ -1147,6 +1135,18 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                 crate::model::SetValue {
                     value: 2409.0,
                     source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
+                },
+                crate::model::SetValue {
+                    value: 551.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 6500.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 2.994,
+                    source: "Table 4.1, pp. 83-84",
                 },
             ],
         },
@@ -1232,23 +1232,11 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
                     value: 2.8,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
                     value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
@@ -1286,6 +1274,18 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                 crate::model::SetValue {
                     value: 2409.0,
                     source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
+                },
+                crate::model::SetValue {
+                    value: 551.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 6500.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 2.994,
+                    source: "Table 4.1, pp. 83-84",
                 },
             ],
         },
@@ -1371,23 +1371,11 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
                     value: 2.8,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
                     value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
@@ -1425,6 +1413,18 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                 crate::model::SetValue {
                     value: 2409.0,
                     source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
+                },
+                crate::model::SetValue {
+                    value: 551.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 6500.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 2.994,
+                    source: "Table 4.1, pp. 83-84",
                 },
             ],
         },
@@ -1704,8 +1704,8 @@ fn check_0(params: &[f64]) -> f64 {
     let m_w = params[0usize];
     let m_s = params[14usize];
     let m_b = params[16usize];
-    let m_c = params[19usize];
-    let g = params[24usize];
+    let g = params[21usize];
+    let m_c = params[30usize];
     (1.0 / 2.0) * g * m_b + (1.0 / 2.0) * g * m_c + g * m_s + g * m_w
 }
 /// Fills M, C and K (row-major, n × n, every element written) for the
@@ -1740,20 +1740,20 @@ pub fn assemble(
     let m_b = params[16usize];
     let i_b2 = params[17usize];
     let i_b3 = params[18usize];
-    let m_c = params[19usize];
-    let i_c3 = params[20usize];
-    let l = params[21usize];
-    let d = params[22usize];
-    let h = params[23usize];
-    let g = params[24usize];
-    let k_x = params[25usize];
-    let d_x = params[26usize];
-    let k_y = params[27usize];
-    let d_y = params[28usize];
-    let k_theta_w = params[29usize];
-    let d_theta_w = params[30usize];
-    let k_psi_cp = params[31usize];
-    let d_psi_cp = params[32usize];
+    let l = params[19usize];
+    let d = params[20usize];
+    let g = params[21usize];
+    let k_x = params[22usize];
+    let d_x = params[23usize];
+    let k_y = params[24usize];
+    let d_y = params[25usize];
+    let k_theta_w = params[26usize];
+    let d_theta_w = params[27usize];
+    let k_psi_cp = params[28usize];
+    let d_psi_cp = params[29usize];
+    let m_c = params[30usize];
+    let i_c3 = params[31usize];
+    let h = params[32usize];
     m_out.fill(0.0);
     c_out.fill(0.0);
     k_out.fill(0.0);

@@ -198,22 +198,6 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             description: "bolster roll moment of inertia",
         },
         crate::model::Parameter {
-            name: "m_c",
-            symbol: "m_C",
-            unit: "slug",
-            dim: [1i32, -1i32, 2i32],
-            rad: 0i32,
-            description: "car body mass carried by the truck (pseudo car body)",
-        },
-        crate::model::Parameter {
-            name: "i_c3",
-            symbol: "I_C3",
-            unit: "slug*ft^2",
-            dim: [1i32, 1i32, 2i32],
-            rad: 0i32,
-            description: "car body roll moment of inertia about its centroid",
-        },
-        crate::model::Parameter {
             name: "l",
             symbol: "ℓ",
             unit: "ft",
@@ -228,14 +212,6 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             dim: [0i32, 1i32, 0i32],
             rad: 0i32,
             description: "half the lateral distance between the sideframes (and the primary and secondary springs)",
-        },
-        crate::model::Parameter {
-            name: "h",
-            symbol: "h",
-            unit: "ft",
-            dim: [0i32, 1i32, 0i32],
-            rad: 0i32,
-            description: "height of the car body centroid above the secondary springs",
         },
         crate::model::Parameter {
             name: "g",
@@ -309,11 +285,35 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             rad: -1i32,
             description: "centre-plate yaw damping",
         },
+        crate::model::Parameter {
+            name: "m_c",
+            symbol: "m_C",
+            unit: "slug",
+            dim: [1i32, -1i32, 2i32],
+            rad: 0i32,
+            description: "car body mass carried by the truck (pseudo car body)",
+        },
+        crate::model::Parameter {
+            name: "i_c3",
+            symbol: "I_C3",
+            unit: "slug*ft^2",
+            dim: [1i32, 1i32, 2i32],
+            rad: 0i32,
+            description: "car body roll moment of inertia about its centroid",
+        },
+        crate::model::Parameter {
+            name: "h",
+            symbol: "h",
+            unit: "ft",
+            dim: [0i32, 1i32, 0i32],
+            rad: 0i32,
+            description: "height of the car body centroid above the secondary springs",
+        },
     ],
     sets: &[
         crate::model::ParamSet {
             name: "mft",
-            base: None,
+            base: Some("table_4_1_truck"),
             source: "Table 4.1, pp. 83-84",
             values: &[
                 crate::model::SetValue {
@@ -389,23 +389,11 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
                     value: 2.8,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
                     value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
@@ -443,6 +431,18 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                 crate::model::SetValue {
                     value: 2409.0,
                     source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
+                },
+                crate::model::SetValue {
+                    value: 551.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 6500.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 2.994,
+                    source: "Table 4.1, pp. 83-84",
                 },
             ],
         },
@@ -524,23 +524,11 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
                     value: 2.8,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
                     value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
@@ -578,6 +566,18 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                 crate::model::SetValue {
                     value: 9318.0,
                     source: "Table 4.1 with the two unlabelled yaw dampers the other way round (hypothesis)",
+                },
+                crate::model::SetValue {
+                    value: 551.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 6500.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 2.994,
+                    source: "Table 4.1, pp. 83-84",
                 },
             ],
         },
@@ -659,23 +659,11 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
                     value: 2.8,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
                     value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
@@ -713,6 +701,18 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                 crate::model::SetValue {
                     value: 2409.0,
                     source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
+                },
+                crate::model::SetValue {
+                    value: 551.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 6500.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 2.994,
+                    source: "Table 4.1, pp. 83-84",
                 },
             ],
         },
@@ -794,23 +794,11 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
                     value: 2.8,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
                     value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
@@ -848,6 +836,18 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                 crate::model::SetValue {
                     value: 2409.0,
                     source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
+                },
+                crate::model::SetValue {
+                    value: 551.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 6500.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 2.994,
+                    source: "Table 4.1, pp. 83-84",
                 },
             ],
         },
@@ -929,23 +929,11 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
                     value: 2.8,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
                     value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
@@ -983,6 +971,18 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                 crate::model::SetValue {
                     value: 2409.0,
                     source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
+                },
+                crate::model::SetValue {
+                    value: 551.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 6500.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 2.994,
+                    source: "Table 4.1, pp. 83-84",
                 },
             ],
         },
@@ -1064,23 +1064,11 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
                     value: 2.8,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
                     value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
@@ -1118,6 +1106,18 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                 crate::model::SetValue {
                     value: 2409.0,
                     source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
+                },
+                crate::model::SetValue {
+                    value: 551.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 6500.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 2.994,
+                    source: "Table 4.1, pp. 83-84",
                 },
             ],
         },
@@ -1199,23 +1199,11 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
                     value: 2.8,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
                     value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
@@ -1253,6 +1241,18 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                 crate::model::SetValue {
                     value: 2409.0,
                     source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
+                },
+                crate::model::SetValue {
+                    value: 551.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 6500.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 2.994,
+                    source: "Table 4.1, pp. 83-84",
                 },
             ],
         },
@@ -1334,23 +1334,11 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
                     value: 2.8,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
                     value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
@@ -1388,6 +1376,18 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                 crate::model::SetValue {
                     value: 2409.0,
                     source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
+                },
+                crate::model::SetValue {
+                    value: 551.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 6500.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 2.994,
+                    source: "Table 4.1, pp. 83-84",
                 },
             ],
         },
@@ -1667,8 +1667,8 @@ fn check_0(params: &[f64]) -> f64 {
     let m_w = params[0usize];
     let m_s = params[13usize];
     let m_b = params[15usize];
-    let m_c = params[18usize];
-    let g = params[23usize];
+    let g = params[20usize];
+    let m_c = params[29usize];
     (1.0 / 2.0) * g * m_b + (1.0 / 2.0) * g * m_c + g * m_s + g * m_w
 }
 /// Fills M, C and K (row-major, n × n, every element written) for the
@@ -1702,20 +1702,20 @@ pub fn assemble(
     let m_b = params[15usize];
     let i_b2 = params[16usize];
     let i_b3 = params[17usize];
-    let m_c = params[18usize];
-    let i_c3 = params[19usize];
-    let l = params[20usize];
-    let d = params[21usize];
-    let h = params[22usize];
-    let g = params[23usize];
-    let k_x = params[24usize];
-    let d_x = params[25usize];
-    let k_y = params[26usize];
-    let d_y = params[27usize];
-    let k_theta_w = params[28usize];
-    let d_theta_w = params[29usize];
-    let k_psi_cp = params[30usize];
-    let d_psi_cp = params[31usize];
+    let l = params[18usize];
+    let d = params[19usize];
+    let g = params[20usize];
+    let k_x = params[21usize];
+    let d_x = params[22usize];
+    let k_y = params[23usize];
+    let d_y = params[24usize];
+    let k_theta_w = params[25usize];
+    let d_theta_w = params[26usize];
+    let k_psi_cp = params[27usize];
+    let d_psi_cp = params[28usize];
+    let m_c = params[29usize];
+    let i_c3 = params[30usize];
+    let h = params[31usize];
     m_out.fill(0.0);
     c_out.fill(0.0);
     k_out.fill(0.0);

@@ -268,22 +268,6 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             description: "bolster roll moment of inertia",
         },
         crate::model::Parameter {
-            name: "m_c",
-            symbol: "m_C",
-            unit: "slug",
-            dim: [1i32, -1i32, 2i32],
-            rad: 0i32,
-            description: "car body mass carried by the truck (pseudo car body)",
-        },
-        crate::model::Parameter {
-            name: "i_c3",
-            symbol: "I_C3",
-            unit: "slug*ft^2",
-            dim: [1i32, 1i32, 2i32],
-            rad: 0i32,
-            description: "car body roll moment of inertia about its centroid",
-        },
-        crate::model::Parameter {
             name: "l",
             symbol: "ℓ",
             unit: "ft",
@@ -298,14 +282,6 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             dim: [0i32, 1i32, 0i32],
             rad: 0i32,
             description: "half the lateral distance between the sideframes (and the primary and secondary springs)",
-        },
-        crate::model::Parameter {
-            name: "h",
-            symbol: "h",
-            unit: "ft",
-            dim: [0i32, 1i32, 0i32],
-            rad: 0i32,
-            description: "height of the car body centroid above the secondary springs",
         },
         crate::model::Parameter {
             name: "g",
@@ -419,11 +395,35 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             rad: -1i32,
             description: "wheelset interconnection bending damping",
         },
+        crate::model::Parameter {
+            name: "m_c",
+            symbol: "m_C",
+            unit: "slug",
+            dim: [1i32, -1i32, 2i32],
+            rad: 0i32,
+            description: "car body mass carried by the truck (pseudo car body)",
+        },
+        crate::model::Parameter {
+            name: "i_c3",
+            symbol: "I_C3",
+            unit: "slug*ft^2",
+            dim: [1i32, 1i32, 2i32],
+            rad: 0i32,
+            description: "car body roll moment of inertia about its centroid",
+        },
+        crate::model::Parameter {
+            name: "h",
+            symbol: "h",
+            unit: "ft",
+            dim: [0i32, 1i32, 0i32],
+            rad: 0i32,
+            description: "height of the car body centroid above the secondary springs",
+        },
     ],
     sets: &[
         crate::model::ParamSet {
             name: "mft",
-            base: None,
+            base: Some("table_4_1_truck"),
             source: "Table 4.1, pp. 83-84",
             values: &[
                 crate::model::SetValue {
@@ -519,23 +519,11 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
                     value: 2.8,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
                     value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
@@ -593,6 +581,18 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                 crate::model::SetValue {
                     value: 0.0,
                     source: "not printed in Table 4.1: no interconnection",
+                },
+                crate::model::SetValue {
+                    value: 551.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 6500.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 2.994,
+                    source: "Table 4.1, pp. 83-84",
                 },
             ],
         },
@@ -694,23 +694,11 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
                     value: 2.8,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
                     value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
@@ -768,6 +756,18 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                 crate::model::SetValue {
                     value: 0.0,
                     source: "not printed in Table 4.1: no interconnection",
+                },
+                crate::model::SetValue {
+                    value: 551.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 6500.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 2.994,
+                    source: "Table 4.1, pp. 83-84",
                 },
             ],
         },
@@ -869,23 +869,11 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
                     value: 2.8,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
                     value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
@@ -943,6 +931,18 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                 crate::model::SetValue {
                     value: 0.0,
                     source: "not printed in Table 4.1: no interconnection",
+                },
+                crate::model::SetValue {
+                    value: 551.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 6500.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 2.994,
+                    source: "Table 4.1, pp. 83-84",
                 },
             ],
         },
@@ -1044,23 +1044,11 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
                     value: 2.8,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
                     value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
@@ -1118,6 +1106,18 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                 crate::model::SetValue {
                     value: 0.0,
                     source: "not printed in Table 4.1: no interconnection",
+                },
+                crate::model::SetValue {
+                    value: 551.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 6500.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 2.994,
+                    source: "Table 4.1, pp. 83-84",
                 },
             ],
         },
@@ -1219,23 +1219,11 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
                     value: 2.8,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
                     value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
@@ -1293,6 +1281,18 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                 crate::model::SetValue {
                     value: 0.0,
                     source: "not printed in Table 4.1: no interconnection",
+                },
+                crate::model::SetValue {
+                    value: 551.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 6500.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 2.994,
+                    source: "Table 4.1, pp. 83-84",
                 },
             ],
         },
@@ -1394,23 +1394,11 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
                     value: 2.8,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
                     value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
@@ -1468,6 +1456,18 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                 crate::model::SetValue {
                     value: 0.0,
                     source: "not printed in Table 4.1: no interconnection",
+                },
+                crate::model::SetValue {
+                    value: 551.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 6500.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 2.994,
+                    source: "Table 4.1, pp. 83-84",
                 },
             ],
         },
@@ -1569,23 +1569,11 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
                     value: 2.8,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
                     value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
@@ -1643,6 +1631,18 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                 crate::model::SetValue {
                     value: 0.0,
                     source: "not printed in Table 4.1: no interconnection",
+                },
+                crate::model::SetValue {
+                    value: 551.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 6500.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 2.994,
+                    source: "Table 4.1, pp. 83-84",
                 },
             ],
         },
@@ -1744,23 +1744,11 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
                     value: 2.8,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
                     value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
@@ -1818,6 +1806,18 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                 crate::model::SetValue {
                     value: 0.0,
                     source: "not printed in Table 4.1: no interconnection",
+                },
+                crate::model::SetValue {
+                    value: 551.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 6500.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 2.994,
+                    source: "Table 4.1, pp. 83-84",
                 },
             ],
         },
@@ -2661,8 +2661,8 @@ fn check_0(params: &[f64]) -> f64 {
     let m_w = params[0usize];
     let m_s = params[18usize];
     let m_b = params[20usize];
-    let m_c = params[23usize];
-    let g = params[28usize];
+    let g = params[25usize];
+    let m_c = params[39usize];
     (1.0 / 2.0) * g * m_b + (1.0 / 2.0) * g * m_c + g * m_s + g * m_w
 }
 /// Fills M, C and K (row-major, n × n, every element written) for the
@@ -2702,25 +2702,25 @@ pub fn assemble(
     let m_b = params[20usize];
     let i_b2 = params[21usize];
     let i_b3 = params[22usize];
-    let m_c = params[23usize];
-    let i_c3 = params[24usize];
-    let l = params[25usize];
-    let d = params[26usize];
-    let h = params[27usize];
-    let g = params[28usize];
-    let k_zp = params[29usize];
-    let d_zp = params[30usize];
-    let k_x = params[31usize];
-    let d_x = params[32usize];
-    let k_y = params[33usize];
-    let d_y = params[34usize];
-    let k_theta_w = params[35usize];
-    let d_theta_w = params[36usize];
-    let k_psi_cp = params[37usize];
-    let d_psi_cp = params[38usize];
-    let k_xl = params[39usize];
-    let k_theta_l = params[40usize];
-    let d_theta_l = params[41usize];
+    let l = params[23usize];
+    let d = params[24usize];
+    let g = params[25usize];
+    let k_zp = params[26usize];
+    let d_zp = params[27usize];
+    let k_x = params[28usize];
+    let d_x = params[29usize];
+    let k_y = params[30usize];
+    let d_y = params[31usize];
+    let k_theta_w = params[32usize];
+    let d_theta_w = params[33usize];
+    let k_psi_cp = params[34usize];
+    let d_psi_cp = params[35usize];
+    let k_xl = params[36usize];
+    let k_theta_l = params[37usize];
+    let d_theta_l = params[38usize];
+    let m_c = params[39usize];
+    let i_c3 = params[40usize];
+    let h = params[41usize];
     m_out.fill(0.0);
     c_out.fill(0.0);
     k_out.fill(0.0);

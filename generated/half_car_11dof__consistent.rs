@@ -260,22 +260,6 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             description: "bolster roll moment of inertia",
         },
         crate::model::Parameter {
-            name: "m_c",
-            symbol: "m_C",
-            unit: "slug",
-            dim: [1i32, -1i32, 2i32],
-            rad: 0i32,
-            description: "car body mass carried by the truck (pseudo car body)",
-        },
-        crate::model::Parameter {
-            name: "i_c3",
-            symbol: "I_C3",
-            unit: "slug*ft^2",
-            dim: [1i32, 1i32, 2i32],
-            rad: 0i32,
-            description: "car body roll moment of inertia about its centroid",
-        },
-        crate::model::Parameter {
             name: "l",
             symbol: "ℓ",
             unit: "ft",
@@ -290,14 +274,6 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             dim: [0i32, 1i32, 0i32],
             rad: 0i32,
             description: "half the lateral distance between the sideframes (and the primary and secondary springs)",
-        },
-        crate::model::Parameter {
-            name: "h",
-            symbol: "h",
-            unit: "ft",
-            dim: [0i32, 1i32, 0i32],
-            rad: 0i32,
-            description: "height of the car body centroid above the secondary springs",
         },
         crate::model::Parameter {
             name: "g",
@@ -411,11 +387,35 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             rad: -1i32,
             description: "wheelset interconnection bending damping",
         },
+        crate::model::Parameter {
+            name: "m_c",
+            symbol: "m_C",
+            unit: "slug",
+            dim: [1i32, -1i32, 2i32],
+            rad: 0i32,
+            description: "car body mass carried by the truck (pseudo car body)",
+        },
+        crate::model::Parameter {
+            name: "i_c3",
+            symbol: "I_C3",
+            unit: "slug*ft^2",
+            dim: [1i32, 1i32, 2i32],
+            rad: 0i32,
+            description: "car body roll moment of inertia about its centroid",
+        },
+        crate::model::Parameter {
+            name: "h",
+            symbol: "h",
+            unit: "ft",
+            dim: [0i32, 1i32, 0i32],
+            rad: 0i32,
+            description: "height of the car body centroid above the secondary springs",
+        },
     ],
     sets: &[
         crate::model::ParamSet {
             name: "mft",
-            base: None,
+            base: Some("table_4_1_truck"),
             source: "Table 4.1, pp. 83-84",
             values: &[
                 crate::model::SetValue {
@@ -507,23 +507,11 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
                     value: 2.8,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
                     value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
@@ -581,6 +569,18 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                 crate::model::SetValue {
                     value: 0.0,
                     source: "not printed in Table 4.1: no interconnection",
+                },
+                crate::model::SetValue {
+                    value: 551.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 6500.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 2.994,
+                    source: "Table 4.1, pp. 83-84",
                 },
             ],
         },
@@ -678,23 +678,11 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
                     value: 2.8,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
                     value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
@@ -752,6 +740,18 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                 crate::model::SetValue {
                     value: 0.0,
                     source: "not printed in Table 4.1: no interconnection",
+                },
+                crate::model::SetValue {
+                    value: 551.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 6500.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 2.994,
+                    source: "Table 4.1, pp. 83-84",
                 },
             ],
         },
@@ -849,23 +849,11 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
                     value: 2.8,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
                     value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
@@ -923,6 +911,18 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                 crate::model::SetValue {
                     value: 0.0,
                     source: "not printed in Table 4.1: no interconnection",
+                },
+                crate::model::SetValue {
+                    value: 551.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 6500.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 2.994,
+                    source: "Table 4.1, pp. 83-84",
                 },
             ],
         },
@@ -1020,23 +1020,11 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
                     value: 2.8,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
                     value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
@@ -1094,6 +1082,18 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                 crate::model::SetValue {
                     value: 0.0,
                     source: "not printed in Table 4.1: no interconnection",
+                },
+                crate::model::SetValue {
+                    value: 551.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 6500.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 2.994,
+                    source: "Table 4.1, pp. 83-84",
                 },
             ],
         },
@@ -1191,23 +1191,11 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
                     value: 2.8,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
                     value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
@@ -1265,6 +1253,18 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                 crate::model::SetValue {
                     value: 0.0,
                     source: "not printed in Table 4.1: no interconnection",
+                },
+                crate::model::SetValue {
+                    value: 551.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 6500.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 2.994,
+                    source: "Table 4.1, pp. 83-84",
                 },
             ],
         },
@@ -1362,23 +1362,11 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
                     value: 2.8,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
                     value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
@@ -1436,6 +1424,18 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                 crate::model::SetValue {
                     value: 0.0,
                     source: "not printed in Table 4.1: no interconnection",
+                },
+                crate::model::SetValue {
+                    value: 551.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 6500.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 2.994,
+                    source: "Table 4.1, pp. 83-84",
                 },
             ],
         },
@@ -1533,23 +1533,11 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
                     value: 2.8,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
                     value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
@@ -1607,6 +1595,18 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                 crate::model::SetValue {
                     value: 0.0,
                     source: "not printed in Table 4.1: no interconnection",
+                },
+                crate::model::SetValue {
+                    value: 551.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 6500.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 2.994,
+                    source: "Table 4.1, pp. 83-84",
                 },
             ],
         },
@@ -1704,23 +1704,11 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
                     value: 2.8,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
                     value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
                     source: "Table 4.1, pp. 83-84",
                 },
                 crate::model::SetValue {
@@ -1778,6 +1766,18 @@ pub static MODEL: crate::model::Model = crate::model::Model {
                 crate::model::SetValue {
                     value: 0.0,
                     source: "not printed in Table 4.1: no interconnection",
+                },
+                crate::model::SetValue {
+                    value: 551.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 6500.0,
+                    source: "Table 4.1, pp. 83-84",
+                },
+                crate::model::SetValue {
+                    value: 2.994,
+                    source: "Table 4.1, pp. 83-84",
                 },
             ],
         },
@@ -2837,8 +2837,8 @@ fn check_0(params: &[f64]) -> f64 {
     let m_w = params[0usize];
     let m_s = params[17usize];
     let m_b = params[19usize];
-    let m_c = params[22usize];
-    let g = params[27usize];
+    let g = params[24usize];
+    let m_c = params[38usize];
     (1.0 / 2.0) * g * m_b + (1.0 / 2.0) * g * m_c + g * m_s + g * m_w
 }
 /// Fills M, C and K (row-major, n × n, every element written) for the
@@ -2877,25 +2877,25 @@ pub fn assemble(
     let m_b = params[19usize];
     let i_b2 = params[20usize];
     let i_b3 = params[21usize];
-    let m_c = params[22usize];
-    let i_c3 = params[23usize];
-    let l = params[24usize];
-    let d = params[25usize];
-    let h = params[26usize];
-    let g = params[27usize];
-    let k_zp = params[28usize];
-    let d_zp = params[29usize];
-    let k_x = params[30usize];
-    let d_x = params[31usize];
-    let k_y = params[32usize];
-    let d_y = params[33usize];
-    let k_theta_w = params[34usize];
-    let d_theta_w = params[35usize];
-    let k_psi_cp = params[36usize];
-    let d_psi_cp = params[37usize];
-    let k_xl = params[38usize];
-    let k_theta_l = params[39usize];
-    let d_theta_l = params[40usize];
+    let l = params[22usize];
+    let d = params[23usize];
+    let g = params[24usize];
+    let k_zp = params[25usize];
+    let d_zp = params[26usize];
+    let k_x = params[27usize];
+    let d_x = params[28usize];
+    let k_y = params[29usize];
+    let d_y = params[30usize];
+    let k_theta_w = params[31usize];
+    let d_theta_w = params[32usize];
+    let k_psi_cp = params[33usize];
+    let d_psi_cp = params[34usize];
+    let k_xl = params[35usize];
+    let k_theta_l = params[36usize];
+    let d_theta_l = params[37usize];
+    let m_c = params[38usize];
+    let i_c3 = params[39usize];
+    let h = params[40usize];
     m_out.fill(0.0);
     c_out.fill(0.0);
     k_out.fill(0.0);

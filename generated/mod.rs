@@ -18,6 +18,42 @@ pub mod half_car_11dof__consistent {
 pub mod half_car_11dof__c21_delta1 {
     include!(concat!(env!("OUT_DIR"), "/modelgen/half_car_11dof__c21_delta1.rs"));
 }
+pub mod vehicle_17dof {
+    include!(concat!(env!("OUT_DIR"), "/modelgen/vehicle_17dof.rs"));
+}
+pub mod vehicle_17dof__consistent {
+    include!(concat!(env!("OUT_DIR"), "/modelgen/vehicle_17dof__consistent.rs"));
+}
+pub mod vehicle_17dof__c21_delta1 {
+    include!(concat!(env!("OUT_DIR"), "/modelgen/vehicle_17dof__c21_delta1.rs"));
+}
+pub mod vehicle_19dof {
+    include!(concat!(env!("OUT_DIR"), "/modelgen/vehicle_19dof.rs"));
+}
+pub mod vehicle_19dof__consistent {
+    include!(concat!(env!("OUT_DIR"), "/modelgen/vehicle_19dof__consistent.rs"));
+}
+pub mod vehicle_19dof__c21_delta1 {
+    include!(concat!(env!("OUT_DIR"), "/modelgen/vehicle_19dof__c21_delta1.rs"));
+}
+pub mod vehicle_23dof {
+    include!(concat!(env!("OUT_DIR"), "/modelgen/vehicle_23dof.rs"));
+}
+pub mod vehicle_23dof__consistent {
+    include!(concat!(env!("OUT_DIR"), "/modelgen/vehicle_23dof__consistent.rs"));
+}
+pub mod vehicle_23dof__c21_delta1 {
+    include!(concat!(env!("OUT_DIR"), "/modelgen/vehicle_23dof__c21_delta1.rs"));
+}
+pub mod vehicle_9dof {
+    include!(concat!(env!("OUT_DIR"), "/modelgen/vehicle_9dof.rs"));
+}
+pub mod vehicle_9dof__consistent {
+    include!(concat!(env!("OUT_DIR"), "/modelgen/vehicle_9dof__consistent.rs"));
+}
+pub mod vehicle_9dof__c21_delta1 {
+    include!(concat!(env!("OUT_DIR"), "/modelgen/vehicle_9dof__c21_delta1.rs"));
+}
 pub mod wheelset_2dof {
     include!(concat!(env!("OUT_DIR"), "/modelgen/wheelset_2dof.rs"));
 }
@@ -44,6 +80,18 @@ pub static MODELS: &[&crate::model::Model] = &[
     &half_car_11dof::MODEL,
     &half_car_11dof__consistent::MODEL,
     &half_car_11dof__c21_delta1::MODEL,
+    &vehicle_17dof::MODEL,
+    &vehicle_17dof__consistent::MODEL,
+    &vehicle_17dof__c21_delta1::MODEL,
+    &vehicle_19dof::MODEL,
+    &vehicle_19dof__consistent::MODEL,
+    &vehicle_19dof__c21_delta1::MODEL,
+    &vehicle_23dof::MODEL,
+    &vehicle_23dof__consistent::MODEL,
+    &vehicle_23dof__c21_delta1::MODEL,
+    &vehicle_9dof::MODEL,
+    &vehicle_9dof__consistent::MODEL,
+    &vehicle_9dof__c21_delta1::MODEL,
     &wheelset_2dof::MODEL,
     &wheelset_2dof__consistent::MODEL,
     &wheelset_2dof__c21_delta1::MODEL,

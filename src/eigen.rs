@@ -103,7 +103,7 @@ pub fn eigen(n: usize, m: &[f64], c: &[f64], k: &[f64]) -> Result<Vec<Eigen>, Ei
     }
     let d = balance(&mut a);
     let EvdOutput { s_re, s_im, u } = run_evd(&a, true)?;
-    let mut u = u.ok_or(EigenError::NoConvergence)?;
+    let u = u.ok_or(EigenError::NoConvergence)?;
     let values = pair_values(&s_re, &s_im)?;
 
     let a_norm = frobenius(&a);
@@ -113,37 +113,39 @@ pub fn eigen(n: usize, m: &[f64], c: &[f64], k: &[f64]) -> Result<Vec<Eigen>, Ei
     // The check is there to catch a QR iteration that did not converge.
     let tol = VECTOR_RESIDUAL_TOL;
     // Residuals are checked on the balanced matrix; vectors are then scaled back.
-    let balanced_u = u.clone();
-    for i in 0..dim {
-        for j in 0..dim {
-            u[(i, j)] *= d[i];
-        }
-    }
+    let balanced_u = u;
     let mut out = Vec::with_capacity(dim);
     let mut j = 0;
     while j < dim {
         let (re, im) = values[j];
-        if s_im[j] == 0.0 {
-            let zb: Vec<(f64, f64)> = (0..dim).map(|i| (balanced_u[(i, j)], 0.0)).collect();
+        // faer's real eigenvector matrix: a real eigenvalue's vector in column j; a
+        // complex pair's vector (for s_re[j] + i·s_im[j]) as columns j and j+1.
+        let complex = s_im[j] != 0.0;
+        let mut zb: Vec<(f64, f64)> = (0..dim)
+            .map(|i| {
+                (
+                    balanced_u[(i, j)],
+                    if complex { balanced_u[(i, j + 1)] } else { 0.0 },
+                )
+            })
+            .collect();
+        if check_pair(&a, a_norm, REFINE_TOL, (re, im), &zb).is_err() {
+            zb = inverse_iteration(&a, a_norm, (re, im), &zb);
             check_pair(&a, a_norm, tol, (re, im), &zb)?;
-            let z: Vec<(f64, f64)> = (0..dim).map(|i| (u[(i, j)], 0.0)).collect();
-            out.push(make_eigen(n, re, im, &z));
-            j += 1;
-        } else {
-            // Complex pair: columns j and j+1 of faer's real eigenvector
-            // matrix hold the real and imaginary parts of the vector
-            // belonging to s_re[j] + i·s_im[j]; its conjugate belongs to the
-            // conjugate eigenvalue.
-            let zb: Vec<(f64, f64)> = (0..dim)
-                .map(|i| (balanced_u[(i, j)], balanced_u[(i, j + 1)]))
-                .collect();
-            check_pair(&a, a_norm, tol, (re, im), &zb)?;
-            let z: Vec<(f64, f64)> = (0..dim).map(|i| (u[(i, j)], u[(i, j + 1)])).collect();
-            out.push(make_eigen(n, re, im, &z));
+        }
+        let z: Vec<(f64, f64)> = zb
+            .iter()
+            .zip(&d)
+            .map(|(&(x, y), &di)| (x * di, y * di))
+            .collect();
+        out.push(make_eigen(n, re, im, &z));
+        if complex {
             let (re2, im2) = values[j + 1];
             let zc: Vec<(f64, f64)> = z.iter().map(|&(x, y)| (x, -y)).collect();
             out.push(make_eigen(n, re2, im2, &zc));
             j += 2;
+        } else {
+            j += 1;
         }
     }
 
@@ -227,8 +229,46 @@ fn balance(a: &mut Mat<f64>) -> Vec<f64> {
     d
 }
 
-/// Relative residual ‖Az − sz‖ / ((‖A‖ + |s|)‖z‖) above which an eigenpair is rejected.
+/// Relative residual ‖Az − sz‖ / ((‖A‖ + |s|)‖z‖) above which an eigenpair is
+/// rejected, after refinement. Near-repeated eigenvalues (two identical trucks,
+/// four identical wheelsets) can leave faer's eigenvectors with residuals of
+/// 1e-7 to 1e-2 while the eigenvalues pass the trace check to rounding; such
+/// vectors are refined by inverse iteration first.
 const VECTOR_RESIDUAL_TOL: f64 = 1e-8;
+/// Residual above which a vector is refined by inverse iteration.
+const REFINE_TOL: f64 = 1e-11;
+
+/// Two steps of inverse iteration on (A − sI), with s nudged off the eigenvalue
+/// so the factorisation stays regular: refines an eigenvector faer returned
+/// inaccurately for a near-repeated eigenvalue.
+fn inverse_iteration(
+    a: &Mat<f64>,
+    a_norm: f64,
+    s: (f64, f64),
+    z: &[(f64, f64)],
+) -> Vec<(f64, f64)> {
+    use faer::c64;
+    use faer::linalg::solvers::Solve;
+    let dim = a.nrows();
+    let nudge = 1e-9 * (a_norm + s.0.hypot(s.1));
+    let shift = c64::new(s.0 + nudge, s.1 + nudge);
+    let m = Mat::<c64>::from_fn(dim, dim, |i, j| {
+        c64::new(a[(i, j)], 0.0) - if i == j { shift } else { c64::new(0.0, 0.0) }
+    });
+    let lu = m.partial_piv_lu();
+    let mut x = Mat::<c64>::from_fn(dim, 1, |i, _| c64::new(z[i].0, z[i].1));
+    for _ in 0..2 {
+        x = lu.solve(&x);
+        let norm = (0..dim).map(|i| x[(i, 0)].norm()).fold(0.0, f64::max);
+        if !(norm.is_finite() && norm > 0.0) {
+            return z.to_vec();
+        }
+        for i in 0..dim {
+            x[(i, 0)] = x[(i, 0)] / norm;
+        }
+    }
+    (0..dim).map(|i| (x[(i, 0)].re, x[(i, 0)].im)).collect()
+}
 
 fn residual_tolerance(dim: usize) -> f64 {
     1e3 * f64::EPSILON * (dim as f64).max(1.0)

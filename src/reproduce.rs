@@ -297,6 +297,7 @@ pub fn chapter3() -> Result<Vec<Case>, Error> {
 pub fn all_cases() -> Result<Vec<Case>, Error> {
     let mut cases = chapter3()?;
     cases.extend(chapter4()?);
+    cases.extend(chapter5()?);
     Ok(cases)
 }
 
@@ -775,4 +776,240 @@ pub fn run(json: bool) -> Result<String, Error> {
     } else {
         cases_text(&cases)
     })
+}
+
+fn speed_of(c: &Option<(f64, f64, Option<analysis::Mode>)>) -> f64 {
+    match c {
+        Some((v, _, Some(_))) => *v,
+        _ => f64::NAN,
+    }
+}
+
+/// A relative change (per cent) stated by the report, computed from two runs.
+#[allow(clippy::too_many_arguments)]
+fn relative_case(
+    id: &'static str,
+    reference: &'static str,
+    quantity: String,
+    report_pct: f64,
+    report_text: &str,
+    tol_pct: f64,
+    ours: (f64, f64),
+    hypotheses: Vec<Hypothesis>,
+    note: &str,
+) -> Case {
+    let pct = 100.0 * (ours.0 / ours.1 - 1.0);
+    Case {
+        chapter: 5,
+        id,
+        reference,
+        quantity,
+        report: report_text.into(),
+        ours: format!("{pct:+.1} % ({:.2} against {:.2} mph)", ours.0, ours.1),
+        difference: format!("{:+.1} points", pct - report_pct),
+        tolerance: if tol_pct <= 2.0 {
+            "±2 points (read off the figure)"
+        } else {
+            "±3 points (read off the figure)"
+        },
+        verdict: if (pct - report_pct).abs() <= tol_pct {
+            Verdict::Reproduced
+        } else {
+            Verdict::NotReproduced
+        },
+        hypotheses,
+        note: note.into(),
+    }
+}
+
+/// Chapter 5: the flexible car body (relative results; the figures' absolute
+/// speeds are not legible in this copy).
+pub fn chapter5() -> Result<Vec<Case>, Error> {
+    let mut cases = Vec::new();
+    let hi = 200.0;
+    let stiff = |r: f64| scale_overrides(&[("k_flex", r), ("k_tor", r)]);
+    let rigid_axle = scale_overrides(&[("k_ax", RIGID_AXLE)]);
+    let v = |m: &str, set: &str, ov: &[Override]| -> Result<f64, Error> {
+        Ok(speed_of(&critical_of(m, set, ov, hi)?))
+    };
+
+    for (id, set, name) in [
+        ("5.figure-5.4-light", "hopper_empty_new", "light"),
+        ("5.figure-5.4-heavy", "hopper_loaded_new", "heavy"),
+    ] {
+        let flex = v("vehicle_23dof", set, &[])?;
+        let rigid = v("vehicle_9dof", set, &[])?;
+        let flex_r = v("vehicle_23dof", set, &rigid_axle)?;
+        let v19 = v("vehicle_19dof", set, &[])?;
+        cases.push(relative_case(
+            id,
+            "Figure 5.4, p. 128",
+            format!("{name} hopper car, new wheels: flexible car body (nominal stiffness) against the rigid 9 DOF car"),
+            -2.0,
+            "about 2 % below",
+            2.0,
+            (flex, rigid),
+            vec![
+                Hypothesis { name: "rigid axles (k_AX × 1000)".into(), result: format!("{:+.1} %", 100.0 * (flex_r / rigid - 1.0)) },
+                Hypothesis { name: "vehicle_19dof (rigid axles by construction)".into(), result: format!("{:+.1} %", 100.0 * (v19 / rigid - 1.0)) },
+            ],
+            "The 19 DOF vehicle (rigid axles, flexible body) is within 1 % of the 9 DOF car: the difference is the axles' torsion, as in Chapter 4.",
+        ));
+        let soft = v("vehicle_23dof", set, &stiff(0.01))?;
+        cases.push(relative_case(
+            if name == "light" { "5.figure-5.4-light-1pct" } else { "5.figure-5.4-heavy-1pct" },
+            "Figure 5.4, p. 128",
+            format!("{name} hopper car: car body stiffness 1 % of nominal against the rigid 9 DOF car"),
+            -10.0,
+            "about 10 % below",
+            3.0,
+            (soft, rigid),
+            vec![Hypothesis { name: "rigid axles".into(), result: format!("{:+.1} %", 100.0 * (v("vehicle_23dof", set, &[stiff(0.01), rigid_axle.clone()].concat())? / rigid - 1.0)) }],
+            "Not understood: for the heavy hopper the least stable mode at 1 % stiffness is another one than at nominal stiffness, and its crossing lies far higher.",
+        ));
+    }
+
+    // Figure 5.7: Heumann wheels against new wheels.
+    for (id, new, heu, name, model, report_pct) in [
+        (
+            "5.figure-5.7-flexible-light",
+            "hopper_empty_new",
+            "hopper_empty_heumann",
+            "flexible light hopper",
+            "vehicle_23dof",
+            10.0,
+        ),
+        (
+            "5.figure-5.7-flexible-heavy",
+            "hopper_loaded_new",
+            "hopper_loaded_heumann",
+            "flexible heavy hopper",
+            "vehicle_23dof",
+            6.0,
+        ),
+        (
+            "5.figure-5.7-rigid-light",
+            "hopper_empty_new",
+            "hopper_empty_heumann",
+            "rigid light hopper (9 DOF)",
+            "vehicle_9dof",
+            3.0,
+        ),
+        (
+            "5.figure-5.7-rigid-heavy",
+            "hopper_loaded_new",
+            "hopper_loaded_heumann",
+            "rigid heavy hopper (9 DOF)",
+            "vehicle_9dof",
+            3.0,
+        ),
+    ] {
+        let (a, b) = (v(model, heu, &[])?, v(model, new, &[])?);
+        let (ac, bc) = (
+            v(&format!("{model}/consistent"), heu, &[])?,
+            v(&format!("{model}/consistent"), new, &[])?,
+        );
+        cases.push(relative_case(
+            id,
+            "Figure 5.7, p. 131",
+            format!("{name}: Heumann wheel profiles against new wheels"),
+            report_pct,
+            &format!("about {report_pct} % above"),
+            3.0,
+            (a, b),
+            vec![Hypothesis { name: "consistent (Lagrange rows)".into(), result: format!("{:+.1} %", 100.0 * (ac / bc - 1.0)) }],
+            "With Table 5.1's Heumann quantities (λ1 = 0.31, Δ1 = a1 = 0.12, δ0 = 0.07) the sixfold conicity outweighs the gravitational stiffness W_APP (Δ1 + a1)/a, which is small against the roller-bearing trucks' primary stiffness; the report attributes its rise to the contact-angle-difference effect (p. 132).",
+        ));
+    }
+
+    // Figure 5.9: the flat car's torsional stiffness.
+    let tor = |r: f64| scale_overrides(&[("k_tor", r)]);
+    let heavy: Vec<f64> = [0.01, 1.0, 10.0]
+        .iter()
+        .map(|&r| v("vehicle_23dof", "flat_loaded_new", &tor(r)))
+        .collect::<Result<_, _>>()?;
+    let ok = heavy
+        .iter()
+        .zip([87.0, 93.0, 73.0])
+        .all(|(a, b)| (a - b).abs() <= 3.0);
+    cases.push(Case {
+        chapter: 5,
+        id: "5.figure-5.9-heavy-flat",
+        reference: "Figure 5.9, p. 135",
+        quantity: "heavy flat car: critical speed at torsional stiffness 1 %, 100 % and 1000 % of nominal".into(),
+        report: "about 87, 93 and 73 mph".into(),
+        ours: format!("{:.1}, {:.1} and {:.1} mph", heavy[0], heavy[1], heavy[2]),
+        difference: format!("{:+.1}, {:+.1}, {:+.1} mph", heavy[0] - 87.0, heavy[1] - 93.0, heavy[2] - 73.0),
+        tolerance: "±3 mph (read off the figure)",
+        verdict: if ok { Verdict::Reproduced } else { Verdict::NotReproduced },
+        hypotheses: vec![Hypothesis {
+            name: "rigid axles".into(),
+            result: format!("{:.1} mph at nominal", v("vehicle_23dof", "flat_loaded_new", &rigid_axle)?),
+        }],
+        note: format!(
+            "The shape follows the report's, an optimum near nominal torsional stiffness (ours relative to nominal {:.3} and {:.3}, the report's {:.3} and {:.3}), about 14 % low throughout. Table 5.1 lists no secondary vertical change for the loaded flat car, so Table 4.1's k_Y stands.",
+            heavy[0] / heavy[1],
+            heavy[2] / heavy[1],
+            87.0 / 93.0,
+            73.0 / 93.0
+        ),
+    });
+    let light: Vec<f64> = [0.01, 10.0]
+        .iter()
+        .map(|&r| v("vehicle_23dof", "flat_empty_new", &tor(r)))
+        .collect::<Result<_, _>>()?;
+    cases.push(relative_case(
+        "5.figure-5.9-light-flat",
+        "Figure 5.9, p. 135",
+        "light flat car: critical speed at 1000 % against 1 % of nominal torsional stiffness"
+            .into(),
+        -1.6,
+        "-1.6 %",
+        2.0,
+        (light[1], light[0]),
+        vec![],
+        "",
+    ));
+
+    // Heavy against light cars (p. 137).
+    let (hl, hh) = (
+        v("vehicle_23dof", "hopper_empty_new", &[])?,
+        v("vehicle_23dof", "hopper_loaded_new", &[])?,
+    );
+    let (fl, fh) = (
+        v("vehicle_23dof", "flat_empty_new", &[])?,
+        v("vehicle_23dof", "flat_loaded_new", &[])?,
+    );
+    let most = (100.0 * (hh / hl - 1.0)).max(100.0 * (fh / fl - 1.0));
+    cases.push(Case {
+        chapter: 5,
+        id: "5.heavy-vs-light",
+        reference: "p. 137",
+        quantity: "heavy cars against light cars (hopper, flat), new wheels".into(),
+        report: "heavy up to 75 % above light".into(),
+        ours: format!(
+            "hopper {:+.1} %, flat {:+.1} %",
+            100.0 * (hh / hl - 1.0),
+            100.0 * (fh / fl - 1.0)
+        ),
+        difference: format!("largest {most:+.1} % against 75 %"),
+        tolerance: "±10 points ('up to')",
+        verdict: if (most - 75.0).abs() <= 10.0 {
+            Verdict::Reproduced
+        } else {
+            Verdict::NotReproduced
+        },
+        hypotheses: vec![Hypothesis {
+            name: "rigid axles, hopper".into(),
+            result: format!(
+                "{:+.1} %",
+                100.0
+                    * (v("vehicle_23dof", "hopper_loaded_new", &rigid_axle)?
+                        / v("vehicle_23dof", "hopper_empty_new", &rigid_axle)?
+                        - 1.0)
+            ),
+        }],
+        note: "The loaded hopper gains about 52 %; the report's 75 % is its largest gain over all its cases, some of which (Figure 5.10's loadings) railstab does not yet run.".into(),
+    });
+    Ok(cases)
 }

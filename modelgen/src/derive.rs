@@ -153,19 +153,27 @@ fn attach_maps(kin: &Kin, a: &Attach, mirror: bool) -> ([Lin; 6], [Lin; 6]) {
     }
 }
 
-/// Geometric stiffness of a force `f` fixed in space acting at `r` (from the
-/// root origin) on a body whose rotation vector has maps `tr` (test) and `jr`
-/// (kinematic): from U = -f·(½ θ×(θ×r)) = -½[(f·θ)(θ·r) - (f·r)(θ·θ)],
-/// K = -½[(f·θT)⊗(r·θJ) + (r·θT)⊗(f·θJ)] + (f·r) θT⊗θJ.
+/// Geometric stiffness of a vertical force `f` (fixed in space) acting at `r`
+/// (from the root origin) on a body with rotation maps `t` (test) and `j`
+/// (kinematic). Yaw is about the vertical and taken first (as the report's
+/// angles are), so it changes no height; roll and spin (pitch) about the yawed
+/// body axes raise the point by ½ θh×(θh×r) with θh their horizontal rotation:
+/// U = -f·(½ θh×(θh×r)), K = -½[(f·θh)⊗(r·θh) + (r·θh)⊗(f·θh)] + (f·r) θh⊗θh.
 fn add_geometric(k: &mut Sparse, f: &[Expr; 3], r: &[Expr; 3], t: &[Lin; 6], j: &[Lin; 6]) {
+    let horizontal = |m: &[Lin; 6]| -> [Lin; 6] {
+        let mut h = m.clone();
+        h[4] = Lin::new();
+        h
+    };
+    let (t, j) = (horizontal(t), horizontal(j));
     let dot = |v: &[Expr; 3], m: &[Lin; 6]| -> Lin {
         (0..3).fold(Lin::new(), |acc, c| {
             lin_add(&acc, &lin_scale(&m[3 + c], &v[c]))
         })
     };
     let half = Expr::constant(crate::expr::Rational::new(-1, 2));
-    add_outer(k, &half, &dot(f, t), &dot(r, j));
-    add_outer(k, &half, &dot(r, t), &dot(f, j));
+    add_outer(k, &half, &dot(f, &t), &dot(r, &j));
+    add_outer(k, &half, &dot(r, &t), &dot(f, &j));
     let fr = f[0].mul(&r[0]).add(&f[1].mul(&r[1])).add(&f[2].mul(&r[2]));
     for c in 3..6 {
         add_outer(k, &fr, &t[c], &j[c]);
@@ -330,7 +338,7 @@ pub fn derive(model: &Model, variant: Option<&str>) -> Result<Derived, Vec<Diagn
         .filter(|(_, p)| used.contains(p.name.as_str()))
         .map(|(i, _)| i)
         .collect();
-    for set in &model.sets {
+    for set in model.sets.iter().filter(|s| !s.partial) {
         let missing: Vec<&str> = out
             .used_params
             .iter()

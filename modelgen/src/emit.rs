@@ -166,6 +166,7 @@ pub fn rust_module(model: &Model, d: &Derived) -> String {
     let sets: Vec<TokenStream> = model
         .sets
         .iter()
+        .filter(|s| !s.partial)
         .map(|s| {
             let (nm, src) = (str_lit(&s.name), str_lit(&s.source));
             let base = match &s.base {

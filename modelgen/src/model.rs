@@ -80,6 +80,8 @@ pub struct SetValue {
 #[derive(Clone, Debug)]
 pub struct ParamSet {
     pub name: String,
+    /// A base for other sets only: not checked for completeness, not emitted.
+    pub partial: bool,
     pub base: Option<String>,
     pub source: String,
     pub values: BTreeMap<String, SetValue>,
@@ -663,6 +665,7 @@ pub fn resolve(root: &Path, rel: &str) -> Result<Model, Vec<Diagnostic>> {
             }
             Item::Set {
                 name,
+                partial,
                 base,
                 source,
                 entries,
@@ -752,6 +755,7 @@ pub fn resolve(root: &Path, rel: &str) -> Result<Model, Vec<Diagnostic>> {
                 set_index.insert(name.text.clone(), model.sets.len());
                 model.sets.push(ParamSet {
                     name: name.text.clone(),
+                    partial: *partial,
                     base: base.as_ref().map(|b| b.text.clone()),
                     source: source.clone(),
                     values,
@@ -890,8 +894,8 @@ pub fn resolve(root: &Path, rel: &str) -> Result<Model, Vec<Diagnostic>> {
                 if e.spring.is_none() && e.damper.is_none() && e.preload.is_none() {
                     r.err(&e.name.span, format!("found element `{}` with neither `spring`, `damper` nor `preload`, expected at least one", e.name.text));
                 }
-                if e.preload.is_some() && dir.is_some_and(|d| d >= 3) {
-                    r.err(&e.name.span, format!("found `preload` on the rotational element `{}`, expected it on a lateral, vertical or longitudinal element", e.name.text));
+                if e.preload.is_some() && dir.is_some_and(|d| d != 1) {
+                    r.err(&e.name.span, format!("found `preload` on the non-vertical element `{}`, expected it on a vertical element (the gravitational stiffness is derived for vertical forces)", e.name.text));
                 }
                 let count = match &e.count {
                     Some(c) => r.expr(c, Scope::Params),

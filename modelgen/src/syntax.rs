@@ -280,8 +280,10 @@ pub enum Item {
         unit: UnitAst,
         doc: String,
     },
+    /// `set NAME [partial] [: BASE] "source" { … }`; a partial set only serves as a base.
     Set {
         name: Name,
+        partial: bool,
         base: Option<Name>,
         source: String,
         entries: Vec<SetEntry>,
@@ -579,6 +581,27 @@ impl Parser<'_> {
                                 }
                                 toks
                             }
+                            // A parenthesised group: a placeholder the including block substituted.
+                            Tok::Punct('(') => {
+                                let mut depth = 0i32;
+                                let mut group = Vec::new();
+                                loop {
+                                    let t = self.bump();
+                                    match t.tok {
+                                        Tok::Punct('(') => depth += 1,
+                                        Tok::Punct(')') => depth -= 1,
+                                        Tok::Newline | Tok::Eof => {
+                                            return self.error("`)` closing the expression");
+                                        }
+                                        _ => {}
+                                    }
+                                    group.push(t);
+                                    if depth == 0 {
+                                        break;
+                                    }
+                                }
+                                group
+                            }
                             _ => return self.error("a name, a number or a quoted expression"),
                         };
                         subst.push((name, value));
@@ -694,6 +717,12 @@ impl Parser<'_> {
 
     fn set(&mut self) -> PResult<Item> {
         let name = self.name("the set's name")?;
+        let partial = if self.is_keyword("partial") {
+            self.bump();
+            true
+        } else {
+            false
+        };
         let base = if self.is_punct(':') {
             self.bump();
             Some(self.name("the base set's name")?)
@@ -742,6 +771,7 @@ impl Parser<'_> {
         })?;
         Ok(Item::Set {
             name,
+            partial,
             base,
             source,
             entries,

@@ -7,7 +7,11 @@
 #
 # Include with:
 #   TF, SFL, SFR, BO   names of the truck frame and its two sideframes, and the bolster
-#   CB                 the car body the bolster rides on;  ZB  the truck's position on it
+#   CB                 the car body the bolster rides on; BY, BZ the bolster's vertical
+#                      and longitudinal offset from that body's origin
+#   CARRIED            the mass the two spring groups carry (car body share and bolster)
+#   SPH                height of the secondary spring groups (0: zero height, Chapter 4)
+#   CBYAW              the yaw of the car body the bolster rides on (0 for the pseudo car body)
 #   XT, PSIT, PSIW     truck lateral, yaw and warp coordinates
 #   XW1A, XW2A         absolute lateral displacements of the front and rear wheelsets
 
@@ -37,19 +41,19 @@ body SFR on TF at (-d, 0, 0) {
 }
 
 # The bolster moves laterally and rolls with the car body, at the level of the
-# secondary springs, h below the car body's centroid; it stays parallel to the
-# lines through the sideframe ends.
-body BO on CB at (0, -h, ZB) {
+# secondary springs; it stays parallel to the lines through the sideframe ends.
+body BO on CB at (0, BY, BZ) {
   mass m_b
   inertia yaw i_b2
   inertia roll i_b3
   weight m_b*g
-  motion yaw = PSIT + PSIW
+  motion yaw = PSIT + PSIW - CBYAW
 }
 
+# Spring groups of height SPH stand on the sideframes and carry the bolster.
 element secondary_lateral {
   direction lateral
-  between BO at (d, 0, 0) and TF at (d, 0, 0)
+  between BO at (d, 0, 0) and TF at (d, -SPH, 0)
   spring k_x
   damper d_x
   pair
@@ -61,7 +65,7 @@ element secondary_vertical {
   between BO at (d, 0, 0) and TF at (d, 0, 0)
   spring k_y
   damper d_y
-  preload (m_c + m_b)*g/2
+  preload CARRIED*g/2
   pair
 }
 

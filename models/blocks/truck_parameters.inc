@@ -1,17 +1,13 @@
-# Parameters of the general truck block and the pseudo car body (Chapter 4,
-# Appendix B), report symbols in snake case. Included once, after
-# blocks/wheelset_parameters.inc.
+# Parameters of the general truck block (Chapter 4, Appendix B), report symbols in
+# snake case. Included once, after blocks/wheelset_parameters.inc.
 
 parameter m_s       "m_S"    slug         "mass of one sideframe"
 parameter i_s2      "I_S2"   slug*ft^2    "yaw moment of inertia of one sideframe"
 parameter m_b       "m_B"    slug         "bolster mass"
 parameter i_b2      "I_B2"   slug*ft^2    "bolster yaw moment of inertia"
 parameter i_b3      "I_B3"   slug*ft^2    "bolster roll moment of inertia"
-parameter m_c       "m_C"    slug         "car body mass carried by the truck (pseudo car body)"
-parameter i_c3      "I_C3"   slug*ft^2    "car body roll moment of inertia about its centroid"
 parameter l         "ℓ"      ft           "half the truck wheelbase"
 parameter d         "d"      ft           "half the lateral distance between the sideframes (and the primary and secondary springs)"
-parameter h         "h"      ft           "height of the car body centroid above the secondary springs"
 parameter g         "g"      ft/s^2       "acceleration of gravity"
 parameter k_zp      "k_ZP"   lb/ft        "longitudinal primary stiffness, per journal"
 parameter d_zp      "D_ZP"   lb*s/ft      "longitudinal primary damping, per journal"
@@ -27,6 +23,3 @@ parameter k_xl      "k_XL"   lb/ft        "wheelset interconnection shear stiffn
 parameter k_theta_l "k_θL"   lb*ft/rad    "wheelset interconnection bending stiffness"
 parameter d_theta_l "D_θL"   lb*ft*s/rad  "wheelset interconnection bending damping"
 
-# The axle load is a parameter, as the report prints it; its consistency with the
-# masses it carries is checked (`railstab params` warns beyond 1 %).
-check w_app = m_w*g + (m_c + m_b + 2*m_s)*g/2 within 0.01 "W_APP = m_W g + W'_APP (Appendix A, p. 172): each axle carries its wheelset and half the truck's share of the car body, the bolster and the sideframes"

@@ -121,6 +121,8 @@ fn reproduce_snapshot() {
             "4.rigid-truck",
             "4.rigid-truck-centre-plate",
             "4.figure-4.11-axle",
+            "5.figure-5.4-light",
+            "5.figure-5.9-light-flat",
         ]
     );
     let explained: Vec<&str> = cases

@@ -2,6 +2,7 @@
 
 mod chapter3;
 mod chapter4;
+mod chapter5;
 mod cli;
 mod diagnostics;
 mod generator;

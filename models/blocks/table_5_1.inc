@@ -1,0 +1,141 @@
+# Table 5.1 (report pp. 124-126), NOMINAL DESIGN PARAMETERS FOR COMPLETE VEHICLE
+# MODEL: "changes and additions to the nominal design parameters for the 11 DOF
+# model"; the rest is Table 4.1. The trucks are the nominal roller bearing
+# configuration (k_XP 2.9e7 lb/ft, k_ZP 3.8e7 lb/ft) and the creep coefficients
+# half of Kalker's (p. 120). Needs blocks/table_4_1.inc (set table_4_1_truck).
+#
+# Readings: m_C, I_C2, I_C3 are the whole car body's (the 11 DOF pseudo car body
+# is half the empty hopper: 551 = 1102/2 slug, 6500 = 13,000/2 slug·ft²). The
+# hopper's k_FLEX is printed once, 4.77e8 lb·ft/rad (6.46e8 N·m/rad), the other
+# value is garbled; the car body's structure is the same empty and loaded, as for
+# the flat car's 1.0e11 twice, so both hopper sets take it. The loaded hopper's
+# D_FLEX reads 3.45e6 lb·ft·s/rad beside an SI twin of 4.68e5 N·m·s/rad, which is
+# 3.45e5 lb·ft·s/rad; 3.45e5 is taken (the set hopper_loaded_new_dflex_3_45e6
+# holds the other reading). The yaw dampers follow Table 4.1's assignment
+# (the larger to the warp, D_θW; the smaller to the centre plate, D_ψCP).
+
+set table_5_1_common partial : table_4_1_truck "Table 5.1, pp. 124-126 (with Table 4.1)" {
+  k_xp      = 2.9e7     lb/ft
+  k_zp      = 3.8e7     lb/ft
+  k_sp      = 0.0       lb*ft/rad
+  d_sp      = 0.0       lb*ft*s/rad
+  delta1    = 0.0
+  delta0    = 0.05
+  a1        = 0.05
+  lambda1   = 0.05
+}
+
+set hopper_empty_new : table_5_1_common "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels" {
+  m_c       = 1102      slug
+  i_c2      = 234000    slug*ft^2
+  i_c3      = 13000     slug*ft^2
+  h         = 2.994     ft
+  h_cg      = 2.994     ft
+  h_sp      = 0.824     ft
+  b0        = 8.425     ft
+  l_car     = 16.85     ft
+  k_x       = 24000     lb/ft
+  k_theta_w = 4.011e6   lb*ft/rad
+  k_flex    = 4.77e8    lb*ft/rad
+  k_tor     = 3.631e6   lb*ft/rad
+  d_theta_w = 9318      lb*ft*s/rad
+  d_psi_cp  = 2409      lb*ft*s/rad
+  d_flex    = 1.73e5    lb*ft*s/rad
+  d_tor     = 4346.0    lb*ft*s/rad
+  f11       = 4.973e5   lb
+  f12       = 2.30e3    lb*ft
+  f22       = 38.75     lb*ft^2
+  f33       = 5.763e5   lb
+  w_app     = 12695     lb
+}
+
+set hopper_loaded_new : table_5_1_common "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels" {
+  m_c       = 6282      slug
+  i_c2      = 1.07e6    slug*ft^2
+  i_c3      = 87700     slug*ft^2
+  h         = 4.620     ft
+  h_cg      = 4.620     ft
+  h_sp      = 0.667     ft
+  b0        = 8.425     ft
+  l_car     = 16.85     ft
+  k_x       = 1.103e5   lb/ft
+  k_theta_w = 4.61e6    lb*ft/rad
+  k_flex    = 4.77e8    lb*ft/rad
+  k_tor     = 2.07e7    lb*ft/rad
+  d_theta_w = 44660     lb*ft*s/rad
+  d_psi_cp  = 13733     lb*ft*s/rad
+  d_flex    = 3.45e5    lb*ft*s/rad
+  d_tor     = 26900.0   lb*ft*s/rad
+  f11       = 1.60e6    lb
+  f12       = 1.556e4   lb*ft
+  f22       = 168.00    lb*ft^2
+  f33       = 1.74e6    lb
+  w_app     = 54394     lb
+}
+
+set hopper_loaded_new_dflex_3_45e6 : hopper_loaded_new "Table 5.1: the loaded hopper's D_FLEX as its US-unit column prints it (3.45e6), against its SI twin" {
+  d_flex    = 3.45e6    lb*ft*s/rad
+}
+
+# Heumann profiles (amplitude 0.3 in), hopper car only.
+set hopper_empty_heumann : hopper_empty_new "Table 5.1, p. 126: hopper car, empty, Heumann wheel profiles (amplitude 0.3 in)" {
+  delta1    = 0.12
+  delta0    = 0.07
+  a1        = 0.12
+  lambda1   = 0.31
+}
+
+set hopper_loaded_heumann : hopper_loaded_new "Table 5.1, p. 126: hopper car, loaded, Heumann wheel profiles (amplitude 0.3 in)" {
+  delta1    = 0.12
+  delta0    = 0.07
+  a1        = 0.12
+  lambda1   = 0.31
+}
+
+set flat_empty_new : table_5_1_common "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels" {
+  m_c       = 1718      slug
+  i_c2      = 1.146e6   slug*ft^2
+  i_c3      = 117000    slug*ft^2
+  h         = 0.0       ft
+  h_cg      = 0.0       ft
+  h_sp      = 0.805     ft
+  b0        = 16.52     ft
+  l_car     = 33.04     ft
+  k_x       = 33132     lb/ft
+  k_theta_w = 3.893e6   lb*ft/rad
+  k_flex    = 1.0e11    lb*ft/rad
+  k_tor     = 5.033e5   lb*ft/rad
+  d_theta_w = 13060     lb*ft*s/rad
+  d_psi_cp  = 3756      lb*ft*s/rad
+  d_flex    = 5.204e6   lb*ft*s/rad
+  d_tor     = 15350     lb*ft*s/rad
+  f11       = 7.585e5   lb
+  f12       = 5.051e3   lb*ft
+  f22       = 37.4      lb*ft^2
+  f33       = 8.196e5   lb
+  w_app     = 17650     lb
+}
+
+set flat_loaded_new : table_5_1_common "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels" {
+  m_c       = 6358      slug
+  i_c2      = 4.24e6    slug*ft^2
+  i_c3      = 312200    slug*ft^2
+  h         = 0.0       ft
+  h_cg      = 7.36      ft
+  h_sp      = 0.665     ft
+  b0        = 16.52     ft
+  l_car     = 33.04     ft
+  k_x       = 1.116e5   lb/ft
+  k_theta_w = 4.610e6   lb*ft/rad
+  k_flex    = 1.0e11    lb*ft/rad
+  k_tor     = 5.033e6   lb*ft/rad
+  d_theta_w = 45189     lb*ft*s/rad
+  d_psi_cp  = 13898     lb*ft*s/rad
+  d_flex    = 1.002e7   lb*ft*s/rad
+  d_tor     = 36365     lb*ft*s/rad
+  f11       = 1.617e6   lb
+  f12       = 1.574e4   lb*ft
+  f22       = 170.0     lb*ft^2
+  f33       = 1.748e6   lb
+  w_app     = 55000     lb
+}
