@@ -264,7 +264,7 @@ fn inverse_iteration(
             return z.to_vec();
         }
         for i in 0..dim {
-            x[(i, 0)] = x[(i, 0)] / norm;
+            x[(i, 0)] /= norm;
         }
     }
     (0..dim).map(|i| (x[(i, 0)].re, x[(i, 0)].im)).collect()
