@@ -18,6 +18,15 @@ pub mod half_car_11dof__consistent {
 pub mod half_car_11dof__c21_delta1 {
     include!(concat!(env!("OUT_DIR"), "/modelgen/half_car_11dof__c21_delta1.rs"));
 }
+pub mod two_axle_wagon {
+    include!(concat!(env!("OUT_DIR"), "/modelgen/two_axle_wagon.rs"));
+}
+pub mod two_axle_wagon__consistent {
+    include!(concat!(env!("OUT_DIR"), "/modelgen/two_axle_wagon__consistent.rs"));
+}
+pub mod two_axle_wagon__c21_delta1 {
+    include!(concat!(env!("OUT_DIR"), "/modelgen/two_axle_wagon__c21_delta1.rs"));
+}
 pub mod vehicle_17dof {
     include!(concat!(env!("OUT_DIR"), "/modelgen/vehicle_17dof.rs"));
 }
@@ -80,6 +89,9 @@ pub static MODELS: &[&crate::model::Model] = &[
     &half_car_11dof::MODEL,
     &half_car_11dof__consistent::MODEL,
     &half_car_11dof__c21_delta1::MODEL,
+    &two_axle_wagon::MODEL,
+    &two_axle_wagon__consistent::MODEL,
+    &two_axle_wagon__c21_delta1::MODEL,
     &vehicle_17dof::MODEL,
     &vehicle_17dof__consistent::MODEL,
     &vehicle_17dof__c21_delta1::MODEL,

@@ -175,7 +175,33 @@ fn models_lists_every_model() {
         "wheelset_3dof",
         "wheelset_3dof/consistent",
         "wheelset_3dof/c21_delta1",
+        "half_car_11dof",
+        "ball_joint_5dof",
+        "vehicle_23dof",
+        "vehicle_19dof",
+        "vehicle_17dof",
+        "vehicle_9dof",
+        "two_axle_wagon",
     ] {
         assert!(names.contains(&n), "{n} in {names:?}");
+    }
+}
+
+/// Every built-in model and parameter set runs `critical` (issue: each named model
+/// and set runs from a clean clone), the new topology included.
+#[test]
+fn every_model_and_set_runs_critical() {
+    let v = json(&["models", "--json"]);
+    for m in v["models"].as_array().expect("models") {
+        if m["variant"].is_object() {
+            continue;
+        }
+        let name = m["name"].as_str().expect("name");
+        for s in m["sets"].as_array().expect("sets") {
+            let set = s["name"].as_str().expect("set");
+            let c = json(&["critical", name, "--params", set, "--speeds", "1..250mph", "--json"]);
+            assert_eq!(c["model"], name);
+            assert!(c["crossings"].is_array());
+        }
     }
 }
