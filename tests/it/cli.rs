@@ -199,7 +199,15 @@ fn every_model_and_set_runs_critical() {
         let name = m["name"].as_str().expect("name");
         for s in m["sets"].as_array().expect("sets") {
             let set = s["name"].as_str().expect("set");
-            let c = json(&["critical", name, "--params", set, "--speeds", "1..250mph", "--json"]);
+            let c = json(&[
+                "critical",
+                name,
+                "--params",
+                set,
+                "--speeds",
+                "1..250mph",
+                "--json",
+            ]);
             assert_eq!(c["model"], name);
             assert!(c["crossings"].is_array());
         }
