@@ -971,6 +971,21 @@ pub fn chapter5() -> Result<Vec<Case>, Error> {
         "",
     ));
 
+    // Figure 5.10: the centroid height of the heavy flat car's load.
+    let (uni, top) = (v("vehicle_23dof", "flat_loaded_new", &[])?, v("vehicle_23dof", "tofc_top_loaded", &[])?);
+    let bottom = v("vehicle_23dof", "cofc_bottom_loaded", &[])?;
+    cases.push(relative_case(
+        "5.figure-5.10-tofc",
+        "Figure 5.10, p. 141",
+        "uniformly loaded TOFC car against the top-loaded one (centroid 7.36 against 9.27 ft)".into(),
+        2.0,
+        "about 2 % higher",
+        2.0,
+        (uni, top),
+        vec![Hypothesis { name: "bottom-loaded COFC car (centroid 2.43 ft)".into(), result: format!("{bottom:.2} mph") }],
+        "The report's other pair (uniform COFC 3.5 % below bottom-loaded COFC) needs the uniform COFC car's centroid height, which this copy does not show.",
+    ));
+
     // Heavy against light cars (p. 137).
     let (hl, hh) = (
         v("vehicle_23dof", "hopper_empty_new", &[])?,

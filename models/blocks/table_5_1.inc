@@ -139,3 +139,21 @@ set flat_loaded_new : table_5_1_common "Table 5.1, pp. 124-126: ACF 70 ton 89 ft
   f33       = 1.748e6   lb
   w_app     = 55000     lb
 }
+
+# Figure 5.10 (p. 141): the heavy flat car with its load placed differently, the
+# same load throughout (the TOFC and COFC cars differ only in roll inertia and
+# centroid height). Roll inertias as the figure prints them (3.12, 3.68, 1.80,
+# 2.39 × 10^n slug·ft², the exponent lost; 10^5, since the uniformly loaded TOFC
+# car is Table 5.1's loaded flat car, 3.122e5). Centroid heights: the text gives
+# the range 2.43 to 9.27 ft above the hinge; the top-loaded TOFC car takes the
+# highest and the bottom-loaded COFC car the lowest. The uniformly loaded COFC
+# car's height is not legible in this copy, so it has no set.
+set tofc_top_loaded : flat_loaded_new "Figure 5.10, p. 141: TOFC car loaded in the top half only" {
+  i_c3      = 3.68e5    slug*ft^2
+  h_cg      = 9.27      ft
+}
+
+set cofc_bottom_loaded : flat_loaded_new "Figure 5.10, p. 141: COFC car loaded in the bottom half only" {
+  i_c3      = 1.80e5    slug*ft^2
+  h_cg      = 2.43      ft
+}

@@ -123,6 +123,7 @@ fn reproduce_snapshot() {
             "4.figure-4.11-axle",
             "5.figure-5.4-light",
             "5.figure-5.9-light-flat",
+            "5.figure-5.10-tofc",
         ]
     );
     let explained: Vec<&str> = cases
