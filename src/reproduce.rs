@@ -972,7 +972,10 @@ pub fn chapter5() -> Result<Vec<Case>, Error> {
     ));
 
     // Figure 5.10: the centroid height of the heavy flat car's load.
-    let (uni, top) = (v("vehicle_23dof", "flat_loaded_new", &[])?, v("vehicle_23dof", "tofc_top_loaded", &[])?);
+    let (uni, top) = (
+        v("vehicle_23dof", "flat_loaded_new", &[])?,
+        v("vehicle_23dof", "tofc_top_loaded", &[])?,
+    );
     let bottom = v("vehicle_23dof", "cofc_bottom_loaded", &[])?;
     cases.push(relative_case(
         "5.figure-5.10-tofc",
