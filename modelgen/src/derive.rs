@@ -22,7 +22,7 @@ use std::collections::{BTreeMap, BTreeSet};
 
 use crate::diag::Diagnostic;
 use crate::expr::Expr;
-use crate::model::{Attach, Lin, Model, SPEED, lin_add, lin_scale};
+use crate::model::{Attach, Lin, Model, lin_add, lin_scale};
 
 /// A sparse symbolic matrix: (row, column) → non-zero element.
 pub type Sparse = BTreeMap<(usize, usize), Expr>;
@@ -349,7 +349,6 @@ pub fn derive(model: &Model, variant: Option<&str>) -> Result<Derived, Vec<Diagn
             diags.push(Diagnostic::new(set.span.clone(), format!("found set `{}` without {}, expected a value for every parameter the model uses", set.name, missing.join(", "))));
         }
     }
-    let _ = SPEED;
     if diags.is_empty() {
         Ok(out)
     } else {

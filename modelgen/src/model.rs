@@ -264,30 +264,7 @@ fn load_items(
 }
 
 fn unit_text(u: &UnitAst) -> String {
-    let mut num = Vec::new();
-    let mut den = Vec::new();
-    for (a, p) in &u.factors {
-        let (list, p) = if *p > 0 {
-            (&mut num, *p)
-        } else {
-            (&mut den, -*p)
-        };
-        list.push(if p == 1 {
-            a.text.clone()
-        } else {
-            format!("{}^{p}", a.text)
-        });
-    }
-    let n = if num.is_empty() {
-        "1".to_string()
-    } else {
-        num.join("*")
-    };
-    if den.is_empty() {
-        n
-    } else {
-        format!("{n}/{}", den.join("/"))
-    }
+    crate::units::powers_text(u.factors.iter().map(|(a, p)| (a.text.as_str(), *p)))
 }
 
 /// What a name in an expression may refer to.
@@ -305,7 +282,6 @@ struct Resolver<'a> {
     diags: &'a mut Vec<Diagnostic>,
     params: BTreeMap<String, usize>,
     coords: BTreeMap<String, usize>,
-    coord_names: Vec<String>,
     options: BTreeSet<String>,
 }
 
@@ -477,7 +453,6 @@ pub fn resolve(root: &Path, rel: &str) -> Result<Model, Vec<Diagnostic>> {
         diags: &mut diags,
         params: BTreeMap::new(),
         coords: BTreeMap::new(),
-        coord_names: Vec::new(),
         options: BTreeSet::new(),
     };
     // Every declared name, for duplicate detection across kinds.
@@ -570,7 +545,6 @@ pub fn resolve(root: &Path, rel: &str) -> Result<Model, Vec<Diagnostic>> {
                 };
                 if declare(&mut r, name, "coordinate") {
                     r.coords.insert(name.text.clone(), model.coords.len());
-                    r.coord_names.push(name.text.clone());
                     model.coords.push(Coord {
                         name: name.text.clone(),
                         unit_text: unit_text(unit),
@@ -1074,7 +1048,6 @@ pub fn parse_expression(
             .map(|(i, s)| (s.to_string(), i))
             .collect(),
         coords: BTreeMap::new(),
-        coord_names: Vec::new(),
         options: BTreeSet::new(),
     };
     let e = ast.and_then(|a| r.expr(&a, Scope::ParamsSpeed));

@@ -78,20 +78,20 @@ impl Unit {
     }
 }
 
-/// Prints a dimension in report units, e.g. `lb*s/ft`.
-pub fn dim_text(d: &Dim) -> String {
-    let names = ["lb", "ft", "s"];
+/// Prints a product of named factors to integer powers as a unit, e.g.
+/// `lb*s/ft` or `slug*ft^2`; `1` when there is none.
+pub fn powers_text<'a>(factors: impl IntoIterator<Item = (&'a str, i32)>) -> String {
     let mut num = Vec::new();
     let mut den = Vec::new();
-    for (i, &p) in d.iter().enumerate() {
+    for (name, p) in factors {
         let (list, p) = if p > 0 { (&mut num, p) } else { (&mut den, -p) };
         if p == 0 {
             continue;
         }
         list.push(if p == 1 {
-            names[i].to_string()
+            name.to_string()
         } else {
-            format!("{}^{p}", names[i])
+            format!("{name}^{p}")
         });
     }
     let n = if num.is_empty() {
@@ -104,4 +104,9 @@ pub fn dim_text(d: &Dim) -> String {
     } else {
         format!("{n}/{}", den.join("/"))
     }
+}
+
+/// Prints a dimension in report units, e.g. `lb*s/ft`.
+pub fn dim_text(d: &Dim) -> String {
+    powers_text(["lb", "ft", "s"].into_iter().zip(d.iter().copied()))
 }
