@@ -14,6 +14,7 @@ pub mod appendix;
 pub mod contact;
 pub mod derive;
 pub mod diag;
+pub mod dims;
 pub mod emit;
 pub mod expr;
 pub mod model;

@@ -88,3 +88,62 @@ fn half_car_reproduces_table_b1() {
     let (matches, total) = check("appendix/table_b1.txt", "half_car_11dof.model", known);
     assert_eq!((matches, total), (130, 137));
 }
+
+/// Dimensional analysis: every term of every derived element of every built-in
+/// model, and of every transcribed element, has the element's dimension.
+#[test]
+fn every_element_is_dimensionally_consistent() {
+    let dir = crate::root().join("models");
+    let mut checked = 0;
+    for file in modelgen::model_files(&dir).expect("models") {
+        let (model, derived) = modelgen::derive_file(&dir, &file).expect("derives");
+        for d in &derived {
+            for (name, mat) in [('M', &d.m), ('C', &d.c), ('K', &d.k)] {
+                for ((i, j), e) in mat {
+                    let bad = modelgen::dims::check(&model, name, *i, *j, e);
+                    assert!(
+                        bad.is_empty(),
+                        "{} {}: {bad:?}",
+                        d.name,
+                        modelgen::emit::element_name(name, *i, *j)
+                    );
+                    checked += 1;
+                }
+            }
+        }
+    }
+    assert!(checked > 1000, "{checked}");
+    for (table, model_file) in [
+        ("appendix/table_a1.txt", "wheelset_3dof.model"),
+        ("appendix/table_b1.txt", "half_car_11dof.model"),
+        ("appendix/table_c1.txt", "vehicle_23dof.model"),
+    ] {
+        let model = modelgen::model::resolve(&dir, model_file).expect("resolves");
+        let symbols: Vec<&str> = model.params.iter().map(|p| p.name.as_str()).collect();
+        let text = std::fs::read_to_string(crate::root().join(table)).expect("transcription");
+        let t = appendix::parse(table, &text, &symbols).expect("parses");
+        for e in &t.entries {
+            if let Some(x) = &e.expr {
+                let bad = modelgen::dims::check(&model, e.matrix, e.row, e.col, x);
+                assert!(
+                    bad.is_empty(),
+                    "{table}:{} {}: {bad:?}",
+                    e.line,
+                    modelgen::emit::element_name(e.matrix, e.row, e.col)
+                );
+            }
+        }
+    }
+}
+
+/// A unit slip in a model file is caught: a stiffness given where a mass belongs.
+#[test]
+fn a_unit_slip_is_flagged() {
+    let dir = crate::root().join("tests/models/pass");
+    let (model, derived) = modelgen::derive_file(&dir, "oscillator.model").expect("derives");
+    let m11 = derived[0].m[&(0, 0)].clone();
+    assert!(modelgen::dims::check(&model, 'M', 0, 0, &m11).is_empty());
+    let slip = m11.add(&modelgen::expr::Expr::symbol("k"));
+    let bad = modelgen::dims::check(&model, 'M', 0, 0, &slip);
+    assert_eq!(bad, ["k: lb/ft where lb*s^2/ft is expected"]);
+}
