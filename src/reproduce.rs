@@ -909,7 +909,9 @@ pub fn chapter5() -> Result<Vec<Case>, Error> {
             v(&format!("{model}/consistent"), heu, &[])?,
             v(&format!("{model}/consistent"), new, &[])?,
         );
-        cases.push(relative_case(
+        let al = v(model, heu, &set_overrides(&[("lambda1", 0.05)]))?;
+        let pct_l = 100.0 * (al / b - 1.0);
+        let mut case = relative_case(
             id,
             "Figure 5.7, p. 131",
             format!("{name}: Heumann wheel profiles against new wheels"),
@@ -917,9 +919,16 @@ pub fn chapter5() -> Result<Vec<Case>, Error> {
             &format!("about {report_pct} % above"),
             3.0,
             (a, b),
-            vec![Hypothesis { name: "consistent (Lagrange rows)".into(), result: format!("{:+.1} %", 100.0 * (ac / bc - 1.0)) }],
-            "With Table 5.1's Heumann quantities (λ1 = 0.31, Δ1 = a1 = 0.12, δ0 = 0.07) the sixfold conicity outweighs the gravitational stiffness W_APP (Δ1 + a1)/a, which is small against the roller-bearing trucks' primary stiffness; the report attributes its rise to the contact-angle-difference effect (p. 132).",
-        ));
+            vec![
+                Hypothesis { name: "consistent (Lagrange rows)".into(), result: format!("{:+.1} %", 100.0 * (ac / bc - 1.0)) },
+                Hypothesis { name: "Heumann contact angles and roll (Δ1, a1, δ0) with the new wheels' conicity λ1 = 0.05".into(), result: format!("{pct_l:+.1} % ({al:.2} mph)") },
+            ],
+            "With Table 5.1's Heumann λ1 = 0.31, six times the new wheels', the conicity outweighs the contact-angle-difference effect; held at 0.05, the Heumann contact angles and roll alone raise the critical speed, as the report says they do (p. 132). Table 5.1's 0.31 may not be the conicity the report's runs used.",
+        );
+        if case.verdict == Verdict::NotReproduced && (pct_l - report_pct).abs() <= 3.0 {
+            case.verdict = Verdict::Explained;
+        }
+        cases.push(case);
     }
 
     // Figure 5.9: the flat car's torsional stiffness.

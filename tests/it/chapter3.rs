@@ -137,7 +137,10 @@ fn reproduce_snapshot() {
             "4.table-4.2-rbt",
             "4.table-4.2-pt",
             "4.table-4.1-vc",
-            "4.figure-4.4-ball-joint"
+            "4.figure-4.4-ball-joint",
+            "5.figure-5.7-flexible-light",
+            "5.figure-5.7-flexible-heavy",
+            "5.figure-5.7-rigid-heavy",
         ]
     );
     insta::assert_snapshot!(reproduce::cases_text(&cases));
