@@ -252,6 +252,8 @@ impl Stability {
 pub const CROSSING_TOL_MPH: f64 = 0.01;
 /// Spacing of the first scan; crossings are then refined by bisection.
 pub const SCAN_STEP_MPH: f64 = 0.5;
+/// The most scan steps one search may take (a 5000 mph wide range).
+pub const MAX_SCAN_STEPS: usize = 10_000;
 
 /// The eigenvalues with positive real part (each of a pair counted), beyond a
 /// rounding tolerance relative to the spectrum.
@@ -309,9 +311,17 @@ pub fn stability(
     hi_fps: f64,
 ) -> Result<Stability, Error> {
     check_finite(model, values)?;
-    let steps = ((fps_to_mph(hi_fps - lo_fps)) / SCAN_STEP_MPH)
+    let steps = (fps_to_mph(hi_fps - lo_fps) / SCAN_STEP_MPH)
         .ceil()
-        .max(1.0) as usize;
+        .max(1.0);
+    if steps > MAX_SCAN_STEPS as f64 {
+        return Err(Error::new(format!(
+            "speed range {:.2}..{:.2} mph is too wide ({steps:.0} scan steps of {SCAN_STEP_MPH} mph; at most {MAX_SCAN_STEPS})",
+            fps_to_mph(lo_fps),
+            fps_to_mph(hi_fps)
+        )));
+    }
+    let steps = steps as usize;
     let mut prev = (lo_fps, unstable_count(model, values, lo_fps)?);
     let unstable_at_lo = prev.1;
     let mut found = Vec::new();

@@ -244,6 +244,17 @@ fn cmd_matrices(
     let v = values(m, p)?;
     let fps = speed::parse(sp)?;
     let mx = analysis::matrices(m, &v, fps);
+    if let Some(x) =
+        mx.m.iter()
+            .chain(&mx.c)
+            .chain(&mx.k)
+            .find(|x| !x.is_finite())
+    {
+        return Err(Error::new(format!(
+            "the matrices of {} hold a non-finite element ({x}) with these parameters",
+            m.name
+        )));
+    }
     if json {
         return Ok(format!(
             "{}\n",
@@ -454,14 +465,28 @@ fn main() -> ExitCode {
             return ExitCode::SUCCESS;
         }
         Err(e) => {
-            // One line: clap's first, which names the offending argument.
+            // One line naming the offending argument: clap's first line, with the
+            // missing arguments it lists on the next ones.
             let text = e.render().to_string();
-            let first = text
-                .lines()
+            let mut lines = text.lines().map(str::trim).filter(|l| !l.is_empty());
+            let first = lines
                 .next()
                 .unwrap_or("invalid arguments")
                 .trim_start_matches("error: ");
-            eprintln!("error: {first} (see `railstab --help`)");
+            let line = match e.kind() {
+                clap::error::ErrorKind::MissingRequiredArgument => {
+                    let missing: Vec<&str> =
+                        lines.take_while(|l| !l.starts_with("Usage")).collect();
+                    format!("{first} {}", missing.join(", "))
+                }
+                clap::error::ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+                | clap::error::ErrorKind::MissingSubcommand => {
+                    "a command is required (models, params, matrices, eig, critical, reproduce)"
+                        .to_string()
+                }
+                _ => first.to_string(),
+            };
+            eprintln!("error: {line} (see `railstab --help`)");
             return ExitCode::from(2);
         }
     };

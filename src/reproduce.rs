@@ -727,6 +727,9 @@ pub fn cases_text(cases: &[Case]) -> String {
                 4 => {
                     "Chapter 4: general truck and pseudo car body (half_car_11dof), ball-joint truck (ball_joint_5dof), Tables 4.1-4.3"
                 }
+                5 => {
+                    "Chapter 5: complete vehicle with a flexible car body (vehicle_23dof) against the rigid 9 DOF car (vehicle_9dof), Table 5.1"
+                }
                 _ => "",
             };
             let _ = writeln!(o, "{title}\n");

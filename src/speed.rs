@@ -7,6 +7,10 @@ pub const FPS_PER_MPH: f64 = 5280.0 / 3600.0;
 const FPS_PER_MS: f64 = 1.0 / 0.3048;
 const FPS_PER_KMH: f64 = 1000.0 / 3600.0 / 0.3048;
 
+/// The speeds a user may ask for, in mph.
+pub const MIN_MPH: f64 = 0.01;
+pub const MAX_MPH: f64 = 10_000.0;
+
 pub fn mph_to_fps(v: f64) -> f64 {
     v * FPS_PER_MPH
 }
@@ -29,12 +33,13 @@ pub fn parse(text: &str) -> Result<f64, Error> {
     let v: f64 = num.parse().map_err(|_| {
         Error::new(format!("malformed speed `{text}` (expected a number with an optional unit mph, fps, m/s or km/h, e.g. `100mph`)"))
     })?;
-    if !v.is_finite() || v <= 0.0 {
+    let fps = v * factor;
+    if !fps.is_finite() || !(MIN_MPH..=MAX_MPH).contains(&fps_to_mph(fps)) {
         return Err(Error::new(format!(
-            "speed `{text}` must be positive and finite"
+            "speed `{text}` is out of range (expected {MIN_MPH} to {MAX_MPH} mph: creep forces go as 1/V)"
         )));
     }
-    Ok(v * factor)
+    Ok(fps)
 }
 
 /// Parses `LO..HI` (a unit after HI applies to both ends, e.g. `1..600mph`) to ft/s.
@@ -86,6 +91,7 @@ mod tests {
         assert!((parse("100km/h").unwrap() - 91.134).abs() < 1e-3);
         assert!(parse("fast").is_err());
         assert!(parse("-3mph").is_err());
+        assert!(parse("1e-300").is_err() && parse("1e9").is_err() && parse("0.01").is_ok());
     }
 
     #[test]

@@ -41,10 +41,14 @@ fn parse_element(name: &str) -> Option<(char, usize, usize)> {
         return None;
     }
     let rest: String = chars.collect();
+    let digits: Vec<char> = rest.chars().collect();
     let (i, j) = if let Some((a, b)) = rest.split_once(',') {
         (a.parse::<usize>().ok()?, b.parse::<usize>().ok()?)
-    } else if rest.len() == 2 {
-        (rest[..1].parse().ok()?, rest[1..].parse().ok()?)
+    } else if digits.len() == 2 && digits.iter().all(char::is_ascii_digit) {
+        (
+            digits[0].to_digit(10)? as usize,
+            digits[1].to_digit(10)? as usize,
+        )
     } else {
         return None;
     };

@@ -159,6 +159,14 @@ pub fn generate_with(
             };
             let symbols: Vec<&str> = model.params.iter().map(|p| p.name.as_str()).collect();
             match appendix::parse(&rel, &text, &symbols) {
+                Ok(table)
+                    if table.coordinates.len() != model.coords.len()
+                        || table.entries.iter().any(|e| {
+                            e.row >= model.coords.len() || e.col >= model.coords.len()
+                        }) =>
+                {
+                    diags.push(Diagnostic::new(span, format!("found {} coordinates (or an element beyond them), expected the {} coordinates of `{}`", table.coordinates.len(), model.coords.len(), model.name)));
+                }
                 Ok(table) => {
                     let cmp = appendix::compare(&derived[0], &table);
                     let stem = t.trim_end_matches(".txt");

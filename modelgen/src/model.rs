@@ -493,6 +493,11 @@ pub fn resolve(root: &Path, rel: &str) -> Result<Model, Vec<Diagnostic>> {
             Item::Model { name, title } => {
                 if let Some(prev) = &model_decl {
                     r.err(&name.span, format!("found a second `model` statement, expected one per file (first at {prev})"));
+                } else if syn::parse_str::<syn::Ident>(&name.text).is_err()
+                    || name.text.contains("__")
+                {
+                    model_decl = Some(name.span.clone());
+                    r.err(&name.span, format!("found model name `{}`, expected a name that is not a Rust keyword and has no `__`", name.text));
                 } else {
                     model_decl = Some(name.span.clone());
                     model.name = name.text.clone();
@@ -690,14 +695,14 @@ pub fn resolve(root: &Path, rel: &str) -> Result<Model, Vec<Diagnostic>> {
                         continue;
                     }
                     let p = &model.params[pi];
-                    let Some(v) = Rational::parse_decimal(&e.value.0) else {
+                    let Some(v) = e.value.0.parse::<f64>().ok().filter(|v| v.is_finite()) else {
                         r.err(
                             &e.value.1,
                             format!("found `{}`, expected a decimal number", e.value.0),
                         );
                         continue;
                     };
-                    let v = if e.negative { -v.to_f64() } else { v.to_f64() };
+                    let v = if e.negative { -v } else { v };
                     let factor = match &e.unit {
                         Some(u) => match Unit::from_ast(u) {
                             Ok(u) if u.dim == p.unit.dim => u.factor / p.unit.factor,

@@ -8,6 +8,10 @@
 
 use crate::diag::{Diagnostic, Span};
 
+/// The largest power a model file may write (`x^8`); higher powers are no physics
+/// of these models and would only risk overflow in exact arithmetic.
+pub const MAX_EXPONENT: i32 = 8;
+
 #[derive(Clone, Debug, PartialEq)]
 pub enum Tok {
     Ident(String),
@@ -457,12 +461,14 @@ impl Parser<'_> {
             false
         };
         match self.peek().clone() {
-            Tok::Number(n) if n.parse::<i32>().is_ok() => {
+            Tok::Number(n) if n.parse::<i32>().is_ok_and(|v| v <= MAX_EXPONENT) => {
                 self.bump();
                 let v: i32 = n.parse().expect("checked");
                 Ok(if neg { -v } else { v })
             }
-            _ => self.error("an integer exponent"),
+            _ => self.error(&format!(
+                "an integer exponent from -{MAX_EXPONENT} to {MAX_EXPONENT}"
+            )),
         }
     }
     fn atom(&mut self) -> PResult<Ast> {

@@ -147,6 +147,10 @@ fn bad_input_is_one_line_and_no_output() {
             "--speed",
         ),
         (&["critical", "wheelset_3dof", "--set", "k_ax=inf"], "inf"),
+        (&["critical", "wheelset_3dof", "--speeds", "1..1e9"], "1e9"),
+        (&["eig", "wheelset_3dof", "--speed", "1e-300"], "1e-300"),
+        (&["eig"], "--speed"),
+        (&[], "a command is required"),
     ];
     for (args, needle) in cases {
         let (code, out, err) = run(args);
