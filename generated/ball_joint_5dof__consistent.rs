@@ -1662,6 +1662,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         },
     ],
     assemble,
+    assemble_split,
 };
 fn check_0(params: &[f64]) -> f64 {
     let m_w = params[0usize];
@@ -1769,4 +1770,128 @@ pub fn assemble(
     k_out[20usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * h * k_x;
     k_out[23usize] = 2.0 * h * k_x;
     k_out[24usize] = 2.0 * d * d * k_y - g * h * m_c + 2.0 * h * h * k_x;
+}
+/// The matrices split by powers of the speed V (ft/s): calls
+/// `out(matrix, power, index, value)` for every non-zero part, so that
+/// M = Σ_p V^p M_p, and likewise C and K (row-major, n × n indices).
+pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)) {
+    assert!(params.len() == 32usize, "assemble_split: wrong parameter count");
+    let m_w = params[0usize];
+    let i_w1 = params[1usize];
+    let i_w2 = params[2usize];
+    let a = params[3usize];
+    let r0 = params[4usize];
+    let lambda1 = params[5usize];
+    let delta1 = params[6usize];
+    let a1 = params[7usize];
+    let f11 = params[8usize];
+    let f12 = params[9usize];
+    let f22 = params[10usize];
+    let f33 = params[11usize];
+    let w_app = params[12usize];
+    let m_s = params[13usize];
+    let i_s2 = params[14usize];
+    let m_b = params[15usize];
+    let i_b2 = params[16usize];
+    let i_b3 = params[17usize];
+    let l = params[18usize];
+    let d = params[19usize];
+    let g = params[20usize];
+    let k_x = params[21usize];
+    let d_x = params[22usize];
+    let k_y = params[23usize];
+    let d_y = params[24usize];
+    let k_theta_w = params[25usize];
+    let d_theta_w = params[26usize];
+    let k_psi_cp = params[27usize];
+    let d_psi_cp = params[28usize];
+    let m_c = params[29usize];
+    let i_c3 = params[30usize];
+    let h = params[31usize];
+    out(
+        'M',
+        0i32,
+        0usize,
+        2.0 * a1 * a1 * d * d * m_s / (a * a) + 2.0 * a1 * a1 * i_w2 / (a * a)
+            + 2.0 * m_s + 2.0 * m_w,
+    );
+    out(
+        'M',
+        0i32,
+        6usize,
+        2.0 * a1 * a1 * i_w2 * l * l / (a * a) + 2.0 * d * d * m_s + i_b2 + 2.0 * i_s2
+            + 2.0 * i_w2 + 2.0 * l * l * m_w,
+    );
+    out('M', 0i32, 7usize, 2.0 * d * d * m_s + i_b2 + 2.0 * i_w2);
+    out('M', 0i32, 11usize, 2.0 * d * d * m_s + i_b2 + 2.0 * i_w2);
+    out('M', 0i32, 12usize, 2.0 * d * d * m_s + i_b2 + 2.0 * i_w2);
+    out('M', 0i32, 18usize, m_b + m_c);
+    out('M', 0i32, 19usize, h * m_b);
+    out('M', 0i32, 23usize, h * m_b);
+    out('M', 0i32, 24usize, h * h * m_b + i_b3 + i_c3);
+    out('C', -1i32, 0usize, 4.0 * f11);
+    out('C', 0i32, 0usize, 2.0 * a1 * a1 * d * d * d_y / (a * a) + 2.0 * d_x);
+    out('C', -1i32, 1usize, 4.0 * f12);
+    out('C', 1i32, 1usize, -2.0 * a1 * i_w1 / (a * r0));
+    out('C', -1i32, 2usize, 4.0 * f12);
+    out('C', 1i32, 2usize, -2.0 * a1 * i_w1 / (a * r0));
+    out('C', 0i32, 3usize, -2.0 * d_x);
+    out('C', 0i32, 4usize, -2.0 * a1 * d * d * d_y / a - 2.0 * d_x * h);
+    out('C', -1i32, 5usize, -4.0 * f12);
+    out('C', 1i32, 5usize, 2.0 * a1 * i_w1 / (a * r0));
+    out('C', -1i32, 6usize, 4.0 * a * a * f33 + 4.0 * f11 * l * l + 4.0 * f22);
+    out('C', 0i32, 6usize, d_psi_cp);
+    out('C', -1i32, 7usize, 4.0 * a * a * f33 + 4.0 * f22);
+    out('C', 0i32, 7usize, d_psi_cp);
+    out('C', -1i32, 10usize, -4.0 * f12);
+    out('C', 1i32, 10usize, 2.0 * a1 * i_w1 / (a * r0));
+    out('C', -1i32, 11usize, 4.0 * a * a * f33 + 4.0 * f22);
+    out('C', 0i32, 11usize, d_psi_cp);
+    out('C', -1i32, 12usize, 4.0 * a * a * f33 + 4.0 * f22);
+    out('C', 0i32, 12usize, d_psi_cp + d_theta_w);
+    out('C', 0i32, 15usize, -2.0 * d_x);
+    out('C', 0i32, 18usize, 2.0 * d_x);
+    out('C', 0i32, 19usize, 2.0 * d_x * h);
+    out('C', 0i32, 20usize, -2.0 * a1 * d * d * d_y / a - 2.0 * d_x * h);
+    out('C', 0i32, 23usize, 2.0 * d_x * h);
+    out('C', 0i32, 24usize, 2.0 * d * d * d_y + 2.0 * d_x * h * h);
+    out(
+        'K',
+        0i32,
+        0usize,
+        2.0 * a1 * a1 * d * d * k_y / (a * a) + 2.0 * a1 * w_app / a
+            - 4.0 * delta1 * f12 / (a * r0) + 2.0 * delta1 * w_app / a + 2.0 * k_x,
+    );
+    out('K', 0i32, 1usize, -4.0 * f11);
+    out('K', 0i32, 2usize, -4.0 * f11);
+    out('K', 0i32, 3usize, -2.0 * k_x);
+    out('K', 0i32, 4usize, -2.0 * a1 * d * d * k_y / a - 2.0 * h * k_x);
+    out(
+        'K',
+        0i32,
+        5usize,
+        -4.0 * delta1 * f22 / (a * r0) + 4.0 * a * f33 * lambda1 / r0,
+    );
+    out(
+        'K',
+        0i32,
+        6usize,
+        2.0 * a1 * l * l * w_app / a - 4.0 * delta1 * f12 * l * l / (a * r0)
+            + 2.0 * delta1 * l * l * w_app / a + 4.0 * f12 + k_psi_cp,
+    );
+    out('K', 0i32, 7usize, 4.0 * f12 + k_psi_cp);
+    out(
+        'K',
+        0i32,
+        10usize,
+        -4.0 * delta1 * f22 / (a * r0) + 4.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 11usize, 4.0 * f12 + k_psi_cp);
+    out('K', 0i32, 12usize, 4.0 * f12 + k_psi_cp + k_theta_w);
+    out('K', 0i32, 15usize, -2.0 * k_x);
+    out('K', 0i32, 18usize, 2.0 * k_x);
+    out('K', 0i32, 19usize, 2.0 * h * k_x);
+    out('K', 0i32, 20usize, -2.0 * a1 * d * d * k_y / a - 2.0 * h * k_x);
+    out('K', 0i32, 23usize, 2.0 * h * k_x);
+    out('K', 0i32, 24usize, 2.0 * d * d * k_y - g * h * m_c + 2.0 * h * h * k_x);
 }

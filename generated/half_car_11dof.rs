@@ -2653,6 +2653,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         },
     ],
     assemble,
+    assemble_split,
 };
 fn check_0(params: &[f64]) -> f64 {
     let m_w = params[0usize];
@@ -2872,4 +2873,271 @@ pub fn assemble(
     k_out[116usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * h * k_x;
     k_out[119usize] = 2.0 * h * k_x;
     k_out[120usize] = 2.0 * d * d * k_y - g * h * m_c + 2.0 * h * h * k_x;
+}
+/// The matrices split by powers of the speed V (ft/s): calls
+/// `out(matrix, power, index, value)` for every non-zero part, so that
+/// M = Σ_p V^p M_p, and likewise C and K (row-major, n × n indices).
+pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)) {
+    assert!(params.len() == 42usize, "assemble_split: wrong parameter count");
+    let m_w = params[0usize];
+    let i_w1 = params[1usize];
+    let i_w2 = params[2usize];
+    let a = params[3usize];
+    let r0 = params[4usize];
+    let k_xp = params[5usize];
+    let d_xp = params[6usize];
+    let k_ax = params[7usize];
+    let d_ax = params[8usize];
+    let lambda1 = params[9usize];
+    let delta0 = params[10usize];
+    let delta1 = params[11usize];
+    let a1 = params[12usize];
+    let f11 = params[13usize];
+    let f12 = params[14usize];
+    let f22 = params[15usize];
+    let f33 = params[16usize];
+    let w_app = params[17usize];
+    let m_s = params[18usize];
+    let i_s2 = params[19usize];
+    let m_b = params[20usize];
+    let i_b2 = params[21usize];
+    let i_b3 = params[22usize];
+    let l = params[23usize];
+    let d = params[24usize];
+    let g = params[25usize];
+    let k_zp = params[26usize];
+    let d_zp = params[27usize];
+    let k_x = params[28usize];
+    let d_x = params[29usize];
+    let k_y = params[30usize];
+    let d_y = params[31usize];
+    let k_theta_w = params[32usize];
+    let d_theta_w = params[33usize];
+    let k_psi_cp = params[34usize];
+    let d_psi_cp = params[35usize];
+    let k_xl = params[36usize];
+    let k_theta_l = params[37usize];
+    let d_theta_l = params[38usize];
+    let m_c = params[39usize];
+    let i_c3 = params[40usize];
+    let h = params[41usize];
+    out('M', 0i32, 0usize, m_w);
+    out('M', 0i32, 6usize, m_w);
+    out('M', 0i32, 7usize, l * m_w);
+    out('M', 0i32, 12usize, i_w2);
+    out('M', 0i32, 18usize, i_w2);
+    out('M', 0i32, 19usize, i_w2);
+    out('M', 0i32, 24usize, (1.0 / 2.0) * i_w1);
+    out('M', 0i32, 36usize, m_w);
+    out('M', 0i32, 39usize, m_w);
+    out('M', 0i32, 40usize, -l * m_w);
+    out('M', 0i32, 48usize, i_w2);
+    out('M', 0i32, 51usize, i_w2);
+    out('M', 0i32, 52usize, i_w2);
+    out('M', 0i32, 60usize, (1.0 / 2.0) * i_w1);
+    out('M', 0i32, 72usize, 2.0 * m_s);
+    out('M', 0i32, 84usize, 2.0 * d * d * m_s + i_b2 + 2.0 * i_s2);
+    out('M', 0i32, 85usize, 2.0 * d * d * m_s + i_b2);
+    out('M', 0i32, 95usize, 2.0 * d * d * m_s + i_b2);
+    out('M', 0i32, 96usize, 2.0 * d * d * m_s + i_b2);
+    out('M', 0i32, 108usize, m_b + m_c);
+    out('M', 0i32, 109usize, h * m_b);
+    out('M', 0i32, 119usize, h * m_b);
+    out('M', 0i32, 120usize, h * h * m_b + i_b3 + i_c3);
+    out('C', -1i32, 0usize, 2.0 * f11);
+    out('C', 0i32, 0usize, 2.0 * d_xp);
+    out('C', -1i32, 1usize, 2.0 * f12);
+    out('C', 1i32, 1usize, -delta0 * i_w1 / (a * r0));
+    out('C', -1i32, 6usize, 2.0 * f11);
+    out('C', -1i32, 7usize, 2.0 * f11 * l + 2.0 * f12);
+    out('C', 1i32, 7usize, -delta0 * i_w1 / (a * r0));
+    out('C', -1i32, 8usize, 2.0 * f12);
+    out('C', 1i32, 8usize, -delta0 * i_w1 / (a * r0));
+    out('C', -1i32, 11usize, -2.0 * f12);
+    out('C', 1i32, 11usize, a1 * i_w1 / (a * r0));
+    out('C', -1i32, 12usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out('C', 0i32, 12usize, 2.0 * d * d * d_zp + d_theta_l);
+    out('C', -1i32, 13usize, a * f33 * r0);
+    out('C', 0i32, 15usize, -d_theta_l);
+    out('C', -1i32, 17usize, -2.0 * f12);
+    out('C', 1i32, 17usize, a1 * i_w1 / (a * r0));
+    out('C', -1i32, 18usize, 2.0 * a * a * f33 - 2.0 * f12 * l + 2.0 * f22);
+    out('C', 1i32, 18usize, a1 * i_w1 * l / (a * r0));
+    out('C', -1i32, 19usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out('C', -1i32, 23usize, 2.0 * a * f33 * r0);
+    out('C', -1i32, 24usize, f33 * r0 * r0);
+    out('C', 0i32, 24usize, 2.0 * d_ax);
+    out('C', -1i32, 29usize, 2.0 * a * f33 * r0);
+    out('C', -1i32, 30usize, 2.0 * a * f33 * r0);
+    out('C', -1i32, 36usize, 2.0 * f11);
+    out('C', 0i32, 36usize, 2.0 * d_xp);
+    out('C', -1i32, 37usize, 2.0 * f12);
+    out('C', 1i32, 37usize, -delta0 * i_w1 / (a * r0));
+    out('C', -1i32, 39usize, 2.0 * f11);
+    out('C', -1i32, 40usize, -2.0 * f11 * l + 2.0 * f12);
+    out('C', 1i32, 40usize, -delta0 * i_w1 / (a * r0));
+    out('C', -1i32, 41usize, 2.0 * f12);
+    out('C', 1i32, 41usize, -delta0 * i_w1 / (a * r0));
+    out('C', 0i32, 45usize, -d_theta_l);
+    out('C', -1i32, 47usize, -2.0 * f12);
+    out('C', 1i32, 47usize, a1 * i_w1 / (a * r0));
+    out('C', -1i32, 48usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out('C', 0i32, 48usize, 2.0 * d * d * d_zp + d_theta_l);
+    out('C', -1i32, 49usize, a * f33 * r0);
+    out('C', -1i32, 50usize, -2.0 * f12);
+    out('C', 1i32, 50usize, a1 * i_w1 / (a * r0));
+    out('C', -1i32, 51usize, 2.0 * a * a * f33 + 2.0 * f12 * l + 2.0 * f22);
+    out('C', 1i32, 51usize, -a1 * i_w1 * l / (a * r0));
+    out('C', -1i32, 52usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out('C', -1i32, 59usize, 2.0 * a * f33 * r0);
+    out('C', -1i32, 60usize, f33 * r0 * r0);
+    out('C', 0i32, 60usize, 2.0 * d_ax);
+    out('C', -1i32, 62usize, 2.0 * a * f33 * r0);
+    out('C', -1i32, 63usize, 2.0 * a * f33 * r0);
+    out('C', 0i32, 66usize, -2.0 * d_xp);
+    out('C', 0i32, 69usize, -2.0 * d_xp);
+    out('C', 0i32, 72usize, 2.0 * d_x);
+    out('C', 0i32, 75usize, -2.0 * d_x);
+    out('C', 0i32, 76usize, -2.0 * d_x * h);
+    out('C', 0i32, 77usize, -2.0 * d_xp * l);
+    out('C', 0i32, 78usize, -2.0 * d * d * d_zp);
+    out('C', 0i32, 80usize, 2.0 * d_xp * l);
+    out('C', 0i32, 81usize, -2.0 * d * d * d_zp);
+    out('C', 0i32, 84usize, d_psi_cp);
+    out('C', 0i32, 85usize, d_psi_cp);
+    out('C', 0i32, 89usize, -2.0 * d * d * d_zp);
+    out('C', 0i32, 92usize, -2.0 * d * d * d_zp);
+    out('C', 0i32, 95usize, d_psi_cp);
+    out('C', 0i32, 96usize, d_psi_cp + d_theta_w);
+    out('C', 0i32, 105usize, -2.0 * d_x);
+    out('C', 0i32, 108usize, 2.0 * d_x);
+    out('C', 0i32, 109usize, 2.0 * d_x * h);
+    out('C', 0i32, 110usize, -a1 * d * d * d_y / a);
+    out('C', 0i32, 113usize, -a1 * d * d * d_y / a);
+    out('C', 0i32, 116usize, -2.0 * a1 * d * d * d_y / a - 2.0 * d_x * h);
+    out('C', 0i32, 119usize, 2.0 * d_x * h);
+    out('C', 0i32, 120usize, 2.0 * d * d * d_y + 2.0 * d_x * h * h);
+    out(
+        'K',
+        0i32,
+        0usize,
+        a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + k_xl
+            + 2.0 * k_xp,
+    );
+    out('K', 0i32, 1usize, -2.0 * f11 - k_xl * l);
+    out('K', 0i32, 3usize, -k_xl);
+    out('K', 0i32, 4usize, -k_xl * l);
+    out(
+        'K',
+        0i32,
+        6usize,
+        a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
+    );
+    out(
+        'K',
+        0i32,
+        7usize,
+        a1 * l * w_app / a - 2.0 * delta1 * f12 * l / (a * r0) + delta1 * l * w_app / a
+            - 2.0 * f11,
+    );
+    out('K', 0i32, 8usize, -2.0 * f11 - 2.0 * k_xl * l);
+    out(
+        'K',
+        0i32,
+        11usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0 - k_xl * l,
+    );
+    out('K', 0i32, 12usize, 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l);
+    out('K', 0i32, 14usize, k_xl * l);
+    out('K', 0i32, 15usize, -k_theta_l + k_xl * l * l);
+    out(
+        'K',
+        0i32,
+        17usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out(
+        'K',
+        0i32,
+        18usize,
+        -2.0 * delta1 * f22 * l / (a * r0) + 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12,
+    );
+    out('K', 0i32, 19usize, 2.0 * f12 + 2.0 * k_xl * l * l);
+    out('K', 0i32, 22usize, 2.0 * f33 * lambda1);
+    out('K', 0i32, 24usize, 2.0 * k_ax);
+    out('K', 0i32, 28usize, 2.0 * f33 * lambda1);
+    out('K', 0i32, 29usize, 2.0 * f33 * l * lambda1);
+    out('K', 0i32, 33usize, -k_xl);
+    out('K', 0i32, 34usize, k_xl * l);
+    out(
+        'K',
+        0i32,
+        36usize,
+        a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + k_xl
+            + 2.0 * k_xp,
+    );
+    out('K', 0i32, 37usize, -2.0 * f11 + k_xl * l);
+    out(
+        'K',
+        0i32,
+        39usize,
+        a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
+    );
+    out(
+        'K',
+        0i32,
+        40usize,
+        -a1 * l * w_app / a + 2.0 * delta1 * f12 * l / (a * r0) - delta1 * l * w_app / a
+            - 2.0 * f11,
+    );
+    out('K', 0i32, 41usize, -2.0 * f11 + 2.0 * k_xl * l);
+    out('K', 0i32, 44usize, -k_xl * l);
+    out('K', 0i32, 45usize, -k_theta_l + k_xl * l * l);
+    out(
+        'K',
+        0i32,
+        47usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0 + k_xl * l,
+    );
+    out('K', 0i32, 48usize, 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l);
+    out(
+        'K',
+        0i32,
+        50usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out(
+        'K',
+        0i32,
+        51usize,
+        2.0 * delta1 * f22 * l / (a * r0) - 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12,
+    );
+    out('K', 0i32, 52usize, 2.0 * f12 + 2.0 * k_xl * l * l);
+    out('K', 0i32, 58usize, 2.0 * f33 * lambda1);
+    out('K', 0i32, 60usize, 2.0 * k_ax);
+    out('K', 0i32, 61usize, 2.0 * f33 * lambda1);
+    out('K', 0i32, 62usize, -2.0 * f33 * l * lambda1);
+    out('K', 0i32, 66usize, -2.0 * k_xp);
+    out('K', 0i32, 69usize, -2.0 * k_xp);
+    out('K', 0i32, 72usize, 2.0 * k_x);
+    out('K', 0i32, 75usize, -2.0 * k_x);
+    out('K', 0i32, 76usize, -2.0 * h * k_x);
+    out('K', 0i32, 77usize, -2.0 * k_xp * l);
+    out('K', 0i32, 78usize, -2.0 * d * d * k_zp);
+    out('K', 0i32, 80usize, 2.0 * k_xp * l);
+    out('K', 0i32, 81usize, -2.0 * d * d * k_zp);
+    out('K', 0i32, 84usize, k_psi_cp);
+    out('K', 0i32, 85usize, k_psi_cp);
+    out('K', 0i32, 89usize, -2.0 * d * d * k_zp);
+    out('K', 0i32, 92usize, -2.0 * d * d * k_zp);
+    out('K', 0i32, 95usize, k_psi_cp);
+    out('K', 0i32, 96usize, k_psi_cp + k_theta_w);
+    out('K', 0i32, 105usize, -2.0 * k_x);
+    out('K', 0i32, 108usize, 2.0 * k_x);
+    out('K', 0i32, 109usize, 2.0 * h * k_x);
+    out('K', 0i32, 110usize, -a1 * d * d * k_y / a);
+    out('K', 0i32, 113usize, -a1 * d * d * k_y / a);
+    out('K', 0i32, 116usize, -2.0 * a1 * d * d * k_y / a - 2.0 * h * k_x);
+    out('K', 0i32, 119usize, 2.0 * h * k_x);
+    out('K', 0i32, 120usize, 2.0 * d * d * k_y - g * h * m_c + 2.0 * h * h * k_x);
 }

@@ -799,6 +799,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         },
     ],
     assemble,
+    assemble_split,
 };
 fn check_0(params: &[f64]) -> f64 {
     let m_w = params[0usize];
@@ -918,4 +919,137 @@ pub fn assemble(
     k_out[44usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * h_cg * k_xp;
     k_out[46usize] = 4.0 * h_cg * k_xp;
     k_out[48usize] = 4.0 * d * d * k_y - g * h_cg * m_c + 4.0 * h_cg * h_cg * k_xp;
+}
+/// The matrices split by powers of the speed V (ft/s): calls
+/// `out(matrix, power, index, value)` for every non-zero part, so that
+/// M = Σ_p V^p M_p, and likewise C and K (row-major, n × n indices).
+pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)) {
+    assert!(params.len() == 27usize, "assemble_split: wrong parameter count");
+    let m_w = params[0usize];
+    let i_w1 = params[1usize];
+    let i_w2 = params[2usize];
+    let a = params[3usize];
+    let r0 = params[4usize];
+    let k_xp = params[5usize];
+    let d_xp = params[6usize];
+    let lambda1 = params[7usize];
+    let delta0 = params[8usize];
+    let delta1 = params[9usize];
+    let a1 = params[10usize];
+    let f11 = params[11usize];
+    let f12 = params[12usize];
+    let f22 = params[13usize];
+    let f33 = params[14usize];
+    let w_app = params[15usize];
+    let l = params[16usize];
+    let d = params[17usize];
+    let g = params[18usize];
+    let k_zp = params[19usize];
+    let d_zp = params[20usize];
+    let k_y = params[21usize];
+    let d_y = params[22usize];
+    let m_c = params[23usize];
+    let i_c2 = params[24usize];
+    let i_c3 = params[25usize];
+    let h_cg = params[26usize];
+    out('M', 0i32, 0usize, m_w);
+    out('M', 0i32, 8usize, i_w2);
+    out('M', 0i32, 16usize, m_w);
+    out('M', 0i32, 24usize, i_w2);
+    out('M', 0i32, 32usize, m_c);
+    out('M', 0i32, 40usize, i_c2);
+    out('M', 0i32, 48usize, i_c3);
+    out('C', -1i32, 0usize, 2.0 * f11);
+    out('C', 0i32, 0usize, 2.0 * a1 * d * d * d_y * delta0 / (a * a) + 2.0 * d_xp);
+    out('C', -1i32, 1usize, 2.0 * f12);
+    out('C', 1i32, 1usize, -delta0 * i_w1 / (a * r0));
+    out('C', 0i32, 4usize, -2.0 * d_xp);
+    out('C', 0i32, 5usize, -2.0 * d_xp * l);
+    out('C', 0i32, 6usize, -2.0 * d * d * d_y * delta0 / a - 2.0 * d_xp * h_cg);
+    out('C', -1i32, 7usize, -2.0 * f12);
+    out('C', 1i32, 7usize, delta1 * i_w1 / (a * r0));
+    out('C', -1i32, 8usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out('C', 0i32, 8usize, 2.0 * d * d * d_zp);
+    out('C', 0i32, 12usize, -2.0 * d * d * d_zp);
+    out('C', -1i32, 16usize, 2.0 * f11);
+    out('C', 0i32, 16usize, 2.0 * a1 * d * d * d_y * delta0 / (a * a) + 2.0 * d_xp);
+    out('C', -1i32, 17usize, 2.0 * f12);
+    out('C', 1i32, 17usize, -delta0 * i_w1 / (a * r0));
+    out('C', 0i32, 18usize, -2.0 * d_xp);
+    out('C', 0i32, 19usize, 2.0 * d_xp * l);
+    out('C', 0i32, 20usize, -2.0 * d * d * d_y * delta0 / a - 2.0 * d_xp * h_cg);
+    out('C', -1i32, 23usize, -2.0 * f12);
+    out('C', 1i32, 23usize, delta1 * i_w1 / (a * r0));
+    out('C', -1i32, 24usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out('C', 0i32, 24usize, 2.0 * d * d * d_zp);
+    out('C', 0i32, 26usize, -2.0 * d * d * d_zp);
+    out('C', 0i32, 28usize, -2.0 * d_xp);
+    out('C', 0i32, 30usize, -2.0 * d_xp);
+    out('C', 0i32, 32usize, 4.0 * d_xp);
+    out('C', 0i32, 34usize, 4.0 * d_xp * h_cg);
+    out('C', 0i32, 35usize, -2.0 * d_xp * l);
+    out('C', 0i32, 36usize, -2.0 * d * d * d_zp);
+    out('C', 0i32, 37usize, 2.0 * d_xp * l);
+    out('C', 0i32, 38usize, -2.0 * d * d * d_zp);
+    out('C', 0i32, 40usize, 4.0 * d * d * d_zp + 4.0 * d_xp * l * l);
+    out('C', 0i32, 42usize, -2.0 * a1 * d * d * d_y / a - 2.0 * d_xp * h_cg);
+    out('C', 0i32, 44usize, -2.0 * a1 * d * d * d_y / a - 2.0 * d_xp * h_cg);
+    out('C', 0i32, 46usize, 4.0 * d_xp * h_cg);
+    out('C', 0i32, 48usize, 4.0 * d * d * d_y + 4.0 * d_xp * h_cg * h_cg);
+    out(
+        'K',
+        0i32,
+        0usize,
+        2.0 * a1 * d * d * delta0 * k_y / (a * a) + a1 * w_app / a
+            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp,
+    );
+    out('K', 0i32, 1usize, -2.0 * f11);
+    out('K', 0i32, 4usize, -2.0 * k_xp);
+    out('K', 0i32, 5usize, -2.0 * k_xp * l);
+    out('K', 0i32, 6usize, -2.0 * d * d * delta0 * k_y / a - 2.0 * h_cg * k_xp);
+    out(
+        'K',
+        0i32,
+        7usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 8usize, 2.0 * d * d * k_zp + 2.0 * f12);
+    out('K', 0i32, 12usize, -2.0 * d * d * k_zp);
+    out(
+        'K',
+        0i32,
+        16usize,
+        2.0 * a1 * d * d * delta0 * k_y / (a * a) + a1 * w_app / a
+            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp,
+    );
+    out('K', 0i32, 17usize, -2.0 * f11);
+    out('K', 0i32, 18usize, -2.0 * k_xp);
+    out('K', 0i32, 19usize, 2.0 * k_xp * l);
+    out('K', 0i32, 20usize, -2.0 * d * d * delta0 * k_y / a - 2.0 * h_cg * k_xp);
+    out(
+        'K',
+        0i32,
+        23usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 24usize, 2.0 * d * d * k_zp + 2.0 * f12);
+    out('K', 0i32, 26usize, -2.0 * d * d * k_zp);
+    out('K', 0i32, 28usize, -2.0 * k_xp);
+    out('K', 0i32, 30usize, -2.0 * k_xp);
+    out('K', 0i32, 32usize, 4.0 * k_xp);
+    out('K', 0i32, 34usize, 4.0 * h_cg * k_xp);
+    out('K', 0i32, 35usize, -2.0 * k_xp * l);
+    out('K', 0i32, 36usize, -2.0 * d * d * k_zp);
+    out('K', 0i32, 37usize, 2.0 * k_xp * l);
+    out('K', 0i32, 38usize, -2.0 * d * d * k_zp);
+    out('K', 0i32, 40usize, 4.0 * d * d * k_zp + 4.0 * k_xp * l * l);
+    out('K', 0i32, 42usize, -2.0 * a1 * d * d * k_y / a - 2.0 * h_cg * k_xp);
+    out('K', 0i32, 44usize, -2.0 * a1 * d * d * k_y / a - 2.0 * h_cg * k_xp);
+    out('K', 0i32, 46usize, 4.0 * h_cg * k_xp);
+    out(
+        'K',
+        0i32,
+        48usize,
+        4.0 * d * d * k_y - g * h_cg * m_c + 4.0 * h_cg * h_cg * k_xp,
+    );
 }

@@ -3597,6 +3597,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         },
     ],
     assemble,
+    assemble_split,
 };
 fn check_0(params: &[f64]) -> f64 {
     let m_w = params[0usize];
@@ -3955,4 +3956,612 @@ pub fn assemble(
     k_out[286usize] = 4.0 * h * k_x;
     k_out[288usize] = 4.0 * d * d * k_y - g * h_cg * m_c + 4.0 * h * h * k_x
         + 4.0 * k_sp;
+}
+/// The matrices split by powers of the speed V (ft/s): calls
+/// `out(matrix, power, index, value)` for every non-zero part, so that
+/// M = Σ_p V^p M_p, and likewise C and K (row-major, n × n indices).
+pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)) {
+    assert!(params.len() == 44usize, "assemble_split: wrong parameter count");
+    let m_w = params[0usize];
+    let i_w1 = params[1usize];
+    let i_w2 = params[2usize];
+    let a = params[3usize];
+    let r0 = params[4usize];
+    let k_xp = params[5usize];
+    let d_xp = params[6usize];
+    let lambda1 = params[7usize];
+    let delta0 = params[8usize];
+    let delta1 = params[9usize];
+    let a1 = params[10usize];
+    let f11 = params[11usize];
+    let f12 = params[12usize];
+    let f22 = params[13usize];
+    let f33 = params[14usize];
+    let w_app = params[15usize];
+    let m_s = params[16usize];
+    let i_s2 = params[17usize];
+    let m_b = params[18usize];
+    let i_b2 = params[19usize];
+    let i_b3 = params[20usize];
+    let l = params[21usize];
+    let d = params[22usize];
+    let g = params[23usize];
+    let k_zp = params[24usize];
+    let d_zp = params[25usize];
+    let k_x = params[26usize];
+    let d_x = params[27usize];
+    let k_y = params[28usize];
+    let d_y = params[29usize];
+    let k_theta_w = params[30usize];
+    let d_theta_w = params[31usize];
+    let k_psi_cp = params[32usize];
+    let d_psi_cp = params[33usize];
+    let m_c = params[34usize];
+    let i_c2 = params[35usize];
+    let i_c3 = params[36usize];
+    let h = params[37usize];
+    let h_cg = params[38usize];
+    let h_sp = params[39usize];
+    let b0 = params[40usize];
+    let l_car = params[41usize];
+    let k_sp = params[42usize];
+    let d_sp = params[43usize];
+    out('M', 0i32, 0usize, m_w);
+    out('M', 0i32, 4usize, m_w);
+    out('M', 0i32, 5usize, l * m_w);
+    out('M', 0i32, 18usize, i_w2);
+    out('M', 0i32, 22usize, i_w2);
+    out('M', 0i32, 23usize, i_w2);
+    out('M', 0i32, 36usize, m_w);
+    out('M', 0i32, 38usize, m_w);
+    out('M', 0i32, 39usize, -l * m_w);
+    out('M', 0i32, 54usize, i_w2);
+    out('M', 0i32, 56usize, i_w2);
+    out('M', 0i32, 57usize, i_w2);
+    out('M', 0i32, 72usize, 2.0 * m_s);
+    out('M', 0i32, 90usize, 2.0 * d * d * m_s + i_b2 + 2.0 * i_s2);
+    out('M', 0i32, 91usize, 2.0 * d * d * m_s + i_b2);
+    out('M', 0i32, 107usize, 2.0 * d * d * m_s + i_b2);
+    out('M', 0i32, 108usize, 2.0 * d * d * m_s + i_b2);
+    out('M', 0i32, 126usize, m_w);
+    out('M', 0i32, 130usize, m_w);
+    out('M', 0i32, 131usize, l * m_w);
+    out('M', 0i32, 144usize, i_w2);
+    out('M', 0i32, 148usize, i_w2);
+    out('M', 0i32, 149usize, i_w2);
+    out('M', 0i32, 162usize, m_w);
+    out('M', 0i32, 164usize, m_w);
+    out('M', 0i32, 165usize, -l * m_w);
+    out('M', 0i32, 180usize, i_w2);
+    out('M', 0i32, 182usize, i_w2);
+    out('M', 0i32, 183usize, i_w2);
+    out('M', 0i32, 198usize, 2.0 * m_s);
+    out('M', 0i32, 216usize, 2.0 * d * d * m_s + i_b2 + 2.0 * i_s2);
+    out('M', 0i32, 217usize, 2.0 * d * d * m_s + i_b2);
+    out('M', 0i32, 233usize, 2.0 * d * d * m_s + i_b2);
+    out('M', 0i32, 234usize, 2.0 * d * d * m_s + i_b2);
+    out('M', 0i32, 252usize, 2.0 * m_b + m_c);
+    out('M', 0i32, 254usize, 2.0 * h * m_b + h * m_c - h_cg * m_c);
+    out(
+        'M',
+        0i32,
+        270usize,
+        2.0 * b0 * l_car * m_b + 2.0 * b0 * b0 * m_b + i_c2
+            + (1.0 / 2.0) * l_car * l_car * m_b,
+    );
+    out('M', 0i32, 286usize, 2.0 * h * m_b + h * m_c - h_cg * m_c);
+    out(
+        'M',
+        0i32,
+        288usize,
+        -2.0 * h * h_cg * m_c + 2.0 * h * h * m_b + h * h * m_c + h_cg * h_cg * m_c
+            + 2.0 * i_b3 + i_c3,
+    );
+    out('C', -1i32, 0usize, 2.0 * f11);
+    out('C', 0i32, 0usize, 2.0 * d_xp);
+    out('C', -1i32, 1usize, 2.0 * f12);
+    out('C', 1i32, 1usize, -delta0 * i_w1 / (a * r0));
+    out('C', -1i32, 4usize, 2.0 * f11);
+    out('C', -1i32, 5usize, 2.0 * f11 * l + 2.0 * f12);
+    out('C', 1i32, 5usize, -delta0 * i_w1 / (a * r0));
+    out('C', -1i32, 6usize, 2.0 * f12);
+    out('C', 1i32, 6usize, -delta0 * i_w1 / (a * r0));
+    out('C', -1i32, 17usize, -2.0 * f12);
+    out('C', 1i32, 17usize, delta1 * i_w1 / (a * r0));
+    out('C', -1i32, 18usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out('C', 0i32, 18usize, 2.0 * d * d * d_zp);
+    out('C', -1i32, 21usize, -2.0 * f12);
+    out('C', 1i32, 21usize, delta1 * i_w1 / (a * r0));
+    out('C', -1i32, 22usize, 2.0 * a * a * f33 - 2.0 * f12 * l + 2.0 * f22);
+    out('C', 1i32, 22usize, delta1 * i_w1 * l / (a * r0));
+    out('C', -1i32, 23usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out('C', -1i32, 36usize, 2.0 * f11);
+    out('C', 0i32, 36usize, 2.0 * d_xp);
+    out('C', -1i32, 37usize, 2.0 * f12);
+    out('C', 1i32, 37usize, -delta0 * i_w1 / (a * r0));
+    out('C', -1i32, 38usize, 2.0 * f11);
+    out('C', -1i32, 39usize, -2.0 * f11 * l + 2.0 * f12);
+    out('C', 1i32, 39usize, -delta0 * i_w1 / (a * r0));
+    out('C', -1i32, 40usize, 2.0 * f12);
+    out('C', 1i32, 40usize, -delta0 * i_w1 / (a * r0));
+    out('C', -1i32, 53usize, -2.0 * f12);
+    out('C', 1i32, 53usize, delta1 * i_w1 / (a * r0));
+    out('C', -1i32, 54usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out('C', 0i32, 54usize, 2.0 * d * d * d_zp);
+    out('C', -1i32, 55usize, -2.0 * f12);
+    out('C', 1i32, 55usize, delta1 * i_w1 / (a * r0));
+    out('C', -1i32, 56usize, 2.0 * a * a * f33 + 2.0 * f12 * l + 2.0 * f22);
+    out('C', 1i32, 56usize, -delta1 * i_w1 * l / (a * r0));
+    out('C', -1i32, 57usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out('C', 0i32, 68usize, a1 * d_x * h_sp / a - 2.0 * d_xp);
+    out('C', 0i32, 70usize, a1 * d_x * h_sp / a - 2.0 * d_xp);
+    out('C', 0i32, 72usize, 2.0 * a1 * d_x * h_sp / a + 2.0 * d_x);
+    out('C', 0i32, 82usize, -2.0 * d_x);
+    out('C', 0i32, 83usize, -2.0 * b0 * d_x - d_x * l_car);
+    out('C', 0i32, 84usize, -2.0 * d_x * h);
+    out('C', 0i32, 85usize, -2.0 * d_xp * l);
+    out('C', 0i32, 86usize, -2.0 * d * d * d_zp);
+    out('C', 0i32, 87usize, 2.0 * d_xp * l);
+    out('C', 0i32, 88usize, -2.0 * d * d * d_zp);
+    out('C', 0i32, 90usize, d_psi_cp);
+    out('C', 0i32, 91usize, d_psi_cp);
+    out('C', 0i32, 100usize, -d_psi_cp);
+    out('C', 0i32, 103usize, -2.0 * d * d * d_zp);
+    out('C', 0i32, 105usize, -2.0 * d * d * d_zp);
+    out('C', 0i32, 107usize, d_psi_cp);
+    out('C', 0i32, 108usize, d_psi_cp + d_theta_w);
+    out('C', 0i32, 117usize, -d_psi_cp);
+    out('C', -1i32, 126usize, 2.0 * f11);
+    out('C', 0i32, 126usize, 2.0 * d_xp);
+    out('C', -1i32, 127usize, 2.0 * f12);
+    out('C', 1i32, 127usize, -delta0 * i_w1 / (a * r0));
+    out('C', -1i32, 130usize, 2.0 * f11);
+    out('C', -1i32, 131usize, 2.0 * f11 * l + 2.0 * f12);
+    out('C', 1i32, 131usize, -delta0 * i_w1 / (a * r0));
+    out('C', -1i32, 132usize, 2.0 * f12);
+    out('C', 1i32, 132usize, -delta0 * i_w1 / (a * r0));
+    out('C', -1i32, 143usize, -2.0 * f12);
+    out('C', 1i32, 143usize, delta1 * i_w1 / (a * r0));
+    out('C', -1i32, 144usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out('C', 0i32, 144usize, 2.0 * d * d * d_zp);
+    out('C', -1i32, 147usize, -2.0 * f12);
+    out('C', 1i32, 147usize, delta1 * i_w1 / (a * r0));
+    out('C', -1i32, 148usize, 2.0 * a * a * f33 - 2.0 * f12 * l + 2.0 * f22);
+    out('C', 1i32, 148usize, delta1 * i_w1 * l / (a * r0));
+    out('C', -1i32, 149usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out('C', -1i32, 162usize, 2.0 * f11);
+    out('C', 0i32, 162usize, 2.0 * d_xp);
+    out('C', -1i32, 163usize, 2.0 * f12);
+    out('C', 1i32, 163usize, -delta0 * i_w1 / (a * r0));
+    out('C', -1i32, 164usize, 2.0 * f11);
+    out('C', -1i32, 165usize, -2.0 * f11 * l + 2.0 * f12);
+    out('C', 1i32, 165usize, -delta0 * i_w1 / (a * r0));
+    out('C', -1i32, 166usize, 2.0 * f12);
+    out('C', 1i32, 166usize, -delta0 * i_w1 / (a * r0));
+    out('C', -1i32, 179usize, -2.0 * f12);
+    out('C', 1i32, 179usize, delta1 * i_w1 / (a * r0));
+    out('C', -1i32, 180usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out('C', 0i32, 180usize, 2.0 * d * d * d_zp);
+    out('C', -1i32, 181usize, -2.0 * f12);
+    out('C', 1i32, 181usize, delta1 * i_w1 / (a * r0));
+    out('C', -1i32, 182usize, 2.0 * a * a * f33 + 2.0 * f12 * l + 2.0 * f22);
+    out('C', 1i32, 182usize, -delta1 * i_w1 * l / (a * r0));
+    out('C', -1i32, 183usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out('C', 0i32, 194usize, a1 * d_x * h_sp / a - 2.0 * d_xp);
+    out('C', 0i32, 196usize, a1 * d_x * h_sp / a - 2.0 * d_xp);
+    out('C', 0i32, 198usize, 2.0 * a1 * d_x * h_sp / a + 2.0 * d_x);
+    out('C', 0i32, 201usize, -2.0 * d_x);
+    out('C', 0i32, 202usize, 2.0 * b0 * d_x + d_x * l_car);
+    out('C', 0i32, 203usize, -2.0 * d_x * h);
+    out('C', 0i32, 211usize, -2.0 * d_xp * l);
+    out('C', 0i32, 212usize, -2.0 * d * d * d_zp);
+    out('C', 0i32, 213usize, 2.0 * d_xp * l);
+    out('C', 0i32, 214usize, -2.0 * d * d * d_zp);
+    out('C', 0i32, 216usize, d_psi_cp);
+    out('C', 0i32, 217usize, d_psi_cp);
+    out('C', 0i32, 219usize, -d_psi_cp);
+    out('C', 0i32, 229usize, -2.0 * d * d * d_zp);
+    out('C', 0i32, 231usize, -2.0 * d * d * d_zp);
+    out('C', 0i32, 233usize, d_psi_cp);
+    out('C', 0i32, 234usize, d_psi_cp + d_theta_w);
+    out('C', 0i32, 236usize, -d_psi_cp);
+    out('C', 0i32, 238usize, -a1 * d_x * h_sp / a);
+    out('C', 0i32, 240usize, -a1 * d_x * h_sp / a);
+    out('C', 0i32, 242usize, -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x);
+    out('C', 0i32, 245usize, -a1 * d_x * h_sp / a);
+    out('C', 0i32, 247usize, -a1 * d_x * h_sp / a);
+    out('C', 0i32, 249usize, -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x);
+    out('C', 0i32, 252usize, 4.0 * d_x);
+    out('C', 0i32, 254usize, 4.0 * d_x * h);
+    out(
+        'C',
+        0i32,
+        255usize,
+        -a1 * b0 * d_x * h_sp / a - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
+    );
+    out(
+        'C',
+        0i32,
+        257usize,
+        -a1 * b0 * d_x * h_sp / a - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
+    );
+    out(
+        'C',
+        0i32,
+        259usize,
+        -2.0 * a1 * b0 * d_x * h_sp / a - a1 * d_x * h_sp * l_car / a - 2.0 * b0 * d_x
+            - d_x * l_car,
+    );
+    out('C', 0i32, 260usize, -d_psi_cp);
+    out('C', 0i32, 261usize, -d_psi_cp);
+    out(
+        'C',
+        0i32,
+        262usize,
+        a1 * b0 * d_x * h_sp / a + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
+    );
+    out(
+        'C',
+        0i32,
+        264usize,
+        a1 * b0 * d_x * h_sp / a + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
+    );
+    out(
+        'C',
+        0i32,
+        266usize,
+        2.0 * a1 * b0 * d_x * h_sp / a + a1 * d_x * h_sp * l_car / a + 2.0 * b0 * d_x
+            + d_x * l_car,
+    );
+    out('C', 0i32, 267usize, -d_psi_cp);
+    out('C', 0i32, 268usize, -d_psi_cp);
+    out(
+        'C',
+        0i32,
+        270usize,
+        4.0 * b0 * d_x * l_car + 4.0 * b0 * b0 * d_x + 2.0 * d_psi_cp
+            + d_x * l_car * l_car,
+    );
+    out(
+        'C',
+        0i32,
+        272usize,
+        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
+    );
+    out(
+        'C',
+        0i32,
+        274usize,
+        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
+    );
+    out(
+        'C',
+        0i32,
+        276usize,
+        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * a1 * d_x * h * h_sp / a
+            - 2.0 * d_x * h,
+    );
+    out(
+        'C',
+        0i32,
+        279usize,
+        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
+    );
+    out(
+        'C',
+        0i32,
+        281usize,
+        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
+    );
+    out(
+        'C',
+        0i32,
+        283usize,
+        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * a1 * d_x * h * h_sp / a
+            - 2.0 * d_x * h,
+    );
+    out('C', 0i32, 286usize, 4.0 * d_x * h);
+    out('C', 0i32, 288usize, 4.0 * d * d * d_y + 4.0 * d_sp + 4.0 * d_x * h * h);
+    out(
+        'K',
+        0i32,
+        0usize,
+        a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp,
+    );
+    out('K', 0i32, 1usize, -2.0 * f11);
+    out(
+        'K',
+        0i32,
+        4usize,
+        a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
+    );
+    out(
+        'K',
+        0i32,
+        5usize,
+        a1 * l * w_app / a - 2.0 * delta1 * f12 * l / (a * r0) + delta1 * l * w_app / a
+            - 2.0 * f11,
+    );
+    out('K', 0i32, 6usize, -2.0 * f11);
+    out(
+        'K',
+        0i32,
+        17usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 18usize, 2.0 * d * d * k_zp + 2.0 * f12);
+    out(
+        'K',
+        0i32,
+        21usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out(
+        'K',
+        0i32,
+        22usize,
+        -2.0 * delta1 * f22 * l / (a * r0) + 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12,
+    );
+    out('K', 0i32, 23usize, 2.0 * f12);
+    out(
+        'K',
+        0i32,
+        36usize,
+        a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp,
+    );
+    out('K', 0i32, 37usize, -2.0 * f11);
+    out(
+        'K',
+        0i32,
+        38usize,
+        a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
+    );
+    out(
+        'K',
+        0i32,
+        39usize,
+        -a1 * l * w_app / a + 2.0 * delta1 * f12 * l / (a * r0) - delta1 * l * w_app / a
+            - 2.0 * f11,
+    );
+    out('K', 0i32, 40usize, -2.0 * f11);
+    out(
+        'K',
+        0i32,
+        53usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 54usize, 2.0 * d * d * k_zp + 2.0 * f12);
+    out(
+        'K',
+        0i32,
+        55usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out(
+        'K',
+        0i32,
+        56usize,
+        2.0 * delta1 * f22 * l / (a * r0) - 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12,
+    );
+    out('K', 0i32, 57usize, 2.0 * f12);
+    out('K', 0i32, 68usize, a1 * h_sp * k_x / a - 2.0 * k_xp);
+    out('K', 0i32, 70usize, a1 * h_sp * k_x / a - 2.0 * k_xp);
+    out('K', 0i32, 72usize, 2.0 * a1 * h_sp * k_x / a + 2.0 * k_x);
+    out('K', 0i32, 82usize, -2.0 * k_x);
+    out('K', 0i32, 83usize, -2.0 * b0 * k_x - k_x * l_car);
+    out('K', 0i32, 84usize, -2.0 * h * k_x);
+    out('K', 0i32, 85usize, -2.0 * k_xp * l);
+    out('K', 0i32, 86usize, -2.0 * d * d * k_zp);
+    out('K', 0i32, 87usize, 2.0 * k_xp * l);
+    out('K', 0i32, 88usize, -2.0 * d * d * k_zp);
+    out('K', 0i32, 90usize, k_psi_cp);
+    out('K', 0i32, 91usize, k_psi_cp);
+    out('K', 0i32, 100usize, -k_psi_cp);
+    out('K', 0i32, 103usize, -2.0 * d * d * k_zp);
+    out('K', 0i32, 105usize, -2.0 * d * d * k_zp);
+    out('K', 0i32, 107usize, k_psi_cp);
+    out('K', 0i32, 108usize, k_psi_cp + k_theta_w);
+    out('K', 0i32, 117usize, -k_psi_cp);
+    out(
+        'K',
+        0i32,
+        126usize,
+        a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp,
+    );
+    out('K', 0i32, 127usize, -2.0 * f11);
+    out(
+        'K',
+        0i32,
+        130usize,
+        a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
+    );
+    out(
+        'K',
+        0i32,
+        131usize,
+        a1 * l * w_app / a - 2.0 * delta1 * f12 * l / (a * r0) + delta1 * l * w_app / a
+            - 2.0 * f11,
+    );
+    out('K', 0i32, 132usize, -2.0 * f11);
+    out(
+        'K',
+        0i32,
+        143usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 144usize, 2.0 * d * d * k_zp + 2.0 * f12);
+    out(
+        'K',
+        0i32,
+        147usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out(
+        'K',
+        0i32,
+        148usize,
+        -2.0 * delta1 * f22 * l / (a * r0) + 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12,
+    );
+    out('K', 0i32, 149usize, 2.0 * f12);
+    out(
+        'K',
+        0i32,
+        162usize,
+        a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp,
+    );
+    out('K', 0i32, 163usize, -2.0 * f11);
+    out(
+        'K',
+        0i32,
+        164usize,
+        a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
+    );
+    out(
+        'K',
+        0i32,
+        165usize,
+        -a1 * l * w_app / a + 2.0 * delta1 * f12 * l / (a * r0) - delta1 * l * w_app / a
+            - 2.0 * f11,
+    );
+    out('K', 0i32, 166usize, -2.0 * f11);
+    out(
+        'K',
+        0i32,
+        179usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 180usize, 2.0 * d * d * k_zp + 2.0 * f12);
+    out(
+        'K',
+        0i32,
+        181usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out(
+        'K',
+        0i32,
+        182usize,
+        2.0 * delta1 * f22 * l / (a * r0) - 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12,
+    );
+    out('K', 0i32, 183usize, 2.0 * f12);
+    out('K', 0i32, 194usize, a1 * h_sp * k_x / a - 2.0 * k_xp);
+    out('K', 0i32, 196usize, a1 * h_sp * k_x / a - 2.0 * k_xp);
+    out('K', 0i32, 198usize, 2.0 * a1 * h_sp * k_x / a + 2.0 * k_x);
+    out('K', 0i32, 201usize, -2.0 * k_x);
+    out('K', 0i32, 202usize, 2.0 * b0 * k_x + k_x * l_car);
+    out('K', 0i32, 203usize, -2.0 * h * k_x);
+    out('K', 0i32, 211usize, -2.0 * k_xp * l);
+    out('K', 0i32, 212usize, -2.0 * d * d * k_zp);
+    out('K', 0i32, 213usize, 2.0 * k_xp * l);
+    out('K', 0i32, 214usize, -2.0 * d * d * k_zp);
+    out('K', 0i32, 216usize, k_psi_cp);
+    out('K', 0i32, 217usize, k_psi_cp);
+    out('K', 0i32, 219usize, -k_psi_cp);
+    out('K', 0i32, 229usize, -2.0 * d * d * k_zp);
+    out('K', 0i32, 231usize, -2.0 * d * d * k_zp);
+    out('K', 0i32, 233usize, k_psi_cp);
+    out('K', 0i32, 234usize, k_psi_cp + k_theta_w);
+    out('K', 0i32, 236usize, -k_psi_cp);
+    out('K', 0i32, 238usize, -a1 * h_sp * k_x / a);
+    out('K', 0i32, 240usize, -a1 * h_sp * k_x / a);
+    out('K', 0i32, 242usize, -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x);
+    out('K', 0i32, 245usize, -a1 * h_sp * k_x / a);
+    out('K', 0i32, 247usize, -a1 * h_sp * k_x / a);
+    out('K', 0i32, 249usize, -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x);
+    out('K', 0i32, 252usize, 4.0 * k_x);
+    out('K', 0i32, 254usize, 4.0 * h * k_x);
+    out(
+        'K',
+        0i32,
+        255usize,
+        -a1 * b0 * h_sp * k_x / a - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
+    );
+    out(
+        'K',
+        0i32,
+        257usize,
+        -a1 * b0 * h_sp * k_x / a - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
+    );
+    out(
+        'K',
+        0i32,
+        259usize,
+        -2.0 * a1 * b0 * h_sp * k_x / a - a1 * h_sp * k_x * l_car / a - 2.0 * b0 * k_x
+            - k_x * l_car,
+    );
+    out('K', 0i32, 260usize, -k_psi_cp);
+    out('K', 0i32, 261usize, -k_psi_cp);
+    out(
+        'K',
+        0i32,
+        262usize,
+        a1 * b0 * h_sp * k_x / a + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
+    );
+    out(
+        'K',
+        0i32,
+        264usize,
+        a1 * b0 * h_sp * k_x / a + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
+    );
+    out(
+        'K',
+        0i32,
+        266usize,
+        2.0 * a1 * b0 * h_sp * k_x / a + a1 * h_sp * k_x * l_car / a + 2.0 * b0 * k_x
+            + k_x * l_car,
+    );
+    out('K', 0i32, 267usize, -k_psi_cp);
+    out('K', 0i32, 268usize, -k_psi_cp);
+    out(
+        'K',
+        0i32,
+        270usize,
+        4.0 * b0 * k_x * l_car + 4.0 * b0 * b0 * k_x + 2.0 * k_psi_cp
+            + k_x * l_car * l_car,
+    );
+    out(
+        'K',
+        0i32,
+        272usize,
+        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
+    );
+    out(
+        'K',
+        0i32,
+        274usize,
+        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
+    );
+    out(
+        'K',
+        0i32,
+        276usize,
+        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a - 2.0 * a1 * k_sp / a
+            - 2.0 * h * k_x,
+    );
+    out(
+        'K',
+        0i32,
+        279usize,
+        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
+    );
+    out(
+        'K',
+        0i32,
+        281usize,
+        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
+    );
+    out(
+        'K',
+        0i32,
+        283usize,
+        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a - 2.0 * a1 * k_sp / a
+            - 2.0 * h * k_x,
+    );
+    out('K', 0i32, 286usize, 4.0 * h * k_x);
+    out(
+        'K',
+        0i32,
+        288usize,
+        4.0 * d * d * k_y - g * h_cg * m_c + 4.0 * h * h * k_x + 4.0 * k_sp,
+    );
 }

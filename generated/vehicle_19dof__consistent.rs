@@ -4543,6 +4543,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         },
     ],
     assemble,
+    assemble_split,
 };
 fn check_0(params: &[f64]) -> f64 {
     let m_w = params[0usize];
@@ -5172,4 +5173,1332 @@ pub fn assemble(
     k_out[359usize] = -k_tor;
     k_out[360usize] = 2.0 * d * d * k_y - (1.0 / 2.0) * g * h_cg * m_c
         + 2.0 * h * h * k_x + 2.0 * k_sp + k_tor;
+}
+/// The matrices split by powers of the speed V (ft/s): calls
+/// `out(matrix, power, index, value)` for every non-zero part, so that
+/// M = Σ_p V^p M_p, and likewise C and K (row-major, n × n indices).
+pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)) {
+    assert!(params.len() == 47usize, "assemble_split: wrong parameter count");
+    let m_w = params[0usize];
+    let i_w1 = params[1usize];
+    let i_w2 = params[2usize];
+    let a = params[3usize];
+    let r0 = params[4usize];
+    let k_xp = params[5usize];
+    let d_xp = params[6usize];
+    let lambda1 = params[7usize];
+    let delta1 = params[8usize];
+    let a1 = params[9usize];
+    let f11 = params[10usize];
+    let f12 = params[11usize];
+    let f22 = params[12usize];
+    let f33 = params[13usize];
+    let w_app = params[14usize];
+    let m_s = params[15usize];
+    let i_s2 = params[16usize];
+    let m_b = params[17usize];
+    let i_b2 = params[18usize];
+    let i_b3 = params[19usize];
+    let l = params[20usize];
+    let d = params[21usize];
+    let g = params[22usize];
+    let k_zp = params[23usize];
+    let d_zp = params[24usize];
+    let k_x = params[25usize];
+    let d_x = params[26usize];
+    let k_y = params[27usize];
+    let d_y = params[28usize];
+    let k_theta_w = params[29usize];
+    let d_theta_w = params[30usize];
+    let k_psi_cp = params[31usize];
+    let d_psi_cp = params[32usize];
+    let m_c = params[33usize];
+    let i_c2 = params[34usize];
+    let i_c3 = params[35usize];
+    let h = params[36usize];
+    let h_cg = params[37usize];
+    let h_sp = params[38usize];
+    let b0 = params[39usize];
+    let l_car = params[40usize];
+    let k_flex = params[41usize];
+    let d_flex = params[42usize];
+    let k_tor = params[43usize];
+    let d_tor = params[44usize];
+    let k_sp = params[45usize];
+    let d_sp = params[46usize];
+    out(
+        'M',
+        0i32,
+        0usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * m_s / (a * a) + a1 * a1 * i_w2 / (a * a) + m_w,
+    );
+    out('M', 0i32, 2usize, (1.0 / 2.0) * a1 * a1 * d * d * m_s / (a * a));
+    out(
+        'M',
+        0i32,
+        4usize,
+        a1 * a1 * d * d * m_s / (a * a) + a1 * a1 * i_w2 / (a * a) + m_w,
+    );
+    out('M', 0i32, 5usize, a1 * a1 * i_w2 * l / (a * a) + l * m_w);
+    out('M', 0i32, 20usize, i_w2);
+    out('M', 0i32, 24usize, i_w2);
+    out('M', 0i32, 25usize, i_w2);
+    out('M', 0i32, 38usize, (1.0 / 2.0) * a1 * a1 * d * d * m_s / (a * a));
+    out(
+        'M',
+        0i32,
+        40usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * m_s / (a * a) + a1 * a1 * i_w2 / (a * a) + m_w,
+    );
+    out(
+        'M',
+        0i32,
+        42usize,
+        a1 * a1 * d * d * m_s / (a * a) + a1 * a1 * i_w2 / (a * a) + m_w,
+    );
+    out('M', 0i32, 43usize, -a1 * a1 * i_w2 * l / (a * a) - l * m_w);
+    out('M', 0i32, 60usize, i_w2);
+    out('M', 0i32, 62usize, i_w2);
+    out('M', 0i32, 63usize, i_w2);
+    out(
+        'M',
+        0i32,
+        76usize,
+        a1 * a1 * d * d * m_s / (a * a) + a1 * a1 * i_w2 / (a * a) + m_w,
+    );
+    out(
+        'M',
+        0i32,
+        78usize,
+        a1 * a1 * d * d * m_s / (a * a) + a1 * a1 * i_w2 / (a * a) + m_w,
+    );
+    out(
+        'M',
+        0i32,
+        80usize,
+        2.0 * a1 * a1 * d * d * m_s / (a * a) + 2.0 * a1 * a1 * i_w2 / (a * a)
+            + 2.0 * m_s + 2.0 * m_w,
+    );
+    out('M', 0i32, 95usize, a1 * a1 * i_w2 * l / (a * a) + l * m_w);
+    out('M', 0i32, 96usize, i_w2);
+    out('M', 0i32, 97usize, -a1 * a1 * i_w2 * l / (a * a) - l * m_w);
+    out('M', 0i32, 98usize, i_w2);
+    out(
+        'M',
+        0i32,
+        100usize,
+        2.0 * a1 * a1 * i_w2 * l * l / (a * a) + 2.0 * d * d * m_s + i_b2 + 2.0 * i_s2
+            + 2.0 * i_w2 + 2.0 * l * l * m_w,
+    );
+    out('M', 0i32, 101usize, 2.0 * d * d * m_s + i_b2 + 2.0 * i_w2);
+    out('M', 0i32, 115usize, i_w2);
+    out('M', 0i32, 117usize, i_w2);
+    out('M', 0i32, 119usize, 2.0 * d * d * m_s + i_b2 + 2.0 * i_w2);
+    out('M', 0i32, 120usize, 2.0 * d * d * m_s + i_b2 + 2.0 * i_w2);
+    out(
+        'M',
+        0i32,
+        140usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * m_s / (a * a) + a1 * a1 * i_w2 / (a * a) + m_w,
+    );
+    out('M', 0i32, 142usize, (1.0 / 2.0) * a1 * a1 * d * d * m_s / (a * a));
+    out(
+        'M',
+        0i32,
+        144usize,
+        a1 * a1 * d * d * m_s / (a * a) + a1 * a1 * i_w2 / (a * a) + m_w,
+    );
+    out('M', 0i32, 145usize, a1 * a1 * i_w2 * l / (a * a) + l * m_w);
+    out('M', 0i32, 160usize, i_w2);
+    out('M', 0i32, 164usize, i_w2);
+    out('M', 0i32, 165usize, i_w2);
+    out('M', 0i32, 178usize, (1.0 / 2.0) * a1 * a1 * d * d * m_s / (a * a));
+    out(
+        'M',
+        0i32,
+        180usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * m_s / (a * a) + a1 * a1 * i_w2 / (a * a) + m_w,
+    );
+    out(
+        'M',
+        0i32,
+        182usize,
+        a1 * a1 * d * d * m_s / (a * a) + a1 * a1 * i_w2 / (a * a) + m_w,
+    );
+    out('M', 0i32, 183usize, -a1 * a1 * i_w2 * l / (a * a) - l * m_w);
+    out('M', 0i32, 200usize, i_w2);
+    out('M', 0i32, 202usize, i_w2);
+    out('M', 0i32, 203usize, i_w2);
+    out(
+        'M',
+        0i32,
+        216usize,
+        a1 * a1 * d * d * m_s / (a * a) + a1 * a1 * i_w2 / (a * a) + m_w,
+    );
+    out(
+        'M',
+        0i32,
+        218usize,
+        a1 * a1 * d * d * m_s / (a * a) + a1 * a1 * i_w2 / (a * a) + m_w,
+    );
+    out(
+        'M',
+        0i32,
+        220usize,
+        2.0 * a1 * a1 * d * d * m_s / (a * a) + 2.0 * a1 * a1 * i_w2 / (a * a)
+            + 2.0 * m_s + 2.0 * m_w,
+    );
+    out('M', 0i32, 235usize, a1 * a1 * i_w2 * l / (a * a) + l * m_w);
+    out('M', 0i32, 236usize, i_w2);
+    out('M', 0i32, 237usize, -a1 * a1 * i_w2 * l / (a * a) - l * m_w);
+    out('M', 0i32, 238usize, i_w2);
+    out(
+        'M',
+        0i32,
+        240usize,
+        2.0 * a1 * a1 * i_w2 * l * l / (a * a) + 2.0 * d * d * m_s + i_b2 + 2.0 * i_s2
+            + 2.0 * i_w2 + 2.0 * l * l * m_w,
+    );
+    out('M', 0i32, 241usize, 2.0 * d * d * m_s + i_b2 + 2.0 * i_w2);
+    out('M', 0i32, 255usize, i_w2);
+    out('M', 0i32, 257usize, i_w2);
+    out('M', 0i32, 259usize, 2.0 * d * d * m_s + i_b2 + 2.0 * i_w2);
+    out('M', 0i32, 260usize, 2.0 * d * d * m_s + i_b2 + 2.0 * i_w2);
+    out('M', 0i32, 280usize, 2.0 * m_b + m_c);
+    out('M', 0i32, 282usize, b0 * m_c);
+    out('M', 0i32, 283usize, h * m_b + (1.0 / 2.0) * h * m_c - (1.0 / 2.0) * h_cg * m_c);
+    out('M', 0i32, 284usize, h * m_b + (1.0 / 2.0) * h * m_c - (1.0 / 2.0) * h_cg * m_c);
+    out(
+        'M',
+        0i32,
+        300usize,
+        2.0 * b0 * l_car * m_b + 2.0 * b0 * b0 * m_b + i_c2
+            + (1.0 / 2.0) * l_car * l_car * m_b,
+    );
+    out(
+        'M',
+        0i32,
+        302usize,
+        b0 * h * m_b + (1.0 / 2.0) * h * l_car * m_b + (1.0 / 4.0) * h * l_car * m_c
+            - (1.0 / 4.0) * h_cg * l_car * m_c,
+    );
+    out(
+        'M',
+        0i32,
+        303usize,
+        -b0 * h * m_b - (1.0 / 2.0) * h * l_car * m_b - (1.0 / 4.0) * h * l_car * m_c
+            + (1.0 / 4.0) * h_cg * l_car * m_c,
+    );
+    out('M', 0i32, 318usize, b0 * m_c);
+    out('M', 0i32, 320usize, b0 * b0 * m_c + i_c2 - (1.0 / 4.0) * l_car * l_car * m_c);
+    out('M', 0i32, 321usize, (1.0 / 2.0) * b0 * h * m_c - (1.0 / 2.0) * b0 * h_cg * m_c);
+    out('M', 0i32, 322usize, (1.0 / 2.0) * b0 * h * m_c - (1.0 / 2.0) * b0 * h_cg * m_c);
+    out('M', 0i32, 337usize, h * m_b + (1.0 / 2.0) * h * m_c - (1.0 / 2.0) * h_cg * m_c);
+    out(
+        'M',
+        0i32,
+        338usize,
+        b0 * h * m_b + (1.0 / 2.0) * h * l_car * m_b + (1.0 / 4.0) * h * l_car * m_c
+            - (1.0 / 4.0) * h_cg * l_car * m_c,
+    );
+    out('M', 0i32, 339usize, (1.0 / 2.0) * b0 * h * m_c - (1.0 / 2.0) * b0 * h_cg * m_c);
+    out(
+        'M',
+        0i32,
+        340usize,
+        -h * h_cg * m_c + h * h * m_b + (1.0 / 2.0) * h * h * m_c
+            + (1.0 / 2.0) * h_cg * h_cg * m_c + i_b3 + (1.0 / 2.0) * i_c3,
+    );
+    out('M', 0i32, 356usize, h * m_b + (1.0 / 2.0) * h * m_c - (1.0 / 2.0) * h_cg * m_c);
+    out(
+        'M',
+        0i32,
+        357usize,
+        -b0 * h * m_b - (1.0 / 2.0) * h * l_car * m_b - (1.0 / 4.0) * h * l_car * m_c
+            + (1.0 / 4.0) * h_cg * l_car * m_c,
+    );
+    out('M', 0i32, 358usize, (1.0 / 2.0) * b0 * h * m_c - (1.0 / 2.0) * b0 * h_cg * m_c);
+    out(
+        'M',
+        0i32,
+        360usize,
+        -h * h_cg * m_c + h * h * m_b + (1.0 / 2.0) * h * h * m_c
+            + (1.0 / 2.0) * h_cg * h_cg * m_c + i_b3 + (1.0 / 2.0) * i_c3,
+    );
+    out('C', -1i32, 0usize, 2.0 * f11);
+    out(
+        'C',
+        0i32,
+        0usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a) + 2.0 * d_xp,
+    );
+    out('C', -1i32, 1usize, 2.0 * f12);
+    out('C', 1i32, 1usize, -a1 * i_w1 / (a * r0));
+    out(
+        'C',
+        0i32,
+        2usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a),
+    );
+    out('C', -1i32, 4usize, 2.0 * f11);
+    out(
+        'C',
+        0i32,
+        4usize,
+        a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a)
+            + a1 * a1 * d_x * h_sp * h_sp / (a * a) + a1 * d_x * h_sp / a,
+    );
+    out('C', -1i32, 5usize, 2.0 * f11 * l + 2.0 * f12);
+    out('C', 1i32, 5usize, -a1 * i_w1 / (a * r0));
+    out('C', -1i32, 6usize, 2.0 * f12);
+    out('C', 1i32, 6usize, -a1 * i_w1 / (a * r0));
+    out('C', 0i32, 14usize, -a1 * d_x * h_sp / a);
+    out(
+        'C',
+        0i32,
+        15usize,
+        -a1 * b0 * d_x * h_sp / a - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
+    );
+    out(
+        'C',
+        0i32,
+        17usize,
+        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
+    );
+    out('C', -1i32, 19usize, -2.0 * f12);
+    out('C', 1i32, 19usize, a1 * i_w1 / (a * r0));
+    out('C', -1i32, 20usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out('C', 0i32, 20usize, 2.0 * d * d * d_zp);
+    out('C', -1i32, 23usize, -2.0 * f12);
+    out('C', 1i32, 23usize, a1 * i_w1 / (a * r0));
+    out('C', -1i32, 24usize, 2.0 * a * a * f33 - 2.0 * f12 * l + 2.0 * f22);
+    out('C', 1i32, 24usize, a1 * i_w1 * l / (a * r0));
+    out('C', -1i32, 25usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out(
+        'C',
+        0i32,
+        38usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a),
+    );
+    out('C', -1i32, 40usize, 2.0 * f11);
+    out(
+        'C',
+        0i32,
+        40usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a) + 2.0 * d_xp,
+    );
+    out('C', -1i32, 41usize, 2.0 * f12);
+    out('C', 1i32, 41usize, -a1 * i_w1 / (a * r0));
+    out('C', -1i32, 42usize, 2.0 * f11);
+    out(
+        'C',
+        0i32,
+        42usize,
+        a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a)
+            + a1 * a1 * d_x * h_sp * h_sp / (a * a) + a1 * d_x * h_sp / a,
+    );
+    out('C', -1i32, 43usize, -2.0 * f11 * l + 2.0 * f12);
+    out('C', 1i32, 43usize, -a1 * i_w1 / (a * r0));
+    out('C', -1i32, 44usize, 2.0 * f12);
+    out('C', 1i32, 44usize, -a1 * i_w1 / (a * r0));
+    out('C', 0i32, 52usize, -a1 * d_x * h_sp / a);
+    out(
+        'C',
+        0i32,
+        53usize,
+        -a1 * b0 * d_x * h_sp / a - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
+    );
+    out(
+        'C',
+        0i32,
+        55usize,
+        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
+    );
+    out('C', -1i32, 59usize, -2.0 * f12);
+    out('C', 1i32, 59usize, a1 * i_w1 / (a * r0));
+    out('C', -1i32, 60usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out('C', 0i32, 60usize, 2.0 * d * d * d_zp);
+    out('C', -1i32, 61usize, -2.0 * f12);
+    out('C', 1i32, 61usize, a1 * i_w1 / (a * r0));
+    out('C', -1i32, 62usize, 2.0 * a * a * f33 + 2.0 * f12 * l + 2.0 * f22);
+    out('C', 1i32, 62usize, -a1 * i_w1 * l / (a * r0));
+    out('C', -1i32, 63usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out('C', -1i32, 76usize, 2.0 * f11);
+    out(
+        'C',
+        0i32,
+        76usize,
+        a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a)
+            + a1 * a1 * d_x * h_sp * h_sp / (a * a) + a1 * d_x * h_sp / a,
+    );
+    out('C', -1i32, 77usize, 2.0 * f12);
+    out('C', 1i32, 77usize, -a1 * i_w1 / (a * r0));
+    out('C', -1i32, 78usize, 2.0 * f11);
+    out(
+        'C',
+        0i32,
+        78usize,
+        a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a)
+            + a1 * a1 * d_x * h_sp * h_sp / (a * a) + a1 * d_x * h_sp / a,
+    );
+    out('C', -1i32, 79usize, 2.0 * f12);
+    out('C', 1i32, 79usize, -a1 * i_w1 / (a * r0));
+    out('C', -1i32, 80usize, 4.0 * f11);
+    out(
+        'C',
+        0i32,
+        80usize,
+        2.0 * a1 * a1 * d * d * d_y / (a * a) + 2.0 * a1 * a1 * d_sp / (a * a)
+            + 2.0 * a1 * a1 * d_x * h_sp * h_sp / (a * a) + 4.0 * a1 * d_x * h_sp / a
+            + 2.0 * d_x,
+    );
+    out('C', -1i32, 81usize, 4.0 * f12);
+    out('C', 1i32, 81usize, -2.0 * a1 * i_w1 / (a * r0));
+    out('C', -1i32, 82usize, 4.0 * f12);
+    out('C', 1i32, 82usize, -2.0 * a1 * i_w1 / (a * r0));
+    out('C', 0i32, 90usize, -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x);
+    out(
+        'C',
+        0i32,
+        91usize,
+        -2.0 * a1 * b0 * d_x * h_sp / a - a1 * d_x * h_sp * l_car / a - 2.0 * b0 * d_x
+            - d_x * l_car,
+    );
+    out(
+        'C',
+        0i32,
+        93usize,
+        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * a1 * d_x * h * h_sp / a
+            - 2.0 * d_x * h,
+    );
+    out('C', -1i32, 95usize, 2.0 * f11 * l - 2.0 * f12);
+    out('C', 1i32, 95usize, a1 * i_w1 / (a * r0));
+    out('C', -1i32, 96usize, 2.0 * a * a * f33 + 2.0 * f12 * l + 2.0 * f22);
+    out('C', 1i32, 96usize, -a1 * i_w1 * l / (a * r0));
+    out('C', -1i32, 97usize, -2.0 * f11 * l - 2.0 * f12);
+    out('C', 1i32, 97usize, a1 * i_w1 / (a * r0));
+    out('C', -1i32, 98usize, 2.0 * a * a * f33 - 2.0 * f12 * l + 2.0 * f22);
+    out('C', 1i32, 98usize, a1 * i_w1 * l / (a * r0));
+    out('C', -1i32, 99usize, -4.0 * f12);
+    out('C', 1i32, 99usize, 2.0 * a1 * i_w1 / (a * r0));
+    out('C', -1i32, 100usize, 4.0 * a * a * f33 + 4.0 * f11 * l * l + 4.0 * f22);
+    out('C', 0i32, 100usize, d_psi_cp);
+    out('C', -1i32, 101usize, 4.0 * a * a * f33 + 4.0 * f22);
+    out('C', 0i32, 101usize, d_psi_cp);
+    out('C', 0i32, 110usize, -d_psi_cp);
+    out('C', 0i32, 111usize, d_psi_cp);
+    out('C', -1i32, 114usize, -2.0 * f12);
+    out('C', 1i32, 114usize, a1 * i_w1 / (a * r0));
+    out('C', -1i32, 115usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out('C', -1i32, 116usize, -2.0 * f12);
+    out('C', 1i32, 116usize, a1 * i_w1 / (a * r0));
+    out('C', -1i32, 117usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out('C', -1i32, 118usize, -4.0 * f12);
+    out('C', 1i32, 118usize, 2.0 * a1 * i_w1 / (a * r0));
+    out('C', -1i32, 119usize, 4.0 * a * a * f33 + 4.0 * f22);
+    out('C', 0i32, 119usize, d_psi_cp);
+    out('C', -1i32, 120usize, 4.0 * a * a * f33 + 4.0 * f22);
+    out('C', 0i32, 120usize, d_psi_cp + d_theta_w);
+    out('C', 0i32, 129usize, -d_psi_cp);
+    out('C', 0i32, 130usize, d_psi_cp);
+    out('C', -1i32, 140usize, 2.0 * f11);
+    out(
+        'C',
+        0i32,
+        140usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a) + 2.0 * d_xp,
+    );
+    out('C', -1i32, 141usize, 2.0 * f12);
+    out('C', 1i32, 141usize, -a1 * i_w1 / (a * r0));
+    out(
+        'C',
+        0i32,
+        142usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a),
+    );
+    out('C', -1i32, 144usize, 2.0 * f11);
+    out(
+        'C',
+        0i32,
+        144usize,
+        a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a)
+            + a1 * a1 * d_x * h_sp * h_sp / (a * a) + a1 * d_x * h_sp / a,
+    );
+    out('C', -1i32, 145usize, 2.0 * f11 * l + 2.0 * f12);
+    out('C', 1i32, 145usize, -a1 * i_w1 / (a * r0));
+    out('C', -1i32, 146usize, 2.0 * f12);
+    out('C', 1i32, 146usize, -a1 * i_w1 / (a * r0));
+    out('C', 0i32, 147usize, -a1 * d_x * h_sp / a);
+    out(
+        'C',
+        0i32,
+        148usize,
+        a1 * b0 * d_x * h_sp / a + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
+    );
+    out(
+        'C',
+        0i32,
+        151usize,
+        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
+    );
+    out('C', -1i32, 159usize, -2.0 * f12);
+    out('C', 1i32, 159usize, a1 * i_w1 / (a * r0));
+    out('C', -1i32, 160usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out('C', 0i32, 160usize, 2.0 * d * d * d_zp);
+    out('C', -1i32, 163usize, -2.0 * f12);
+    out('C', 1i32, 163usize, a1 * i_w1 / (a * r0));
+    out('C', -1i32, 164usize, 2.0 * a * a * f33 - 2.0 * f12 * l + 2.0 * f22);
+    out('C', 1i32, 164usize, a1 * i_w1 * l / (a * r0));
+    out('C', -1i32, 165usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out(
+        'C',
+        0i32,
+        178usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a),
+    );
+    out('C', -1i32, 180usize, 2.0 * f11);
+    out(
+        'C',
+        0i32,
+        180usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a) + 2.0 * d_xp,
+    );
+    out('C', -1i32, 181usize, 2.0 * f12);
+    out('C', 1i32, 181usize, -a1 * i_w1 / (a * r0));
+    out('C', -1i32, 182usize, 2.0 * f11);
+    out(
+        'C',
+        0i32,
+        182usize,
+        a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a)
+            + a1 * a1 * d_x * h_sp * h_sp / (a * a) + a1 * d_x * h_sp / a,
+    );
+    out('C', -1i32, 183usize, -2.0 * f11 * l + 2.0 * f12);
+    out('C', 1i32, 183usize, -a1 * i_w1 / (a * r0));
+    out('C', -1i32, 184usize, 2.0 * f12);
+    out('C', 1i32, 184usize, -a1 * i_w1 / (a * r0));
+    out('C', 0i32, 185usize, -a1 * d_x * h_sp / a);
+    out(
+        'C',
+        0i32,
+        186usize,
+        a1 * b0 * d_x * h_sp / a + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
+    );
+    out(
+        'C',
+        0i32,
+        189usize,
+        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
+    );
+    out('C', -1i32, 199usize, -2.0 * f12);
+    out('C', 1i32, 199usize, a1 * i_w1 / (a * r0));
+    out('C', -1i32, 200usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out('C', 0i32, 200usize, 2.0 * d * d * d_zp);
+    out('C', -1i32, 201usize, -2.0 * f12);
+    out('C', 1i32, 201usize, a1 * i_w1 / (a * r0));
+    out('C', -1i32, 202usize, 2.0 * a * a * f33 + 2.0 * f12 * l + 2.0 * f22);
+    out('C', 1i32, 202usize, -a1 * i_w1 * l / (a * r0));
+    out('C', -1i32, 203usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out('C', -1i32, 216usize, 2.0 * f11);
+    out(
+        'C',
+        0i32,
+        216usize,
+        a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a)
+            + a1 * a1 * d_x * h_sp * h_sp / (a * a) + a1 * d_x * h_sp / a,
+    );
+    out('C', -1i32, 217usize, 2.0 * f12);
+    out('C', 1i32, 217usize, -a1 * i_w1 / (a * r0));
+    out('C', -1i32, 218usize, 2.0 * f11);
+    out(
+        'C',
+        0i32,
+        218usize,
+        a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a)
+            + a1 * a1 * d_x * h_sp * h_sp / (a * a) + a1 * d_x * h_sp / a,
+    );
+    out('C', -1i32, 219usize, 2.0 * f12);
+    out('C', 1i32, 219usize, -a1 * i_w1 / (a * r0));
+    out('C', -1i32, 220usize, 4.0 * f11);
+    out(
+        'C',
+        0i32,
+        220usize,
+        2.0 * a1 * a1 * d * d * d_y / (a * a) + 2.0 * a1 * a1 * d_sp / (a * a)
+            + 2.0 * a1 * a1 * d_x * h_sp * h_sp / (a * a) + 4.0 * a1 * d_x * h_sp / a
+            + 2.0 * d_x,
+    );
+    out('C', -1i32, 221usize, 4.0 * f12);
+    out('C', 1i32, 221usize, -2.0 * a1 * i_w1 / (a * r0));
+    out('C', -1i32, 222usize, 4.0 * f12);
+    out('C', 1i32, 222usize, -2.0 * a1 * i_w1 / (a * r0));
+    out('C', 0i32, 223usize, -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x);
+    out(
+        'C',
+        0i32,
+        224usize,
+        2.0 * a1 * b0 * d_x * h_sp / a + a1 * d_x * h_sp * l_car / a + 2.0 * b0 * d_x
+            + d_x * l_car,
+    );
+    out(
+        'C',
+        0i32,
+        227usize,
+        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * a1 * d_x * h * h_sp / a
+            - 2.0 * d_x * h,
+    );
+    out('C', -1i32, 235usize, 2.0 * f11 * l - 2.0 * f12);
+    out('C', 1i32, 235usize, a1 * i_w1 / (a * r0));
+    out('C', -1i32, 236usize, 2.0 * a * a * f33 + 2.0 * f12 * l + 2.0 * f22);
+    out('C', 1i32, 236usize, -a1 * i_w1 * l / (a * r0));
+    out('C', -1i32, 237usize, -2.0 * f11 * l - 2.0 * f12);
+    out('C', 1i32, 237usize, a1 * i_w1 / (a * r0));
+    out('C', -1i32, 238usize, 2.0 * a * a * f33 - 2.0 * f12 * l + 2.0 * f22);
+    out('C', 1i32, 238usize, a1 * i_w1 * l / (a * r0));
+    out('C', -1i32, 239usize, -4.0 * f12);
+    out('C', 1i32, 239usize, 2.0 * a1 * i_w1 / (a * r0));
+    out('C', -1i32, 240usize, 4.0 * a * a * f33 + 4.0 * f11 * l * l + 4.0 * f22);
+    out('C', 0i32, 240usize, d_psi_cp);
+    out('C', -1i32, 241usize, 4.0 * a * a * f33 + 4.0 * f22);
+    out('C', 0i32, 241usize, d_psi_cp);
+    out('C', 0i32, 243usize, -d_psi_cp);
+    out('C', 0i32, 244usize, -d_psi_cp);
+    out('C', -1i32, 254usize, -2.0 * f12);
+    out('C', 1i32, 254usize, a1 * i_w1 / (a * r0));
+    out('C', -1i32, 255usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out('C', -1i32, 256usize, -2.0 * f12);
+    out('C', 1i32, 256usize, a1 * i_w1 / (a * r0));
+    out('C', -1i32, 257usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out('C', -1i32, 258usize, -4.0 * f12);
+    out('C', 1i32, 258usize, 2.0 * a1 * i_w1 / (a * r0));
+    out('C', -1i32, 259usize, 4.0 * a * a * f33 + 4.0 * f22);
+    out('C', 0i32, 259usize, d_psi_cp);
+    out('C', -1i32, 260usize, 4.0 * a * a * f33 + 4.0 * f22);
+    out('C', 0i32, 260usize, d_psi_cp + d_theta_w);
+    out('C', 0i32, 262usize, -d_psi_cp);
+    out('C', 0i32, 263usize, -d_psi_cp);
+    out('C', 0i32, 266usize, -a1 * d_x * h_sp / a);
+    out('C', 0i32, 268usize, -a1 * d_x * h_sp / a);
+    out('C', 0i32, 270usize, -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x);
+    out('C', 0i32, 273usize, -a1 * d_x * h_sp / a);
+    out('C', 0i32, 275usize, -a1 * d_x * h_sp / a);
+    out('C', 0i32, 277usize, -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x);
+    out('C', 0i32, 280usize, 4.0 * d_x);
+    out('C', 0i32, 283usize, 2.0 * d_x * h);
+    out('C', 0i32, 284usize, 2.0 * d_x * h);
+    out(
+        'C',
+        0i32,
+        285usize,
+        -a1 * b0 * d_x * h_sp / a - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
+    );
+    out(
+        'C',
+        0i32,
+        287usize,
+        -a1 * b0 * d_x * h_sp / a - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
+    );
+    out(
+        'C',
+        0i32,
+        289usize,
+        -2.0 * a1 * b0 * d_x * h_sp / a - a1 * d_x * h_sp * l_car / a - 2.0 * b0 * d_x
+            - d_x * l_car,
+    );
+    out('C', 0i32, 290usize, -d_psi_cp);
+    out('C', 0i32, 291usize, -d_psi_cp);
+    out(
+        'C',
+        0i32,
+        292usize,
+        a1 * b0 * d_x * h_sp / a + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
+    );
+    out(
+        'C',
+        0i32,
+        294usize,
+        a1 * b0 * d_x * h_sp / a + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
+    );
+    out(
+        'C',
+        0i32,
+        296usize,
+        2.0 * a1 * b0 * d_x * h_sp / a + a1 * d_x * h_sp * l_car / a + 2.0 * b0 * d_x
+            + d_x * l_car,
+    );
+    out('C', 0i32, 297usize, -d_psi_cp);
+    out('C', 0i32, 298usize, -d_psi_cp);
+    out(
+        'C',
+        0i32,
+        300usize,
+        4.0 * b0 * d_x * l_car + 4.0 * b0 * b0 * d_x + 2.0 * d_psi_cp
+            + d_x * l_car * l_car,
+    );
+    out('C', 0i32, 302usize, 2.0 * b0 * d_x * h + d_x * h * l_car);
+    out('C', 0i32, 303usize, -2.0 * b0 * d_x * h - d_x * h * l_car);
+    out('C', 0i32, 309usize, d_psi_cp);
+    out('C', 0i32, 310usize, d_psi_cp);
+    out('C', 0i32, 316usize, -d_psi_cp);
+    out('C', 0i32, 317usize, -d_psi_cp);
+    out('C', 0i32, 320usize, 4.0 * d_flex + 2.0 * d_psi_cp);
+    out(
+        'C',
+        0i32,
+        323usize,
+        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
+    );
+    out(
+        'C',
+        0i32,
+        325usize,
+        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
+    );
+    out(
+        'C',
+        0i32,
+        327usize,
+        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * a1 * d_x * h * h_sp / a
+            - 2.0 * d_x * h,
+    );
+    out('C', 0i32, 337usize, 2.0 * d_x * h);
+    out('C', 0i32, 338usize, 2.0 * b0 * d_x * h + d_x * h * l_car);
+    out('C', 0i32, 340usize, 2.0 * d * d * d_y + 2.0 * d_sp + d_tor + 2.0 * d_x * h * h);
+    out('C', 0i32, 341usize, -d_tor);
+    out(
+        'C',
+        0i32,
+        349usize,
+        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
+    );
+    out(
+        'C',
+        0i32,
+        351usize,
+        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
+    );
+    out(
+        'C',
+        0i32,
+        353usize,
+        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * a1 * d_x * h * h_sp / a
+            - 2.0 * d_x * h,
+    );
+    out('C', 0i32, 356usize, 2.0 * d_x * h);
+    out('C', 0i32, 357usize, -2.0 * b0 * d_x * h - d_x * h * l_car);
+    out('C', 0i32, 359usize, -d_tor);
+    out('C', 0i32, 360usize, 2.0 * d * d * d_y + 2.0 * d_sp + d_tor + 2.0 * d_x * h * h);
+    out(
+        'K',
+        0i32,
+        0usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) + a1 * w_app / a
+            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp,
+    );
+    out('K', 0i32, 1usize, -2.0 * f11);
+    out(
+        'K',
+        0i32,
+        2usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a),
+    );
+    out(
+        'K',
+        0i32,
+        4usize,
+        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * h_sp * h_sp * k_x / (a * a)
+            + a1 * a1 * k_sp / (a * a) + a1 * h_sp * k_x / a + a1 * w_app / a
+            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
+    );
+    out(
+        'K',
+        0i32,
+        5usize,
+        a1 * l * w_app / a - 2.0 * delta1 * f12 * l / (a * r0) + delta1 * l * w_app / a
+            - 2.0 * f11,
+    );
+    out('K', 0i32, 6usize, -2.0 * f11);
+    out('K', 0i32, 14usize, -a1 * h_sp * k_x / a);
+    out(
+        'K',
+        0i32,
+        15usize,
+        -a1 * b0 * h_sp * k_x / a - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
+    );
+    out(
+        'K',
+        0i32,
+        17usize,
+        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
+    );
+    out(
+        'K',
+        0i32,
+        19usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 20usize, 2.0 * d * d * k_zp + 2.0 * f12);
+    out(
+        'K',
+        0i32,
+        23usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out(
+        'K',
+        0i32,
+        24usize,
+        -2.0 * delta1 * f22 * l / (a * r0) + 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12,
+    );
+    out('K', 0i32, 25usize, 2.0 * f12);
+    out(
+        'K',
+        0i32,
+        38usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a),
+    );
+    out(
+        'K',
+        0i32,
+        40usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) + a1 * w_app / a
+            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp,
+    );
+    out('K', 0i32, 41usize, -2.0 * f11);
+    out(
+        'K',
+        0i32,
+        42usize,
+        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * h_sp * h_sp * k_x / (a * a)
+            + a1 * a1 * k_sp / (a * a) + a1 * h_sp * k_x / a + a1 * w_app / a
+            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
+    );
+    out(
+        'K',
+        0i32,
+        43usize,
+        -a1 * l * w_app / a + 2.0 * delta1 * f12 * l / (a * r0) - delta1 * l * w_app / a
+            - 2.0 * f11,
+    );
+    out('K', 0i32, 44usize, -2.0 * f11);
+    out('K', 0i32, 52usize, -a1 * h_sp * k_x / a);
+    out(
+        'K',
+        0i32,
+        53usize,
+        -a1 * b0 * h_sp * k_x / a - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
+    );
+    out(
+        'K',
+        0i32,
+        55usize,
+        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
+    );
+    out(
+        'K',
+        0i32,
+        59usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 60usize, 2.0 * d * d * k_zp + 2.0 * f12);
+    out(
+        'K',
+        0i32,
+        61usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out(
+        'K',
+        0i32,
+        62usize,
+        2.0 * delta1 * f22 * l / (a * r0) - 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12,
+    );
+    out('K', 0i32, 63usize, 2.0 * f12);
+    out(
+        'K',
+        0i32,
+        76usize,
+        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * h_sp * h_sp * k_x / (a * a)
+            + a1 * a1 * k_sp / (a * a) + a1 * h_sp * k_x / a + a1 * w_app / a
+            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
+    );
+    out('K', 0i32, 77usize, -2.0 * f11);
+    out(
+        'K',
+        0i32,
+        78usize,
+        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * h_sp * h_sp * k_x / (a * a)
+            + a1 * a1 * k_sp / (a * a) + a1 * h_sp * k_x / a + a1 * w_app / a
+            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
+    );
+    out('K', 0i32, 79usize, -2.0 * f11);
+    out(
+        'K',
+        0i32,
+        80usize,
+        2.0 * a1 * a1 * d * d * k_y / (a * a)
+            + 2.0 * a1 * a1 * h_sp * h_sp * k_x / (a * a)
+            + 2.0 * a1 * a1 * k_sp / (a * a) + 4.0 * a1 * h_sp * k_x / a
+            + 2.0 * a1 * w_app / a - 4.0 * delta1 * f12 / (a * r0)
+            + 2.0 * delta1 * w_app / a + 2.0 * k_x,
+    );
+    out('K', 0i32, 81usize, -4.0 * f11);
+    out('K', 0i32, 82usize, -4.0 * f11);
+    out('K', 0i32, 90usize, -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x);
+    out(
+        'K',
+        0i32,
+        91usize,
+        -2.0 * a1 * b0 * h_sp * k_x / a - a1 * h_sp * k_x * l_car / a - 2.0 * b0 * k_x
+            - k_x * l_car,
+    );
+    out(
+        'K',
+        0i32,
+        93usize,
+        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a - 2.0 * a1 * k_sp / a
+            - 2.0 * h * k_x,
+    );
+    out(
+        'K',
+        0i32,
+        95usize,
+        a1 * l * w_app / a - 2.0 * delta1 * f12 * l / (a * r0)
+            - 2.0 * delta1 * f22 / (a * r0) + delta1 * l * w_app / a
+            + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 96usize, -2.0 * f11 * l + 2.0 * f12);
+    out(
+        'K',
+        0i32,
+        97usize,
+        -a1 * l * w_app / a + 2.0 * delta1 * f12 * l / (a * r0)
+            - 2.0 * delta1 * f22 / (a * r0) - delta1 * l * w_app / a
+            + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 98usize, 2.0 * f11 * l + 2.0 * f12);
+    out(
+        'K',
+        0i32,
+        99usize,
+        -4.0 * delta1 * f22 / (a * r0) + 4.0 * a * f33 * lambda1 / r0,
+    );
+    out(
+        'K',
+        0i32,
+        100usize,
+        2.0 * a1 * l * l * w_app / a - 4.0 * delta1 * f12 * l * l / (a * r0)
+            + 2.0 * delta1 * l * l * w_app / a + 4.0 * f12 + k_psi_cp,
+    );
+    out('K', 0i32, 101usize, 4.0 * f12 + k_psi_cp);
+    out('K', 0i32, 110usize, -k_psi_cp);
+    out('K', 0i32, 111usize, k_psi_cp);
+    out(
+        'K',
+        0i32,
+        114usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 115usize, 2.0 * f12);
+    out(
+        'K',
+        0i32,
+        116usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 117usize, 2.0 * f12);
+    out(
+        'K',
+        0i32,
+        118usize,
+        -4.0 * delta1 * f22 / (a * r0) + 4.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 119usize, 4.0 * f12 + k_psi_cp);
+    out('K', 0i32, 120usize, 4.0 * f12 + k_psi_cp + k_theta_w);
+    out('K', 0i32, 129usize, -k_psi_cp);
+    out('K', 0i32, 130usize, k_psi_cp);
+    out(
+        'K',
+        0i32,
+        140usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) + a1 * w_app / a
+            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp,
+    );
+    out('K', 0i32, 141usize, -2.0 * f11);
+    out(
+        'K',
+        0i32,
+        142usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a),
+    );
+    out(
+        'K',
+        0i32,
+        144usize,
+        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * h_sp * h_sp * k_x / (a * a)
+            + a1 * a1 * k_sp / (a * a) + a1 * h_sp * k_x / a + a1 * w_app / a
+            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
+    );
+    out(
+        'K',
+        0i32,
+        145usize,
+        a1 * l * w_app / a - 2.0 * delta1 * f12 * l / (a * r0) + delta1 * l * w_app / a
+            - 2.0 * f11,
+    );
+    out('K', 0i32, 146usize, -2.0 * f11);
+    out('K', 0i32, 147usize, -a1 * h_sp * k_x / a);
+    out(
+        'K',
+        0i32,
+        148usize,
+        a1 * b0 * h_sp * k_x / a + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
+    );
+    out(
+        'K',
+        0i32,
+        151usize,
+        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
+    );
+    out(
+        'K',
+        0i32,
+        159usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 160usize, 2.0 * d * d * k_zp + 2.0 * f12);
+    out(
+        'K',
+        0i32,
+        163usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out(
+        'K',
+        0i32,
+        164usize,
+        -2.0 * delta1 * f22 * l / (a * r0) + 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12,
+    );
+    out('K', 0i32, 165usize, 2.0 * f12);
+    out(
+        'K',
+        0i32,
+        178usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a),
+    );
+    out(
+        'K',
+        0i32,
+        180usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) + a1 * w_app / a
+            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp,
+    );
+    out('K', 0i32, 181usize, -2.0 * f11);
+    out(
+        'K',
+        0i32,
+        182usize,
+        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * h_sp * h_sp * k_x / (a * a)
+            + a1 * a1 * k_sp / (a * a) + a1 * h_sp * k_x / a + a1 * w_app / a
+            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
+    );
+    out(
+        'K',
+        0i32,
+        183usize,
+        -a1 * l * w_app / a + 2.0 * delta1 * f12 * l / (a * r0) - delta1 * l * w_app / a
+            - 2.0 * f11,
+    );
+    out('K', 0i32, 184usize, -2.0 * f11);
+    out('K', 0i32, 185usize, -a1 * h_sp * k_x / a);
+    out(
+        'K',
+        0i32,
+        186usize,
+        a1 * b0 * h_sp * k_x / a + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
+    );
+    out(
+        'K',
+        0i32,
+        189usize,
+        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
+    );
+    out(
+        'K',
+        0i32,
+        199usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 200usize, 2.0 * d * d * k_zp + 2.0 * f12);
+    out(
+        'K',
+        0i32,
+        201usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out(
+        'K',
+        0i32,
+        202usize,
+        2.0 * delta1 * f22 * l / (a * r0) - 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12,
+    );
+    out('K', 0i32, 203usize, 2.0 * f12);
+    out(
+        'K',
+        0i32,
+        216usize,
+        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * h_sp * h_sp * k_x / (a * a)
+            + a1 * a1 * k_sp / (a * a) + a1 * h_sp * k_x / a + a1 * w_app / a
+            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
+    );
+    out('K', 0i32, 217usize, -2.0 * f11);
+    out(
+        'K',
+        0i32,
+        218usize,
+        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * h_sp * h_sp * k_x / (a * a)
+            + a1 * a1 * k_sp / (a * a) + a1 * h_sp * k_x / a + a1 * w_app / a
+            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
+    );
+    out('K', 0i32, 219usize, -2.0 * f11);
+    out(
+        'K',
+        0i32,
+        220usize,
+        2.0 * a1 * a1 * d * d * k_y / (a * a)
+            + 2.0 * a1 * a1 * h_sp * h_sp * k_x / (a * a)
+            + 2.0 * a1 * a1 * k_sp / (a * a) + 4.0 * a1 * h_sp * k_x / a
+            + 2.0 * a1 * w_app / a - 4.0 * delta1 * f12 / (a * r0)
+            + 2.0 * delta1 * w_app / a + 2.0 * k_x,
+    );
+    out('K', 0i32, 221usize, -4.0 * f11);
+    out('K', 0i32, 222usize, -4.0 * f11);
+    out('K', 0i32, 223usize, -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x);
+    out(
+        'K',
+        0i32,
+        224usize,
+        2.0 * a1 * b0 * h_sp * k_x / a + a1 * h_sp * k_x * l_car / a + 2.0 * b0 * k_x
+            + k_x * l_car,
+    );
+    out(
+        'K',
+        0i32,
+        227usize,
+        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a - 2.0 * a1 * k_sp / a
+            - 2.0 * h * k_x,
+    );
+    out(
+        'K',
+        0i32,
+        235usize,
+        a1 * l * w_app / a - 2.0 * delta1 * f12 * l / (a * r0)
+            - 2.0 * delta1 * f22 / (a * r0) + delta1 * l * w_app / a
+            + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 236usize, -2.0 * f11 * l + 2.0 * f12);
+    out(
+        'K',
+        0i32,
+        237usize,
+        -a1 * l * w_app / a + 2.0 * delta1 * f12 * l / (a * r0)
+            - 2.0 * delta1 * f22 / (a * r0) - delta1 * l * w_app / a
+            + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 238usize, 2.0 * f11 * l + 2.0 * f12);
+    out(
+        'K',
+        0i32,
+        239usize,
+        -4.0 * delta1 * f22 / (a * r0) + 4.0 * a * f33 * lambda1 / r0,
+    );
+    out(
+        'K',
+        0i32,
+        240usize,
+        2.0 * a1 * l * l * w_app / a - 4.0 * delta1 * f12 * l * l / (a * r0)
+            + 2.0 * delta1 * l * l * w_app / a + 4.0 * f12 + k_psi_cp,
+    );
+    out('K', 0i32, 241usize, 4.0 * f12 + k_psi_cp);
+    out('K', 0i32, 243usize, -k_psi_cp);
+    out('K', 0i32, 244usize, -k_psi_cp);
+    out(
+        'K',
+        0i32,
+        254usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 255usize, 2.0 * f12);
+    out(
+        'K',
+        0i32,
+        256usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 257usize, 2.0 * f12);
+    out(
+        'K',
+        0i32,
+        258usize,
+        -4.0 * delta1 * f22 / (a * r0) + 4.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 259usize, 4.0 * f12 + k_psi_cp);
+    out('K', 0i32, 260usize, 4.0 * f12 + k_psi_cp + k_theta_w);
+    out('K', 0i32, 262usize, -k_psi_cp);
+    out('K', 0i32, 263usize, -k_psi_cp);
+    out('K', 0i32, 266usize, -a1 * h_sp * k_x / a);
+    out('K', 0i32, 268usize, -a1 * h_sp * k_x / a);
+    out('K', 0i32, 270usize, -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x);
+    out('K', 0i32, 273usize, -a1 * h_sp * k_x / a);
+    out('K', 0i32, 275usize, -a1 * h_sp * k_x / a);
+    out('K', 0i32, 277usize, -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x);
+    out('K', 0i32, 280usize, 4.0 * k_x);
+    out('K', 0i32, 283usize, 2.0 * h * k_x);
+    out('K', 0i32, 284usize, 2.0 * h * k_x);
+    out(
+        'K',
+        0i32,
+        285usize,
+        -a1 * b0 * h_sp * k_x / a - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
+    );
+    out(
+        'K',
+        0i32,
+        287usize,
+        -a1 * b0 * h_sp * k_x / a - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
+    );
+    out(
+        'K',
+        0i32,
+        289usize,
+        -2.0 * a1 * b0 * h_sp * k_x / a - a1 * h_sp * k_x * l_car / a - 2.0 * b0 * k_x
+            - k_x * l_car,
+    );
+    out('K', 0i32, 290usize, -k_psi_cp);
+    out('K', 0i32, 291usize, -k_psi_cp);
+    out(
+        'K',
+        0i32,
+        292usize,
+        a1 * b0 * h_sp * k_x / a + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
+    );
+    out(
+        'K',
+        0i32,
+        294usize,
+        a1 * b0 * h_sp * k_x / a + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
+    );
+    out(
+        'K',
+        0i32,
+        296usize,
+        2.0 * a1 * b0 * h_sp * k_x / a + a1 * h_sp * k_x * l_car / a + 2.0 * b0 * k_x
+            + k_x * l_car,
+    );
+    out('K', 0i32, 297usize, -k_psi_cp);
+    out('K', 0i32, 298usize, -k_psi_cp);
+    out(
+        'K',
+        0i32,
+        300usize,
+        4.0 * b0 * k_x * l_car + 4.0 * b0 * b0 * k_x + 2.0 * k_psi_cp
+            + k_x * l_car * l_car,
+    );
+    out('K', 0i32, 302usize, 2.0 * b0 * h * k_x + h * k_x * l_car);
+    out('K', 0i32, 303usize, -2.0 * b0 * h * k_x - h * k_x * l_car);
+    out('K', 0i32, 309usize, k_psi_cp);
+    out('K', 0i32, 310usize, k_psi_cp);
+    out('K', 0i32, 316usize, -k_psi_cp);
+    out('K', 0i32, 317usize, -k_psi_cp);
+    out('K', 0i32, 320usize, 4.0 * k_flex + 2.0 * k_psi_cp);
+    out(
+        'K',
+        0i32,
+        323usize,
+        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
+    );
+    out(
+        'K',
+        0i32,
+        325usize,
+        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
+    );
+    out(
+        'K',
+        0i32,
+        327usize,
+        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a - 2.0 * a1 * k_sp / a
+            - 2.0 * h * k_x,
+    );
+    out('K', 0i32, 337usize, 2.0 * h * k_x);
+    out('K', 0i32, 338usize, 2.0 * b0 * h * k_x + h * k_x * l_car);
+    out(
+        'K',
+        0i32,
+        340usize,
+        2.0 * d * d * k_y - (1.0 / 2.0) * g * h_cg * m_c + 2.0 * h * h * k_x + 2.0 * k_sp
+            + k_tor,
+    );
+    out('K', 0i32, 341usize, -k_tor);
+    out(
+        'K',
+        0i32,
+        349usize,
+        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
+    );
+    out(
+        'K',
+        0i32,
+        351usize,
+        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
+    );
+    out(
+        'K',
+        0i32,
+        353usize,
+        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a - 2.0 * a1 * k_sp / a
+            - 2.0 * h * k_x,
+    );
+    out('K', 0i32, 356usize, 2.0 * h * k_x);
+    out('K', 0i32, 357usize, -2.0 * b0 * h * k_x - h * k_x * l_car);
+    out('K', 0i32, 359usize, -k_tor);
+    out(
+        'K',
+        0i32,
+        360usize,
+        2.0 * d * d * k_y - (1.0 / 2.0) * g * h_cg * m_c + 2.0 * h * h * k_x + 2.0 * k_sp
+            + k_tor,
+    );
 }

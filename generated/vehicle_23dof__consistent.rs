@@ -4939,6 +4939,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         },
     ],
     assemble,
+    assemble_split,
 };
 fn check_0(params: &[f64]) -> f64 {
     let m_w = params[0usize];
@@ -5618,4 +5619,1386 @@ pub fn assemble(
     k_out[527usize] = -k_tor;
     k_out[528usize] = 2.0 * d * d * k_y - (1.0 / 2.0) * g * h_cg * m_c
         + 2.0 * h * h * k_x + 2.0 * k_sp + k_tor;
+}
+/// The matrices split by powers of the speed V (ft/s): calls
+/// `out(matrix, power, index, value)` for every non-zero part, so that
+/// M = Σ_p V^p M_p, and likewise C and K (row-major, n × n indices).
+pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)) {
+    assert!(params.len() == 49usize, "assemble_split: wrong parameter count");
+    let m_w = params[0usize];
+    let i_w1 = params[1usize];
+    let i_w2 = params[2usize];
+    let a = params[3usize];
+    let r0 = params[4usize];
+    let k_xp = params[5usize];
+    let d_xp = params[6usize];
+    let k_ax = params[7usize];
+    let d_ax = params[8usize];
+    let lambda1 = params[9usize];
+    let delta1 = params[10usize];
+    let a1 = params[11usize];
+    let f11 = params[12usize];
+    let f12 = params[13usize];
+    let f22 = params[14usize];
+    let f33 = params[15usize];
+    let w_app = params[16usize];
+    let m_s = params[17usize];
+    let i_s2 = params[18usize];
+    let m_b = params[19usize];
+    let i_b2 = params[20usize];
+    let i_b3 = params[21usize];
+    let l = params[22usize];
+    let d = params[23usize];
+    let g = params[24usize];
+    let k_zp = params[25usize];
+    let d_zp = params[26usize];
+    let k_x = params[27usize];
+    let d_x = params[28usize];
+    let k_y = params[29usize];
+    let d_y = params[30usize];
+    let k_theta_w = params[31usize];
+    let d_theta_w = params[32usize];
+    let k_psi_cp = params[33usize];
+    let d_psi_cp = params[34usize];
+    let m_c = params[35usize];
+    let i_c2 = params[36usize];
+    let i_c3 = params[37usize];
+    let h = params[38usize];
+    let h_cg = params[39usize];
+    let h_sp = params[40usize];
+    let b0 = params[41usize];
+    let l_car = params[42usize];
+    let k_flex = params[43usize];
+    let d_flex = params[44usize];
+    let k_tor = params[45usize];
+    let d_tor = params[46usize];
+    let k_sp = params[47usize];
+    let d_sp = params[48usize];
+    out(
+        'M',
+        0i32,
+        0usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * m_s / (a * a) + a1 * a1 * i_w2 / (a * a) + m_w,
+    );
+    out('M', 0i32, 3usize, (1.0 / 2.0) * a1 * a1 * d * d * m_s / (a * a));
+    out(
+        'M',
+        0i32,
+        6usize,
+        a1 * a1 * d * d * m_s / (a * a) + a1 * a1 * i_w2 / (a * a) + m_w,
+    );
+    out('M', 0i32, 7usize, a1 * a1 * i_w2 * l / (a * a) + l * m_w);
+    out('M', 0i32, 24usize, i_w2);
+    out('M', 0i32, 30usize, i_w2);
+    out('M', 0i32, 31usize, i_w2);
+    out('M', 0i32, 48usize, (1.0 / 4.0) * i_w1);
+    out('M', 0i32, 69usize, (1.0 / 2.0) * a1 * a1 * d * d * m_s / (a * a));
+    out(
+        'M',
+        0i32,
+        72usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * m_s / (a * a) + a1 * a1 * i_w2 / (a * a) + m_w,
+    );
+    out(
+        'M',
+        0i32,
+        75usize,
+        a1 * a1 * d * d * m_s / (a * a) + a1 * a1 * i_w2 / (a * a) + m_w,
+    );
+    out('M', 0i32, 76usize, -a1 * a1 * i_w2 * l / (a * a) - l * m_w);
+    out('M', 0i32, 96usize, i_w2);
+    out('M', 0i32, 99usize, i_w2);
+    out('M', 0i32, 100usize, i_w2);
+    out('M', 0i32, 120usize, (1.0 / 4.0) * i_w1);
+    out(
+        'M',
+        0i32,
+        138usize,
+        a1 * a1 * d * d * m_s / (a * a) + a1 * a1 * i_w2 / (a * a) + m_w,
+    );
+    out(
+        'M',
+        0i32,
+        141usize,
+        a1 * a1 * d * d * m_s / (a * a) + a1 * a1 * i_w2 / (a * a) + m_w,
+    );
+    out(
+        'M',
+        0i32,
+        144usize,
+        2.0 * a1 * a1 * d * d * m_s / (a * a) + 2.0 * a1 * a1 * i_w2 / (a * a)
+            + 2.0 * m_s + 2.0 * m_w,
+    );
+    out('M', 0i32, 161usize, a1 * a1 * i_w2 * l / (a * a) + l * m_w);
+    out('M', 0i32, 162usize, i_w2);
+    out('M', 0i32, 164usize, -a1 * a1 * i_w2 * l / (a * a) - l * m_w);
+    out('M', 0i32, 165usize, i_w2);
+    out(
+        'M',
+        0i32,
+        168usize,
+        2.0 * a1 * a1 * i_w2 * l * l / (a * a) + 2.0 * d * d * m_s + i_b2 + 2.0 * i_s2
+            + 2.0 * i_w2 + 2.0 * l * l * m_w,
+    );
+    out('M', 0i32, 169usize, 2.0 * d * d * m_s + i_b2 + 2.0 * i_w2);
+    out('M', 0i32, 185usize, i_w2);
+    out('M', 0i32, 188usize, i_w2);
+    out('M', 0i32, 191usize, 2.0 * d * d * m_s + i_b2 + 2.0 * i_w2);
+    out('M', 0i32, 192usize, 2.0 * d * d * m_s + i_b2 + 2.0 * i_w2);
+    out(
+        'M',
+        0i32,
+        216usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * m_s / (a * a) + a1 * a1 * i_w2 / (a * a) + m_w,
+    );
+    out('M', 0i32, 219usize, (1.0 / 2.0) * a1 * a1 * d * d * m_s / (a * a));
+    out(
+        'M',
+        0i32,
+        222usize,
+        a1 * a1 * d * d * m_s / (a * a) + a1 * a1 * i_w2 / (a * a) + m_w,
+    );
+    out('M', 0i32, 223usize, a1 * a1 * i_w2 * l / (a * a) + l * m_w);
+    out('M', 0i32, 240usize, i_w2);
+    out('M', 0i32, 246usize, i_w2);
+    out('M', 0i32, 247usize, i_w2);
+    out('M', 0i32, 264usize, (1.0 / 4.0) * i_w1);
+    out('M', 0i32, 285usize, (1.0 / 2.0) * a1 * a1 * d * d * m_s / (a * a));
+    out(
+        'M',
+        0i32,
+        288usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * m_s / (a * a) + a1 * a1 * i_w2 / (a * a) + m_w,
+    );
+    out(
+        'M',
+        0i32,
+        291usize,
+        a1 * a1 * d * d * m_s / (a * a) + a1 * a1 * i_w2 / (a * a) + m_w,
+    );
+    out('M', 0i32, 292usize, -a1 * a1 * i_w2 * l / (a * a) - l * m_w);
+    out('M', 0i32, 312usize, i_w2);
+    out('M', 0i32, 315usize, i_w2);
+    out('M', 0i32, 316usize, i_w2);
+    out('M', 0i32, 336usize, (1.0 / 4.0) * i_w1);
+    out(
+        'M',
+        0i32,
+        354usize,
+        a1 * a1 * d * d * m_s / (a * a) + a1 * a1 * i_w2 / (a * a) + m_w,
+    );
+    out(
+        'M',
+        0i32,
+        357usize,
+        a1 * a1 * d * d * m_s / (a * a) + a1 * a1 * i_w2 / (a * a) + m_w,
+    );
+    out(
+        'M',
+        0i32,
+        360usize,
+        2.0 * a1 * a1 * d * d * m_s / (a * a) + 2.0 * a1 * a1 * i_w2 / (a * a)
+            + 2.0 * m_s + 2.0 * m_w,
+    );
+    out('M', 0i32, 377usize, a1 * a1 * i_w2 * l / (a * a) + l * m_w);
+    out('M', 0i32, 378usize, i_w2);
+    out('M', 0i32, 380usize, -a1 * a1 * i_w2 * l / (a * a) - l * m_w);
+    out('M', 0i32, 381usize, i_w2);
+    out(
+        'M',
+        0i32,
+        384usize,
+        2.0 * a1 * a1 * i_w2 * l * l / (a * a) + 2.0 * d * d * m_s + i_b2 + 2.0 * i_s2
+            + 2.0 * i_w2 + 2.0 * l * l * m_w,
+    );
+    out('M', 0i32, 385usize, 2.0 * d * d * m_s + i_b2 + 2.0 * i_w2);
+    out('M', 0i32, 401usize, i_w2);
+    out('M', 0i32, 404usize, i_w2);
+    out('M', 0i32, 407usize, 2.0 * d * d * m_s + i_b2 + 2.0 * i_w2);
+    out('M', 0i32, 408usize, 2.0 * d * d * m_s + i_b2 + 2.0 * i_w2);
+    out('M', 0i32, 432usize, 2.0 * m_b + m_c);
+    out('M', 0i32, 434usize, b0 * m_c);
+    out('M', 0i32, 435usize, h * m_b + (1.0 / 2.0) * h * m_c - (1.0 / 2.0) * h_cg * m_c);
+    out('M', 0i32, 436usize, h * m_b + (1.0 / 2.0) * h * m_c - (1.0 / 2.0) * h_cg * m_c);
+    out(
+        'M',
+        0i32,
+        456usize,
+        2.0 * b0 * l_car * m_b + 2.0 * b0 * b0 * m_b + i_c2
+            + (1.0 / 2.0) * l_car * l_car * m_b,
+    );
+    out(
+        'M',
+        0i32,
+        458usize,
+        b0 * h * m_b + (1.0 / 2.0) * h * l_car * m_b + (1.0 / 4.0) * h * l_car * m_c
+            - (1.0 / 4.0) * h_cg * l_car * m_c,
+    );
+    out(
+        'M',
+        0i32,
+        459usize,
+        -b0 * h * m_b - (1.0 / 2.0) * h * l_car * m_b - (1.0 / 4.0) * h * l_car * m_c
+            + (1.0 / 4.0) * h_cg * l_car * m_c,
+    );
+    out('M', 0i32, 478usize, b0 * m_c);
+    out('M', 0i32, 480usize, b0 * b0 * m_c + i_c2 - (1.0 / 4.0) * l_car * l_car * m_c);
+    out('M', 0i32, 481usize, (1.0 / 2.0) * b0 * h * m_c - (1.0 / 2.0) * b0 * h_cg * m_c);
+    out('M', 0i32, 482usize, (1.0 / 2.0) * b0 * h * m_c - (1.0 / 2.0) * b0 * h_cg * m_c);
+    out('M', 0i32, 501usize, h * m_b + (1.0 / 2.0) * h * m_c - (1.0 / 2.0) * h_cg * m_c);
+    out(
+        'M',
+        0i32,
+        502usize,
+        b0 * h * m_b + (1.0 / 2.0) * h * l_car * m_b + (1.0 / 4.0) * h * l_car * m_c
+            - (1.0 / 4.0) * h_cg * l_car * m_c,
+    );
+    out('M', 0i32, 503usize, (1.0 / 2.0) * b0 * h * m_c - (1.0 / 2.0) * b0 * h_cg * m_c);
+    out(
+        'M',
+        0i32,
+        504usize,
+        -h * h_cg * m_c + h * h * m_b + (1.0 / 2.0) * h * h * m_c
+            + (1.0 / 2.0) * h_cg * h_cg * m_c + i_b3 + (1.0 / 2.0) * i_c3,
+    );
+    out('M', 0i32, 524usize, h * m_b + (1.0 / 2.0) * h * m_c - (1.0 / 2.0) * h_cg * m_c);
+    out(
+        'M',
+        0i32,
+        525usize,
+        -b0 * h * m_b - (1.0 / 2.0) * h * l_car * m_b - (1.0 / 4.0) * h * l_car * m_c
+            + (1.0 / 4.0) * h_cg * l_car * m_c,
+    );
+    out('M', 0i32, 526usize, (1.0 / 2.0) * b0 * h * m_c - (1.0 / 2.0) * b0 * h_cg * m_c);
+    out(
+        'M',
+        0i32,
+        528usize,
+        -h * h_cg * m_c + h * h * m_b + (1.0 / 2.0) * h * h * m_c
+            + (1.0 / 2.0) * h_cg * h_cg * m_c + i_b3 + (1.0 / 2.0) * i_c3,
+    );
+    out('C', -1i32, 0usize, 2.0 * f11);
+    out(
+        'C',
+        0i32,
+        0usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a) + 2.0 * d_xp,
+    );
+    out('C', -1i32, 1usize, 2.0 * f12);
+    out('C', 1i32, 1usize, -a1 * i_w1 / (a * r0));
+    out(
+        'C',
+        0i32,
+        3usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a),
+    );
+    out('C', -1i32, 6usize, 2.0 * f11);
+    out(
+        'C',
+        0i32,
+        6usize,
+        a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a)
+            + a1 * a1 * d_x * h_sp * h_sp / (a * a) + a1 * d_x * h_sp / a,
+    );
+    out('C', -1i32, 7usize, 2.0 * f11 * l + 2.0 * f12);
+    out('C', 1i32, 7usize, -a1 * i_w1 / (a * r0));
+    out('C', -1i32, 8usize, 2.0 * f12);
+    out('C', 1i32, 8usize, -a1 * i_w1 / (a * r0));
+    out('C', 0i32, 18usize, -a1 * d_x * h_sp / a);
+    out(
+        'C',
+        0i32,
+        19usize,
+        -a1 * b0 * d_x * h_sp / a - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
+    );
+    out(
+        'C',
+        0i32,
+        21usize,
+        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
+    );
+    out('C', -1i32, 23usize, -2.0 * f12);
+    out('C', 1i32, 23usize, a1 * i_w1 / (a * r0));
+    out('C', -1i32, 24usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out('C', 0i32, 24usize, 2.0 * d * d * d_zp);
+    out('C', -1i32, 25usize, a * f33 * r0);
+    out('C', -1i32, 29usize, -2.0 * f12);
+    out('C', 1i32, 29usize, a1 * i_w1 / (a * r0));
+    out('C', -1i32, 30usize, 2.0 * a * a * f33 - 2.0 * f12 * l + 2.0 * f22);
+    out('C', 1i32, 30usize, a1 * i_w1 * l / (a * r0));
+    out('C', -1i32, 31usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out('C', -1i32, 47usize, a * f33 * r0);
+    out('C', -1i32, 48usize, (1.0 / 2.0) * f33 * r0 * r0);
+    out('C', 0i32, 48usize, d_ax);
+    out('C', -1i32, 53usize, a * f33 * r0);
+    out('C', -1i32, 54usize, a * f33 * r0);
+    out(
+        'C',
+        0i32,
+        69usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a),
+    );
+    out('C', -1i32, 72usize, 2.0 * f11);
+    out(
+        'C',
+        0i32,
+        72usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a) + 2.0 * d_xp,
+    );
+    out('C', -1i32, 73usize, 2.0 * f12);
+    out('C', 1i32, 73usize, -a1 * i_w1 / (a * r0));
+    out('C', -1i32, 75usize, 2.0 * f11);
+    out(
+        'C',
+        0i32,
+        75usize,
+        a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a)
+            + a1 * a1 * d_x * h_sp * h_sp / (a * a) + a1 * d_x * h_sp / a,
+    );
+    out('C', -1i32, 76usize, -2.0 * f11 * l + 2.0 * f12);
+    out('C', 1i32, 76usize, -a1 * i_w1 / (a * r0));
+    out('C', -1i32, 77usize, 2.0 * f12);
+    out('C', 1i32, 77usize, -a1 * i_w1 / (a * r0));
+    out('C', 0i32, 87usize, -a1 * d_x * h_sp / a);
+    out(
+        'C',
+        0i32,
+        88usize,
+        -a1 * b0 * d_x * h_sp / a - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
+    );
+    out(
+        'C',
+        0i32,
+        90usize,
+        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
+    );
+    out('C', -1i32, 95usize, -2.0 * f12);
+    out('C', 1i32, 95usize, a1 * i_w1 / (a * r0));
+    out('C', -1i32, 96usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out('C', 0i32, 96usize, 2.0 * d * d * d_zp);
+    out('C', -1i32, 97usize, a * f33 * r0);
+    out('C', -1i32, 98usize, -2.0 * f12);
+    out('C', 1i32, 98usize, a1 * i_w1 / (a * r0));
+    out('C', -1i32, 99usize, 2.0 * a * a * f33 + 2.0 * f12 * l + 2.0 * f22);
+    out('C', 1i32, 99usize, -a1 * i_w1 * l / (a * r0));
+    out('C', -1i32, 100usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out('C', -1i32, 119usize, a * f33 * r0);
+    out('C', -1i32, 120usize, (1.0 / 2.0) * f33 * r0 * r0);
+    out('C', 0i32, 120usize, d_ax);
+    out('C', -1i32, 122usize, a * f33 * r0);
+    out('C', -1i32, 123usize, a * f33 * r0);
+    out('C', -1i32, 138usize, 2.0 * f11);
+    out(
+        'C',
+        0i32,
+        138usize,
+        a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a)
+            + a1 * a1 * d_x * h_sp * h_sp / (a * a) + a1 * d_x * h_sp / a,
+    );
+    out('C', -1i32, 139usize, 2.0 * f12);
+    out('C', 1i32, 139usize, -a1 * i_w1 / (a * r0));
+    out('C', -1i32, 141usize, 2.0 * f11);
+    out(
+        'C',
+        0i32,
+        141usize,
+        a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a)
+            + a1 * a1 * d_x * h_sp * h_sp / (a * a) + a1 * d_x * h_sp / a,
+    );
+    out('C', -1i32, 142usize, 2.0 * f12);
+    out('C', 1i32, 142usize, -a1 * i_w1 / (a * r0));
+    out('C', -1i32, 144usize, 4.0 * f11);
+    out(
+        'C',
+        0i32,
+        144usize,
+        2.0 * a1 * a1 * d * d * d_y / (a * a) + 2.0 * a1 * a1 * d_sp / (a * a)
+            + 2.0 * a1 * a1 * d_x * h_sp * h_sp / (a * a) + 4.0 * a1 * d_x * h_sp / a
+            + 2.0 * d_x,
+    );
+    out('C', -1i32, 145usize, 4.0 * f12);
+    out('C', 1i32, 145usize, -2.0 * a1 * i_w1 / (a * r0));
+    out('C', -1i32, 146usize, 4.0 * f12);
+    out('C', 1i32, 146usize, -2.0 * a1 * i_w1 / (a * r0));
+    out('C', 0i32, 156usize, -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x);
+    out(
+        'C',
+        0i32,
+        157usize,
+        -2.0 * a1 * b0 * d_x * h_sp / a - a1 * d_x * h_sp * l_car / a - 2.0 * b0 * d_x
+            - d_x * l_car,
+    );
+    out(
+        'C',
+        0i32,
+        159usize,
+        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * a1 * d_x * h * h_sp / a
+            - 2.0 * d_x * h,
+    );
+    out('C', -1i32, 161usize, 2.0 * f11 * l - 2.0 * f12);
+    out('C', 1i32, 161usize, a1 * i_w1 / (a * r0));
+    out('C', -1i32, 162usize, 2.0 * a * a * f33 + 2.0 * f12 * l + 2.0 * f22);
+    out('C', 1i32, 162usize, -a1 * i_w1 * l / (a * r0));
+    out('C', -1i32, 163usize, a * f33 * r0);
+    out('C', -1i32, 164usize, -2.0 * f11 * l - 2.0 * f12);
+    out('C', 1i32, 164usize, a1 * i_w1 / (a * r0));
+    out('C', -1i32, 165usize, 2.0 * a * a * f33 - 2.0 * f12 * l + 2.0 * f22);
+    out('C', 1i32, 165usize, a1 * i_w1 * l / (a * r0));
+    out('C', -1i32, 166usize, a * f33 * r0);
+    out('C', -1i32, 167usize, -4.0 * f12);
+    out('C', 1i32, 167usize, 2.0 * a1 * i_w1 / (a * r0));
+    out('C', -1i32, 168usize, 4.0 * a * a * f33 + 4.0 * f11 * l * l + 4.0 * f22);
+    out('C', 0i32, 168usize, d_psi_cp);
+    out('C', -1i32, 169usize, 4.0 * a * a * f33 + 4.0 * f22);
+    out('C', 0i32, 169usize, d_psi_cp);
+    out('C', 0i32, 180usize, -d_psi_cp);
+    out('C', 0i32, 181usize, d_psi_cp);
+    out('C', -1i32, 184usize, -2.0 * f12);
+    out('C', 1i32, 184usize, a1 * i_w1 / (a * r0));
+    out('C', -1i32, 185usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out('C', -1i32, 186usize, a * f33 * r0);
+    out('C', -1i32, 187usize, -2.0 * f12);
+    out('C', 1i32, 187usize, a1 * i_w1 / (a * r0));
+    out('C', -1i32, 188usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out('C', -1i32, 189usize, a * f33 * r0);
+    out('C', -1i32, 190usize, -4.0 * f12);
+    out('C', 1i32, 190usize, 2.0 * a1 * i_w1 / (a * r0));
+    out('C', -1i32, 191usize, 4.0 * a * a * f33 + 4.0 * f22);
+    out('C', 0i32, 191usize, d_psi_cp);
+    out('C', -1i32, 192usize, 4.0 * a * a * f33 + 4.0 * f22);
+    out('C', 0i32, 192usize, d_psi_cp + d_theta_w);
+    out('C', 0i32, 203usize, -d_psi_cp);
+    out('C', 0i32, 204usize, d_psi_cp);
+    out('C', -1i32, 216usize, 2.0 * f11);
+    out(
+        'C',
+        0i32,
+        216usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a) + 2.0 * d_xp,
+    );
+    out('C', -1i32, 217usize, 2.0 * f12);
+    out('C', 1i32, 217usize, -a1 * i_w1 / (a * r0));
+    out(
+        'C',
+        0i32,
+        219usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a),
+    );
+    out('C', -1i32, 222usize, 2.0 * f11);
+    out(
+        'C',
+        0i32,
+        222usize,
+        a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a)
+            + a1 * a1 * d_x * h_sp * h_sp / (a * a) + a1 * d_x * h_sp / a,
+    );
+    out('C', -1i32, 223usize, 2.0 * f11 * l + 2.0 * f12);
+    out('C', 1i32, 223usize, -a1 * i_w1 / (a * r0));
+    out('C', -1i32, 224usize, 2.0 * f12);
+    out('C', 1i32, 224usize, -a1 * i_w1 / (a * r0));
+    out('C', 0i32, 225usize, -a1 * d_x * h_sp / a);
+    out(
+        'C',
+        0i32,
+        226usize,
+        a1 * b0 * d_x * h_sp / a + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
+    );
+    out(
+        'C',
+        0i32,
+        229usize,
+        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
+    );
+    out('C', -1i32, 239usize, -2.0 * f12);
+    out('C', 1i32, 239usize, a1 * i_w1 / (a * r0));
+    out('C', -1i32, 240usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out('C', 0i32, 240usize, 2.0 * d * d * d_zp);
+    out('C', -1i32, 241usize, a * f33 * r0);
+    out('C', -1i32, 245usize, -2.0 * f12);
+    out('C', 1i32, 245usize, a1 * i_w1 / (a * r0));
+    out('C', -1i32, 246usize, 2.0 * a * a * f33 - 2.0 * f12 * l + 2.0 * f22);
+    out('C', 1i32, 246usize, a1 * i_w1 * l / (a * r0));
+    out('C', -1i32, 247usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out('C', -1i32, 263usize, a * f33 * r0);
+    out('C', -1i32, 264usize, (1.0 / 2.0) * f33 * r0 * r0);
+    out('C', 0i32, 264usize, d_ax);
+    out('C', -1i32, 269usize, a * f33 * r0);
+    out('C', -1i32, 270usize, a * f33 * r0);
+    out(
+        'C',
+        0i32,
+        285usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a),
+    );
+    out('C', -1i32, 288usize, 2.0 * f11);
+    out(
+        'C',
+        0i32,
+        288usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a) + 2.0 * d_xp,
+    );
+    out('C', -1i32, 289usize, 2.0 * f12);
+    out('C', 1i32, 289usize, -a1 * i_w1 / (a * r0));
+    out('C', -1i32, 291usize, 2.0 * f11);
+    out(
+        'C',
+        0i32,
+        291usize,
+        a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a)
+            + a1 * a1 * d_x * h_sp * h_sp / (a * a) + a1 * d_x * h_sp / a,
+    );
+    out('C', -1i32, 292usize, -2.0 * f11 * l + 2.0 * f12);
+    out('C', 1i32, 292usize, -a1 * i_w1 / (a * r0));
+    out('C', -1i32, 293usize, 2.0 * f12);
+    out('C', 1i32, 293usize, -a1 * i_w1 / (a * r0));
+    out('C', 0i32, 294usize, -a1 * d_x * h_sp / a);
+    out(
+        'C',
+        0i32,
+        295usize,
+        a1 * b0 * d_x * h_sp / a + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
+    );
+    out(
+        'C',
+        0i32,
+        298usize,
+        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
+    );
+    out('C', -1i32, 311usize, -2.0 * f12);
+    out('C', 1i32, 311usize, a1 * i_w1 / (a * r0));
+    out('C', -1i32, 312usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out('C', 0i32, 312usize, 2.0 * d * d * d_zp);
+    out('C', -1i32, 313usize, a * f33 * r0);
+    out('C', -1i32, 314usize, -2.0 * f12);
+    out('C', 1i32, 314usize, a1 * i_w1 / (a * r0));
+    out('C', -1i32, 315usize, 2.0 * a * a * f33 + 2.0 * f12 * l + 2.0 * f22);
+    out('C', 1i32, 315usize, -a1 * i_w1 * l / (a * r0));
+    out('C', -1i32, 316usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out('C', -1i32, 335usize, a * f33 * r0);
+    out('C', -1i32, 336usize, (1.0 / 2.0) * f33 * r0 * r0);
+    out('C', 0i32, 336usize, d_ax);
+    out('C', -1i32, 338usize, a * f33 * r0);
+    out('C', -1i32, 339usize, a * f33 * r0);
+    out('C', -1i32, 354usize, 2.0 * f11);
+    out(
+        'C',
+        0i32,
+        354usize,
+        a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a)
+            + a1 * a1 * d_x * h_sp * h_sp / (a * a) + a1 * d_x * h_sp / a,
+    );
+    out('C', -1i32, 355usize, 2.0 * f12);
+    out('C', 1i32, 355usize, -a1 * i_w1 / (a * r0));
+    out('C', -1i32, 357usize, 2.0 * f11);
+    out(
+        'C',
+        0i32,
+        357usize,
+        a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a)
+            + a1 * a1 * d_x * h_sp * h_sp / (a * a) + a1 * d_x * h_sp / a,
+    );
+    out('C', -1i32, 358usize, 2.0 * f12);
+    out('C', 1i32, 358usize, -a1 * i_w1 / (a * r0));
+    out('C', -1i32, 360usize, 4.0 * f11);
+    out(
+        'C',
+        0i32,
+        360usize,
+        2.0 * a1 * a1 * d * d * d_y / (a * a) + 2.0 * a1 * a1 * d_sp / (a * a)
+            + 2.0 * a1 * a1 * d_x * h_sp * h_sp / (a * a) + 4.0 * a1 * d_x * h_sp / a
+            + 2.0 * d_x,
+    );
+    out('C', -1i32, 361usize, 4.0 * f12);
+    out('C', 1i32, 361usize, -2.0 * a1 * i_w1 / (a * r0));
+    out('C', -1i32, 362usize, 4.0 * f12);
+    out('C', 1i32, 362usize, -2.0 * a1 * i_w1 / (a * r0));
+    out('C', 0i32, 363usize, -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x);
+    out(
+        'C',
+        0i32,
+        364usize,
+        2.0 * a1 * b0 * d_x * h_sp / a + a1 * d_x * h_sp * l_car / a + 2.0 * b0 * d_x
+            + d_x * l_car,
+    );
+    out(
+        'C',
+        0i32,
+        367usize,
+        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * a1 * d_x * h * h_sp / a
+            - 2.0 * d_x * h,
+    );
+    out('C', -1i32, 377usize, 2.0 * f11 * l - 2.0 * f12);
+    out('C', 1i32, 377usize, a1 * i_w1 / (a * r0));
+    out('C', -1i32, 378usize, 2.0 * a * a * f33 + 2.0 * f12 * l + 2.0 * f22);
+    out('C', 1i32, 378usize, -a1 * i_w1 * l / (a * r0));
+    out('C', -1i32, 379usize, a * f33 * r0);
+    out('C', -1i32, 380usize, -2.0 * f11 * l - 2.0 * f12);
+    out('C', 1i32, 380usize, a1 * i_w1 / (a * r0));
+    out('C', -1i32, 381usize, 2.0 * a * a * f33 - 2.0 * f12 * l + 2.0 * f22);
+    out('C', 1i32, 381usize, a1 * i_w1 * l / (a * r0));
+    out('C', -1i32, 382usize, a * f33 * r0);
+    out('C', -1i32, 383usize, -4.0 * f12);
+    out('C', 1i32, 383usize, 2.0 * a1 * i_w1 / (a * r0));
+    out('C', -1i32, 384usize, 4.0 * a * a * f33 + 4.0 * f11 * l * l + 4.0 * f22);
+    out('C', 0i32, 384usize, d_psi_cp);
+    out('C', -1i32, 385usize, 4.0 * a * a * f33 + 4.0 * f22);
+    out('C', 0i32, 385usize, d_psi_cp);
+    out('C', 0i32, 387usize, -d_psi_cp);
+    out('C', 0i32, 388usize, -d_psi_cp);
+    out('C', -1i32, 400usize, -2.0 * f12);
+    out('C', 1i32, 400usize, a1 * i_w1 / (a * r0));
+    out('C', -1i32, 401usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out('C', -1i32, 402usize, a * f33 * r0);
+    out('C', -1i32, 403usize, -2.0 * f12);
+    out('C', 1i32, 403usize, a1 * i_w1 / (a * r0));
+    out('C', -1i32, 404usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out('C', -1i32, 405usize, a * f33 * r0);
+    out('C', -1i32, 406usize, -4.0 * f12);
+    out('C', 1i32, 406usize, 2.0 * a1 * i_w1 / (a * r0));
+    out('C', -1i32, 407usize, 4.0 * a * a * f33 + 4.0 * f22);
+    out('C', 0i32, 407usize, d_psi_cp);
+    out('C', -1i32, 408usize, 4.0 * a * a * f33 + 4.0 * f22);
+    out('C', 0i32, 408usize, d_psi_cp + d_theta_w);
+    out('C', 0i32, 410usize, -d_psi_cp);
+    out('C', 0i32, 411usize, -d_psi_cp);
+    out('C', 0i32, 414usize, -a1 * d_x * h_sp / a);
+    out('C', 0i32, 417usize, -a1 * d_x * h_sp / a);
+    out('C', 0i32, 420usize, -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x);
+    out('C', 0i32, 423usize, -a1 * d_x * h_sp / a);
+    out('C', 0i32, 426usize, -a1 * d_x * h_sp / a);
+    out('C', 0i32, 429usize, -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x);
+    out('C', 0i32, 432usize, 4.0 * d_x);
+    out('C', 0i32, 435usize, 2.0 * d_x * h);
+    out('C', 0i32, 436usize, 2.0 * d_x * h);
+    out(
+        'C',
+        0i32,
+        437usize,
+        -a1 * b0 * d_x * h_sp / a - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
+    );
+    out(
+        'C',
+        0i32,
+        440usize,
+        -a1 * b0 * d_x * h_sp / a - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
+    );
+    out(
+        'C',
+        0i32,
+        443usize,
+        -2.0 * a1 * b0 * d_x * h_sp / a - a1 * d_x * h_sp * l_car / a - 2.0 * b0 * d_x
+            - d_x * l_car,
+    );
+    out('C', 0i32, 444usize, -d_psi_cp);
+    out('C', 0i32, 445usize, -d_psi_cp);
+    out(
+        'C',
+        0i32,
+        446usize,
+        a1 * b0 * d_x * h_sp / a + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
+    );
+    out(
+        'C',
+        0i32,
+        449usize,
+        a1 * b0 * d_x * h_sp / a + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
+    );
+    out(
+        'C',
+        0i32,
+        452usize,
+        2.0 * a1 * b0 * d_x * h_sp / a + a1 * d_x * h_sp * l_car / a + 2.0 * b0 * d_x
+            + d_x * l_car,
+    );
+    out('C', 0i32, 453usize, -d_psi_cp);
+    out('C', 0i32, 454usize, -d_psi_cp);
+    out(
+        'C',
+        0i32,
+        456usize,
+        4.0 * b0 * d_x * l_car + 4.0 * b0 * b0 * d_x + 2.0 * d_psi_cp
+            + d_x * l_car * l_car,
+    );
+    out('C', 0i32, 458usize, 2.0 * b0 * d_x * h + d_x * h * l_car);
+    out('C', 0i32, 459usize, -2.0 * b0 * d_x * h - d_x * h * l_car);
+    out('C', 0i32, 467usize, d_psi_cp);
+    out('C', 0i32, 468usize, d_psi_cp);
+    out('C', 0i32, 476usize, -d_psi_cp);
+    out('C', 0i32, 477usize, -d_psi_cp);
+    out('C', 0i32, 480usize, 4.0 * d_flex + 2.0 * d_psi_cp);
+    out(
+        'C',
+        0i32,
+        483usize,
+        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
+    );
+    out(
+        'C',
+        0i32,
+        486usize,
+        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
+    );
+    out(
+        'C',
+        0i32,
+        489usize,
+        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * a1 * d_x * h * h_sp / a
+            - 2.0 * d_x * h,
+    );
+    out('C', 0i32, 501usize, 2.0 * d_x * h);
+    out('C', 0i32, 502usize, 2.0 * b0 * d_x * h + d_x * h * l_car);
+    out('C', 0i32, 504usize, 2.0 * d * d * d_y + 2.0 * d_sp + d_tor + 2.0 * d_x * h * h);
+    out('C', 0i32, 505usize, -d_tor);
+    out(
+        'C',
+        0i32,
+        515usize,
+        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
+    );
+    out(
+        'C',
+        0i32,
+        518usize,
+        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
+    );
+    out(
+        'C',
+        0i32,
+        521usize,
+        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * a1 * d_x * h * h_sp / a
+            - 2.0 * d_x * h,
+    );
+    out('C', 0i32, 524usize, 2.0 * d_x * h);
+    out('C', 0i32, 525usize, -2.0 * b0 * d_x * h - d_x * h * l_car);
+    out('C', 0i32, 527usize, -d_tor);
+    out('C', 0i32, 528usize, 2.0 * d * d * d_y + 2.0 * d_sp + d_tor + 2.0 * d_x * h * h);
+    out(
+        'K',
+        0i32,
+        0usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) + a1 * w_app / a
+            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp,
+    );
+    out('K', 0i32, 1usize, -2.0 * f11);
+    out(
+        'K',
+        0i32,
+        3usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a),
+    );
+    out(
+        'K',
+        0i32,
+        6usize,
+        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * h_sp * h_sp * k_x / (a * a)
+            + a1 * a1 * k_sp / (a * a) + a1 * h_sp * k_x / a + a1 * w_app / a
+            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
+    );
+    out(
+        'K',
+        0i32,
+        7usize,
+        a1 * l * w_app / a - 2.0 * delta1 * f12 * l / (a * r0) + delta1 * l * w_app / a
+            - 2.0 * f11,
+    );
+    out('K', 0i32, 8usize, -2.0 * f11);
+    out('K', 0i32, 18usize, -a1 * h_sp * k_x / a);
+    out(
+        'K',
+        0i32,
+        19usize,
+        -a1 * b0 * h_sp * k_x / a - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
+    );
+    out(
+        'K',
+        0i32,
+        21usize,
+        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
+    );
+    out(
+        'K',
+        0i32,
+        23usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 24usize, 2.0 * d * d * k_zp + 2.0 * f12);
+    out(
+        'K',
+        0i32,
+        29usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out(
+        'K',
+        0i32,
+        30usize,
+        -2.0 * delta1 * f22 * l / (a * r0) + 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12,
+    );
+    out('K', 0i32, 31usize, 2.0 * f12);
+    out('K', 0i32, 46usize, f33 * lambda1);
+    out('K', 0i32, 48usize, k_ax);
+    out('K', 0i32, 52usize, f33 * lambda1);
+    out('K', 0i32, 53usize, f33 * l * lambda1);
+    out(
+        'K',
+        0i32,
+        69usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a),
+    );
+    out(
+        'K',
+        0i32,
+        72usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) + a1 * w_app / a
+            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp,
+    );
+    out('K', 0i32, 73usize, -2.0 * f11);
+    out(
+        'K',
+        0i32,
+        75usize,
+        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * h_sp * h_sp * k_x / (a * a)
+            + a1 * a1 * k_sp / (a * a) + a1 * h_sp * k_x / a + a1 * w_app / a
+            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
+    );
+    out(
+        'K',
+        0i32,
+        76usize,
+        -a1 * l * w_app / a + 2.0 * delta1 * f12 * l / (a * r0) - delta1 * l * w_app / a
+            - 2.0 * f11,
+    );
+    out('K', 0i32, 77usize, -2.0 * f11);
+    out('K', 0i32, 87usize, -a1 * h_sp * k_x / a);
+    out(
+        'K',
+        0i32,
+        88usize,
+        -a1 * b0 * h_sp * k_x / a - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
+    );
+    out(
+        'K',
+        0i32,
+        90usize,
+        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
+    );
+    out(
+        'K',
+        0i32,
+        95usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 96usize, 2.0 * d * d * k_zp + 2.0 * f12);
+    out(
+        'K',
+        0i32,
+        98usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out(
+        'K',
+        0i32,
+        99usize,
+        2.0 * delta1 * f22 * l / (a * r0) - 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12,
+    );
+    out('K', 0i32, 100usize, 2.0 * f12);
+    out('K', 0i32, 118usize, f33 * lambda1);
+    out('K', 0i32, 120usize, k_ax);
+    out('K', 0i32, 121usize, f33 * lambda1);
+    out('K', 0i32, 122usize, -f33 * l * lambda1);
+    out(
+        'K',
+        0i32,
+        138usize,
+        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * h_sp * h_sp * k_x / (a * a)
+            + a1 * a1 * k_sp / (a * a) + a1 * h_sp * k_x / a + a1 * w_app / a
+            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
+    );
+    out('K', 0i32, 139usize, -2.0 * f11);
+    out(
+        'K',
+        0i32,
+        141usize,
+        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * h_sp * h_sp * k_x / (a * a)
+            + a1 * a1 * k_sp / (a * a) + a1 * h_sp * k_x / a + a1 * w_app / a
+            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
+    );
+    out('K', 0i32, 142usize, -2.0 * f11);
+    out(
+        'K',
+        0i32,
+        144usize,
+        2.0 * a1 * a1 * d * d * k_y / (a * a)
+            + 2.0 * a1 * a1 * h_sp * h_sp * k_x / (a * a)
+            + 2.0 * a1 * a1 * k_sp / (a * a) + 4.0 * a1 * h_sp * k_x / a
+            + 2.0 * a1 * w_app / a - 4.0 * delta1 * f12 / (a * r0)
+            + 2.0 * delta1 * w_app / a + 2.0 * k_x,
+    );
+    out('K', 0i32, 145usize, -4.0 * f11);
+    out('K', 0i32, 146usize, -4.0 * f11);
+    out('K', 0i32, 156usize, -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x);
+    out(
+        'K',
+        0i32,
+        157usize,
+        -2.0 * a1 * b0 * h_sp * k_x / a - a1 * h_sp * k_x * l_car / a - 2.0 * b0 * k_x
+            - k_x * l_car,
+    );
+    out(
+        'K',
+        0i32,
+        159usize,
+        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a - 2.0 * a1 * k_sp / a
+            - 2.0 * h * k_x,
+    );
+    out(
+        'K',
+        0i32,
+        161usize,
+        a1 * l * w_app / a - 2.0 * delta1 * f12 * l / (a * r0)
+            - 2.0 * delta1 * f22 / (a * r0) + delta1 * l * w_app / a
+            + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 162usize, -2.0 * f11 * l + 2.0 * f12);
+    out(
+        'K',
+        0i32,
+        164usize,
+        -a1 * l * w_app / a + 2.0 * delta1 * f12 * l / (a * r0)
+            - 2.0 * delta1 * f22 / (a * r0) - delta1 * l * w_app / a
+            + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 165usize, 2.0 * f11 * l + 2.0 * f12);
+    out(
+        'K',
+        0i32,
+        167usize,
+        -4.0 * delta1 * f22 / (a * r0) + 4.0 * a * f33 * lambda1 / r0,
+    );
+    out(
+        'K',
+        0i32,
+        168usize,
+        2.0 * a1 * l * l * w_app / a - 4.0 * delta1 * f12 * l * l / (a * r0)
+            + 2.0 * delta1 * l * l * w_app / a + 4.0 * f12 + k_psi_cp,
+    );
+    out('K', 0i32, 169usize, 4.0 * f12 + k_psi_cp);
+    out('K', 0i32, 180usize, -k_psi_cp);
+    out('K', 0i32, 181usize, k_psi_cp);
+    out(
+        'K',
+        0i32,
+        184usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 185usize, 2.0 * f12);
+    out(
+        'K',
+        0i32,
+        187usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 188usize, 2.0 * f12);
+    out(
+        'K',
+        0i32,
+        190usize,
+        -4.0 * delta1 * f22 / (a * r0) + 4.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 191usize, 4.0 * f12 + k_psi_cp);
+    out('K', 0i32, 192usize, 4.0 * f12 + k_psi_cp + k_theta_w);
+    out('K', 0i32, 203usize, -k_psi_cp);
+    out('K', 0i32, 204usize, k_psi_cp);
+    out(
+        'K',
+        0i32,
+        216usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) + a1 * w_app / a
+            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp,
+    );
+    out('K', 0i32, 217usize, -2.0 * f11);
+    out(
+        'K',
+        0i32,
+        219usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a),
+    );
+    out(
+        'K',
+        0i32,
+        222usize,
+        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * h_sp * h_sp * k_x / (a * a)
+            + a1 * a1 * k_sp / (a * a) + a1 * h_sp * k_x / a + a1 * w_app / a
+            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
+    );
+    out(
+        'K',
+        0i32,
+        223usize,
+        a1 * l * w_app / a - 2.0 * delta1 * f12 * l / (a * r0) + delta1 * l * w_app / a
+            - 2.0 * f11,
+    );
+    out('K', 0i32, 224usize, -2.0 * f11);
+    out('K', 0i32, 225usize, -a1 * h_sp * k_x / a);
+    out(
+        'K',
+        0i32,
+        226usize,
+        a1 * b0 * h_sp * k_x / a + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
+    );
+    out(
+        'K',
+        0i32,
+        229usize,
+        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
+    );
+    out(
+        'K',
+        0i32,
+        239usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 240usize, 2.0 * d * d * k_zp + 2.0 * f12);
+    out(
+        'K',
+        0i32,
+        245usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out(
+        'K',
+        0i32,
+        246usize,
+        -2.0 * delta1 * f22 * l / (a * r0) + 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12,
+    );
+    out('K', 0i32, 247usize, 2.0 * f12);
+    out('K', 0i32, 262usize, f33 * lambda1);
+    out('K', 0i32, 264usize, k_ax);
+    out('K', 0i32, 268usize, f33 * lambda1);
+    out('K', 0i32, 269usize, f33 * l * lambda1);
+    out(
+        'K',
+        0i32,
+        285usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a),
+    );
+    out(
+        'K',
+        0i32,
+        288usize,
+        (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
+            + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) + a1 * w_app / a
+            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp,
+    );
+    out('K', 0i32, 289usize, -2.0 * f11);
+    out(
+        'K',
+        0i32,
+        291usize,
+        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * h_sp * h_sp * k_x / (a * a)
+            + a1 * a1 * k_sp / (a * a) + a1 * h_sp * k_x / a + a1 * w_app / a
+            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
+    );
+    out(
+        'K',
+        0i32,
+        292usize,
+        -a1 * l * w_app / a + 2.0 * delta1 * f12 * l / (a * r0) - delta1 * l * w_app / a
+            - 2.0 * f11,
+    );
+    out('K', 0i32, 293usize, -2.0 * f11);
+    out('K', 0i32, 294usize, -a1 * h_sp * k_x / a);
+    out(
+        'K',
+        0i32,
+        295usize,
+        a1 * b0 * h_sp * k_x / a + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
+    );
+    out(
+        'K',
+        0i32,
+        298usize,
+        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
+    );
+    out(
+        'K',
+        0i32,
+        311usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 312usize, 2.0 * d * d * k_zp + 2.0 * f12);
+    out(
+        'K',
+        0i32,
+        314usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out(
+        'K',
+        0i32,
+        315usize,
+        2.0 * delta1 * f22 * l / (a * r0) - 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12,
+    );
+    out('K', 0i32, 316usize, 2.0 * f12);
+    out('K', 0i32, 334usize, f33 * lambda1);
+    out('K', 0i32, 336usize, k_ax);
+    out('K', 0i32, 337usize, f33 * lambda1);
+    out('K', 0i32, 338usize, -f33 * l * lambda1);
+    out(
+        'K',
+        0i32,
+        354usize,
+        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * h_sp * h_sp * k_x / (a * a)
+            + a1 * a1 * k_sp / (a * a) + a1 * h_sp * k_x / a + a1 * w_app / a
+            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
+    );
+    out('K', 0i32, 355usize, -2.0 * f11);
+    out(
+        'K',
+        0i32,
+        357usize,
+        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * h_sp * h_sp * k_x / (a * a)
+            + a1 * a1 * k_sp / (a * a) + a1 * h_sp * k_x / a + a1 * w_app / a
+            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
+    );
+    out('K', 0i32, 358usize, -2.0 * f11);
+    out(
+        'K',
+        0i32,
+        360usize,
+        2.0 * a1 * a1 * d * d * k_y / (a * a)
+            + 2.0 * a1 * a1 * h_sp * h_sp * k_x / (a * a)
+            + 2.0 * a1 * a1 * k_sp / (a * a) + 4.0 * a1 * h_sp * k_x / a
+            + 2.0 * a1 * w_app / a - 4.0 * delta1 * f12 / (a * r0)
+            + 2.0 * delta1 * w_app / a + 2.0 * k_x,
+    );
+    out('K', 0i32, 361usize, -4.0 * f11);
+    out('K', 0i32, 362usize, -4.0 * f11);
+    out('K', 0i32, 363usize, -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x);
+    out(
+        'K',
+        0i32,
+        364usize,
+        2.0 * a1 * b0 * h_sp * k_x / a + a1 * h_sp * k_x * l_car / a + 2.0 * b0 * k_x
+            + k_x * l_car,
+    );
+    out(
+        'K',
+        0i32,
+        367usize,
+        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a - 2.0 * a1 * k_sp / a
+            - 2.0 * h * k_x,
+    );
+    out(
+        'K',
+        0i32,
+        377usize,
+        a1 * l * w_app / a - 2.0 * delta1 * f12 * l / (a * r0)
+            - 2.0 * delta1 * f22 / (a * r0) + delta1 * l * w_app / a
+            + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 378usize, -2.0 * f11 * l + 2.0 * f12);
+    out(
+        'K',
+        0i32,
+        380usize,
+        -a1 * l * w_app / a + 2.0 * delta1 * f12 * l / (a * r0)
+            - 2.0 * delta1 * f22 / (a * r0) - delta1 * l * w_app / a
+            + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 381usize, 2.0 * f11 * l + 2.0 * f12);
+    out(
+        'K',
+        0i32,
+        383usize,
+        -4.0 * delta1 * f22 / (a * r0) + 4.0 * a * f33 * lambda1 / r0,
+    );
+    out(
+        'K',
+        0i32,
+        384usize,
+        2.0 * a1 * l * l * w_app / a - 4.0 * delta1 * f12 * l * l / (a * r0)
+            + 2.0 * delta1 * l * l * w_app / a + 4.0 * f12 + k_psi_cp,
+    );
+    out('K', 0i32, 385usize, 4.0 * f12 + k_psi_cp);
+    out('K', 0i32, 387usize, -k_psi_cp);
+    out('K', 0i32, 388usize, -k_psi_cp);
+    out(
+        'K',
+        0i32,
+        400usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 401usize, 2.0 * f12);
+    out(
+        'K',
+        0i32,
+        403usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 404usize, 2.0 * f12);
+    out(
+        'K',
+        0i32,
+        406usize,
+        -4.0 * delta1 * f22 / (a * r0) + 4.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 407usize, 4.0 * f12 + k_psi_cp);
+    out('K', 0i32, 408usize, 4.0 * f12 + k_psi_cp + k_theta_w);
+    out('K', 0i32, 410usize, -k_psi_cp);
+    out('K', 0i32, 411usize, -k_psi_cp);
+    out('K', 0i32, 414usize, -a1 * h_sp * k_x / a);
+    out('K', 0i32, 417usize, -a1 * h_sp * k_x / a);
+    out('K', 0i32, 420usize, -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x);
+    out('K', 0i32, 423usize, -a1 * h_sp * k_x / a);
+    out('K', 0i32, 426usize, -a1 * h_sp * k_x / a);
+    out('K', 0i32, 429usize, -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x);
+    out('K', 0i32, 432usize, 4.0 * k_x);
+    out('K', 0i32, 435usize, 2.0 * h * k_x);
+    out('K', 0i32, 436usize, 2.0 * h * k_x);
+    out(
+        'K',
+        0i32,
+        437usize,
+        -a1 * b0 * h_sp * k_x / a - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
+    );
+    out(
+        'K',
+        0i32,
+        440usize,
+        -a1 * b0 * h_sp * k_x / a - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
+    );
+    out(
+        'K',
+        0i32,
+        443usize,
+        -2.0 * a1 * b0 * h_sp * k_x / a - a1 * h_sp * k_x * l_car / a - 2.0 * b0 * k_x
+            - k_x * l_car,
+    );
+    out('K', 0i32, 444usize, -k_psi_cp);
+    out('K', 0i32, 445usize, -k_psi_cp);
+    out(
+        'K',
+        0i32,
+        446usize,
+        a1 * b0 * h_sp * k_x / a + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
+    );
+    out(
+        'K',
+        0i32,
+        449usize,
+        a1 * b0 * h_sp * k_x / a + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
+    );
+    out(
+        'K',
+        0i32,
+        452usize,
+        2.0 * a1 * b0 * h_sp * k_x / a + a1 * h_sp * k_x * l_car / a + 2.0 * b0 * k_x
+            + k_x * l_car,
+    );
+    out('K', 0i32, 453usize, -k_psi_cp);
+    out('K', 0i32, 454usize, -k_psi_cp);
+    out(
+        'K',
+        0i32,
+        456usize,
+        4.0 * b0 * k_x * l_car + 4.0 * b0 * b0 * k_x + 2.0 * k_psi_cp
+            + k_x * l_car * l_car,
+    );
+    out('K', 0i32, 458usize, 2.0 * b0 * h * k_x + h * k_x * l_car);
+    out('K', 0i32, 459usize, -2.0 * b0 * h * k_x - h * k_x * l_car);
+    out('K', 0i32, 467usize, k_psi_cp);
+    out('K', 0i32, 468usize, k_psi_cp);
+    out('K', 0i32, 476usize, -k_psi_cp);
+    out('K', 0i32, 477usize, -k_psi_cp);
+    out('K', 0i32, 480usize, 4.0 * k_flex + 2.0 * k_psi_cp);
+    out(
+        'K',
+        0i32,
+        483usize,
+        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
+    );
+    out(
+        'K',
+        0i32,
+        486usize,
+        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
+    );
+    out(
+        'K',
+        0i32,
+        489usize,
+        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a - 2.0 * a1 * k_sp / a
+            - 2.0 * h * k_x,
+    );
+    out('K', 0i32, 501usize, 2.0 * h * k_x);
+    out('K', 0i32, 502usize, 2.0 * b0 * h * k_x + h * k_x * l_car);
+    out(
+        'K',
+        0i32,
+        504usize,
+        2.0 * d * d * k_y - (1.0 / 2.0) * g * h_cg * m_c + 2.0 * h * h * k_x + 2.0 * k_sp
+            + k_tor,
+    );
+    out('K', 0i32, 505usize, -k_tor);
+    out(
+        'K',
+        0i32,
+        515usize,
+        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
+    );
+    out(
+        'K',
+        0i32,
+        518usize,
+        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
+    );
+    out(
+        'K',
+        0i32,
+        521usize,
+        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a - 2.0 * a1 * k_sp / a
+            - 2.0 * h * k_x,
+    );
+    out('K', 0i32, 524usize, 2.0 * h * k_x);
+    out('K', 0i32, 525usize, -2.0 * b0 * h * k_x - h * k_x * l_car);
+    out('K', 0i32, 527usize, -k_tor);
+    out(
+        'K',
+        0i32,
+        528usize,
+        2.0 * d * d * k_y - (1.0 / 2.0) * g * h_cg * m_c + 2.0 * h * h * k_x + 2.0 * k_sp
+            + k_tor,
+    );
 }

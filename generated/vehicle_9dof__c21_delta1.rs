@@ -2517,6 +2517,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         },
     ],
     assemble,
+    assemble_split,
 };
 fn check_0(params: &[f64]) -> f64 {
     let m_w = params[0usize];
@@ -2705,4 +2706,300 @@ pub fn assemble(
         - 2.0 * a1 * k_sp / a - 2.0 * h * k_x;
     k_out[78usize] = 4.0 * h * k_x;
     k_out[80usize] = 4.0 * d * d * k_y - g * h_cg * m_c + 4.0 * h * h * k_x + 4.0 * k_sp;
+}
+/// The matrices split by powers of the speed V (ft/s): calls
+/// `out(matrix, power, index, value)` for every non-zero part, so that
+/// M = Σ_p V^p M_p, and likewise C and K (row-major, n × n indices).
+pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)) {
+    assert!(params.len() == 40usize, "assemble_split: wrong parameter count");
+    let m_w = params[0usize];
+    let i_w1 = params[1usize];
+    let i_w2 = params[2usize];
+    let a = params[3usize];
+    let r0 = params[4usize];
+    let lambda1 = params[5usize];
+    let delta0 = params[6usize];
+    let delta1 = params[7usize];
+    let a1 = params[8usize];
+    let f11 = params[9usize];
+    let f12 = params[10usize];
+    let f22 = params[11usize];
+    let f33 = params[12usize];
+    let w_app = params[13usize];
+    let m_s = params[14usize];
+    let i_s2 = params[15usize];
+    let m_b = params[16usize];
+    let i_b2 = params[17usize];
+    let i_b3 = params[18usize];
+    let l = params[19usize];
+    let d = params[20usize];
+    let g = params[21usize];
+    let k_x = params[22usize];
+    let d_x = params[23usize];
+    let k_y = params[24usize];
+    let d_y = params[25usize];
+    let k_theta_w = params[26usize];
+    let d_theta_w = params[27usize];
+    let k_psi_cp = params[28usize];
+    let d_psi_cp = params[29usize];
+    let m_c = params[30usize];
+    let i_c2 = params[31usize];
+    let i_c3 = params[32usize];
+    let h = params[33usize];
+    let h_cg = params[34usize];
+    let h_sp = params[35usize];
+    let b0 = params[36usize];
+    let l_car = params[37usize];
+    let k_sp = params[38usize];
+    let d_sp = params[39usize];
+    out('M', 0i32, 0usize, 2.0 * m_s + 2.0 * m_w);
+    out(
+        'M',
+        0i32,
+        10usize,
+        2.0 * d * d * m_s + i_b2 + 2.0 * i_s2 + 2.0 * i_w2 + 2.0 * l * l * m_w,
+    );
+    out('M', 0i32, 11usize, 2.0 * d * d * m_s + i_b2 + 2.0 * i_w2);
+    out('M', 0i32, 19usize, 2.0 * d * d * m_s + i_b2 + 2.0 * i_w2);
+    out('M', 0i32, 20usize, 2.0 * d * d * m_s + i_b2 + 2.0 * i_w2);
+    out('M', 0i32, 30usize, 2.0 * m_s + 2.0 * m_w);
+    out(
+        'M',
+        0i32,
+        40usize,
+        2.0 * d * d * m_s + i_b2 + 2.0 * i_s2 + 2.0 * i_w2 + 2.0 * l * l * m_w,
+    );
+    out('M', 0i32, 41usize, 2.0 * d * d * m_s + i_b2 + 2.0 * i_w2);
+    out('M', 0i32, 49usize, 2.0 * d * d * m_s + i_b2 + 2.0 * i_w2);
+    out('M', 0i32, 50usize, 2.0 * d * d * m_s + i_b2 + 2.0 * i_w2);
+    out('M', 0i32, 60usize, 2.0 * m_b + m_c);
+    out('M', 0i32, 62usize, 2.0 * h * m_b + h * m_c - h_cg * m_c);
+    out(
+        'M',
+        0i32,
+        70usize,
+        2.0 * b0 * l_car * m_b + 2.0 * b0 * b0 * m_b + i_c2
+            + (1.0 / 2.0) * l_car * l_car * m_b,
+    );
+    out('M', 0i32, 78usize, 2.0 * h * m_b + h * m_c - h_cg * m_c);
+    out(
+        'M',
+        0i32,
+        80usize,
+        -2.0 * h * h_cg * m_c + 2.0 * h * h * m_b + h * h * m_c + h_cg * h_cg * m_c
+            + 2.0 * i_b3 + i_c3,
+    );
+    out('C', -1i32, 0usize, 4.0 * f11);
+    out('C', 0i32, 0usize, 2.0 * a1 * d_x * h_sp / a + 2.0 * d_x);
+    out('C', -1i32, 1usize, 4.0 * f12);
+    out('C', 1i32, 1usize, -2.0 * delta0 * i_w1 / (a * r0));
+    out('C', -1i32, 2usize, 4.0 * f12);
+    out('C', 1i32, 2usize, -2.0 * delta0 * i_w1 / (a * r0));
+    out('C', 0i32, 6usize, -2.0 * d_x);
+    out('C', 0i32, 7usize, -2.0 * b0 * d_x - d_x * l_car);
+    out('C', 0i32, 8usize, -2.0 * d_x * h);
+    out('C', -1i32, 9usize, -4.0 * f12);
+    out('C', 1i32, 9usize, 2.0 * delta1 * i_w1 / (a * r0));
+    out('C', -1i32, 10usize, 4.0 * a * a * f33 + 4.0 * f11 * l * l + 4.0 * f22);
+    out('C', 0i32, 10usize, d_psi_cp);
+    out('C', -1i32, 11usize, 4.0 * a * a * f33 + 4.0 * f22);
+    out('C', 0i32, 11usize, d_psi_cp);
+    out('C', 0i32, 16usize, -d_psi_cp);
+    out('C', -1i32, 18usize, -4.0 * f12);
+    out('C', 1i32, 18usize, 2.0 * delta1 * i_w1 / (a * r0));
+    out('C', -1i32, 19usize, 4.0 * a * a * f33 + 4.0 * f22);
+    out('C', 0i32, 19usize, d_psi_cp);
+    out('C', -1i32, 20usize, 4.0 * a * a * f33 + 4.0 * f22);
+    out('C', 0i32, 20usize, d_psi_cp + d_theta_w);
+    out('C', 0i32, 25usize, -d_psi_cp);
+    out('C', -1i32, 30usize, 4.0 * f11);
+    out('C', 0i32, 30usize, 2.0 * a1 * d_x * h_sp / a + 2.0 * d_x);
+    out('C', -1i32, 31usize, 4.0 * f12);
+    out('C', 1i32, 31usize, -2.0 * delta0 * i_w1 / (a * r0));
+    out('C', -1i32, 32usize, 4.0 * f12);
+    out('C', 1i32, 32usize, -2.0 * delta0 * i_w1 / (a * r0));
+    out('C', 0i32, 33usize, -2.0 * d_x);
+    out('C', 0i32, 34usize, 2.0 * b0 * d_x + d_x * l_car);
+    out('C', 0i32, 35usize, -2.0 * d_x * h);
+    out('C', -1i32, 39usize, -4.0 * f12);
+    out('C', 1i32, 39usize, 2.0 * delta1 * i_w1 / (a * r0));
+    out('C', -1i32, 40usize, 4.0 * a * a * f33 + 4.0 * f11 * l * l + 4.0 * f22);
+    out('C', 0i32, 40usize, d_psi_cp);
+    out('C', -1i32, 41usize, 4.0 * a * a * f33 + 4.0 * f22);
+    out('C', 0i32, 41usize, d_psi_cp);
+    out('C', 0i32, 43usize, -d_psi_cp);
+    out('C', -1i32, 48usize, -4.0 * f12);
+    out('C', 1i32, 48usize, 2.0 * delta1 * i_w1 / (a * r0));
+    out('C', -1i32, 49usize, 4.0 * a * a * f33 + 4.0 * f22);
+    out('C', 0i32, 49usize, d_psi_cp);
+    out('C', -1i32, 50usize, 4.0 * a * a * f33 + 4.0 * f22);
+    out('C', 0i32, 50usize, d_psi_cp + d_theta_w);
+    out('C', 0i32, 52usize, -d_psi_cp);
+    out('C', 0i32, 54usize, -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x);
+    out('C', 0i32, 57usize, -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x);
+    out('C', 0i32, 60usize, 4.0 * d_x);
+    out('C', 0i32, 62usize, 4.0 * d_x * h);
+    out(
+        'C',
+        0i32,
+        63usize,
+        -2.0 * a1 * b0 * d_x * h_sp / a - a1 * d_x * h_sp * l_car / a - 2.0 * b0 * d_x
+            - d_x * l_car,
+    );
+    out('C', 0i32, 64usize, -d_psi_cp);
+    out('C', 0i32, 65usize, -d_psi_cp);
+    out(
+        'C',
+        0i32,
+        66usize,
+        2.0 * a1 * b0 * d_x * h_sp / a + a1 * d_x * h_sp * l_car / a + 2.0 * b0 * d_x
+            + d_x * l_car,
+    );
+    out('C', 0i32, 67usize, -d_psi_cp);
+    out('C', 0i32, 68usize, -d_psi_cp);
+    out(
+        'C',
+        0i32,
+        70usize,
+        4.0 * b0 * d_x * l_car + 4.0 * b0 * b0 * d_x + 2.0 * d_psi_cp
+            + d_x * l_car * l_car,
+    );
+    out(
+        'C',
+        0i32,
+        72usize,
+        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * a1 * d_x * h * h_sp / a
+            - 2.0 * d_x * h,
+    );
+    out(
+        'C',
+        0i32,
+        75usize,
+        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * a1 * d_x * h * h_sp / a
+            - 2.0 * d_x * h,
+    );
+    out('C', 0i32, 78usize, 4.0 * d_x * h);
+    out('C', 0i32, 80usize, 4.0 * d * d * d_y + 4.0 * d_sp + 4.0 * d_x * h * h);
+    out(
+        'K',
+        0i32,
+        0usize,
+        2.0 * a1 * h_sp * k_x / a + 2.0 * a1 * w_app / a - 4.0 * delta1 * f12 / (a * r0)
+            + 2.0 * delta1 * w_app / a + 2.0 * k_x,
+    );
+    out('K', 0i32, 1usize, -4.0 * f11);
+    out('K', 0i32, 2usize, -4.0 * f11);
+    out('K', 0i32, 6usize, -2.0 * k_x);
+    out('K', 0i32, 7usize, -2.0 * b0 * k_x - k_x * l_car);
+    out('K', 0i32, 8usize, -2.0 * h * k_x);
+    out(
+        'K',
+        0i32,
+        9usize,
+        -4.0 * delta1 * f22 / (a * r0) + 4.0 * a * f33 * lambda1 / r0,
+    );
+    out(
+        'K',
+        0i32,
+        10usize,
+        2.0 * a1 * l * l * w_app / a - 4.0 * delta1 * f12 * l * l / (a * r0)
+            + 2.0 * delta1 * l * l * w_app / a + 4.0 * f12 + k_psi_cp,
+    );
+    out('K', 0i32, 11usize, 4.0 * f12 + k_psi_cp);
+    out('K', 0i32, 16usize, -k_psi_cp);
+    out(
+        'K',
+        0i32,
+        18usize,
+        -4.0 * delta1 * f22 / (a * r0) + 4.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 19usize, 4.0 * f12 + k_psi_cp);
+    out('K', 0i32, 20usize, 4.0 * f12 + k_psi_cp + k_theta_w);
+    out('K', 0i32, 25usize, -k_psi_cp);
+    out(
+        'K',
+        0i32,
+        30usize,
+        2.0 * a1 * h_sp * k_x / a + 2.0 * a1 * w_app / a - 4.0 * delta1 * f12 / (a * r0)
+            + 2.0 * delta1 * w_app / a + 2.0 * k_x,
+    );
+    out('K', 0i32, 31usize, -4.0 * f11);
+    out('K', 0i32, 32usize, -4.0 * f11);
+    out('K', 0i32, 33usize, -2.0 * k_x);
+    out('K', 0i32, 34usize, 2.0 * b0 * k_x + k_x * l_car);
+    out('K', 0i32, 35usize, -2.0 * h * k_x);
+    out(
+        'K',
+        0i32,
+        39usize,
+        -4.0 * delta1 * f22 / (a * r0) + 4.0 * a * f33 * lambda1 / r0,
+    );
+    out(
+        'K',
+        0i32,
+        40usize,
+        2.0 * a1 * l * l * w_app / a - 4.0 * delta1 * f12 * l * l / (a * r0)
+            + 2.0 * delta1 * l * l * w_app / a + 4.0 * f12 + k_psi_cp,
+    );
+    out('K', 0i32, 41usize, 4.0 * f12 + k_psi_cp);
+    out('K', 0i32, 43usize, -k_psi_cp);
+    out(
+        'K',
+        0i32,
+        48usize,
+        -4.0 * delta1 * f22 / (a * r0) + 4.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 49usize, 4.0 * f12 + k_psi_cp);
+    out('K', 0i32, 50usize, 4.0 * f12 + k_psi_cp + k_theta_w);
+    out('K', 0i32, 52usize, -k_psi_cp);
+    out('K', 0i32, 54usize, -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x);
+    out('K', 0i32, 57usize, -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x);
+    out('K', 0i32, 60usize, 4.0 * k_x);
+    out('K', 0i32, 62usize, 4.0 * h * k_x);
+    out(
+        'K',
+        0i32,
+        63usize,
+        -2.0 * a1 * b0 * h_sp * k_x / a - a1 * h_sp * k_x * l_car / a - 2.0 * b0 * k_x
+            - k_x * l_car,
+    );
+    out('K', 0i32, 64usize, -k_psi_cp);
+    out('K', 0i32, 65usize, -k_psi_cp);
+    out(
+        'K',
+        0i32,
+        66usize,
+        2.0 * a1 * b0 * h_sp * k_x / a + a1 * h_sp * k_x * l_car / a + 2.0 * b0 * k_x
+            + k_x * l_car,
+    );
+    out('K', 0i32, 67usize, -k_psi_cp);
+    out('K', 0i32, 68usize, -k_psi_cp);
+    out(
+        'K',
+        0i32,
+        70usize,
+        4.0 * b0 * k_x * l_car + 4.0 * b0 * b0 * k_x + 2.0 * k_psi_cp
+            + k_x * l_car * l_car,
+    );
+    out(
+        'K',
+        0i32,
+        72usize,
+        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a - 2.0 * a1 * k_sp / a
+            - 2.0 * h * k_x,
+    );
+    out(
+        'K',
+        0i32,
+        75usize,
+        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a - 2.0 * a1 * k_sp / a
+            - 2.0 * h * k_x,
+    );
+    out('K', 0i32, 78usize, 4.0 * h * k_x);
+    out(
+        'K',
+        0i32,
+        80usize,
+        4.0 * d * d * k_y - g * h_cg * m_c + 4.0 * h * h * k_x + 4.0 * k_sp,
+    );
 }

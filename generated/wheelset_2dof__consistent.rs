@@ -317,6 +317,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
     listing: LISTING,
     checks: &[],
     assemble,
+    assemble_split,
 };
 /// Fills M, C and K (row-major, n × n, every element written) for the
 /// parameter values `params` (in `MODEL.parameters` order) and speed `speed` (ft/s).
@@ -362,4 +363,51 @@ pub fn assemble(
     k_out[1usize] = -2.0 * f11;
     k_out[2usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
     k_out[3usize] = 2.0 * f12 + k_psi;
+}
+/// The matrices split by powers of the speed V (ft/s): calls
+/// `out(matrix, power, index, value)` for every non-zero part, so that
+/// M = Σ_p V^p M_p, and likewise C and K (row-major, n × n indices).
+pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)) {
+    assert!(params.len() == 17usize, "assemble_split: wrong parameter count");
+    let m_w = params[0usize];
+    let i_w1 = params[1usize];
+    let i_w2 = params[2usize];
+    let a = params[3usize];
+    let r0 = params[4usize];
+    let k_xp = params[5usize];
+    let d_xp = params[6usize];
+    let lambda1 = params[7usize];
+    let delta1 = params[8usize];
+    let a1 = params[9usize];
+    let f11 = params[10usize];
+    let f12 = params[11usize];
+    let f22 = params[12usize];
+    let f33 = params[13usize];
+    let w_app = params[14usize];
+    let k_psi = params[15usize];
+    let d_psi = params[16usize];
+    out('M', 0i32, 0usize, a1 * a1 * i_w2 / (a * a) + m_w);
+    out('M', 0i32, 3usize, i_w2);
+    out('C', -1i32, 0usize, 2.0 * f11);
+    out('C', 0i32, 0usize, 2.0 * d_xp);
+    out('C', -1i32, 1usize, 2.0 * f12);
+    out('C', 1i32, 1usize, -a1 * i_w1 / (a * r0));
+    out('C', -1i32, 2usize, -2.0 * f12);
+    out('C', 1i32, 2usize, a1 * i_w1 / (a * r0));
+    out('C', -1i32, 3usize, 2.0 * a * a * f33 + 2.0 * f22);
+    out('C', 0i32, 3usize, d_psi);
+    out(
+        'K',
+        0i32,
+        0usize,
+        a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp,
+    );
+    out('K', 0i32, 1usize, -2.0 * f11);
+    out(
+        'K',
+        0i32,
+        2usize,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+    );
+    out('K', 0i32, 3usize, 2.0 * f12 + k_psi);
 }

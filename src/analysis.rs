@@ -36,6 +36,22 @@ pub fn matrices(model: &Model, values: &Values, speed_fps: f64) -> Matrices {
     out
 }
 
+/// The matrices split by powers of the speed: (matrix, power) → dense n × n part,
+/// so that M(V) = Σ_p V^p M_p (likewise C and K). Parameters are evaluated once;
+/// any speed then costs a few multiply-adds per element.
+pub fn split_matrices(
+    model: &Model,
+    values: &Values,
+) -> std::collections::BTreeMap<(char, i32), Vec<f64>> {
+    let n = model.n();
+    let mut parts: std::collections::BTreeMap<(char, i32), Vec<f64>> =
+        std::collections::BTreeMap::new();
+    (model.assemble_split)(&values.values, &mut |m, p, i, v| {
+        parts.entry((m, p)).or_insert_with(|| vec![0.0; n * n])[i] += v;
+    });
+    parts
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ModeKind {
     /// A complex pair; reported once, with positive imaginary part.

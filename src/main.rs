@@ -60,6 +60,10 @@ enum Command {
         /// Speed (mph by default; fps, m/s, km/h suffixes accepted).
         #[arg(long, allow_hyphen_values = true)]
         speed: Option<String>,
+        /// With --params: the matrices split by powers of the speed V (M = Σ V^p M_p), for
+        /// evaluating any speed outside railstab.
+        #[arg(long)]
+        split: bool,
         #[arg(long)]
         json: bool,
     },
@@ -283,6 +287,62 @@ fn cmd_matrices(
     Ok(o)
 }
 
+fn cmd_split(
+    m: &Model,
+    p: &ParamArgs,
+    speed_arg: &Option<String>,
+    json: bool,
+) -> Result<String, Error> {
+    if speed_arg.is_some() {
+        return Err(Error::new(
+            "--split gives the matrices for every speed: drop --speed",
+        ));
+    }
+    let v = values(m, p)?;
+    let parts = analysis::split_matrices(m, &v);
+    let n = m.n();
+    if json {
+        let mut doc = serde_json::Map::new();
+        doc.insert("model".into(), json!(m.name));
+        doc.insert("params".into(), json!(v.set));
+        doc.insert(
+            "coordinates".into(),
+            json!(m.coordinates.iter().map(|c| c.name).collect::<Vec<_>>()),
+        );
+        doc.insert("speed_unit".into(), json!("ft/s"));
+        for name in ['M', 'C', 'K'] {
+            let mut by_power = serde_json::Map::new();
+            for ((mat, pw), a) in &parts {
+                if *mat == name {
+                    by_power.insert(pw.to_string(), matrix_json(n, a));
+                }
+            }
+            doc.insert(name.to_string(), Value::Object(by_power));
+        }
+        return Ok(format!(
+            "{}\n",
+            serde_json::to_string_pretty(&Value::Object(doc)).expect("json")
+        ));
+    }
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "{} with {}: M(V) = Σ V^p M_p, likewise C and K (V in ft/s; units slug, ft, lb, s, rad)",
+        m.name, v.set
+    );
+    for ((mat, pw), a) in &parts {
+        let _ = writeln!(o, "{mat} · V^{pw}:");
+        for i in 0..n {
+            let row: Vec<String> = a[i * n..(i + 1) * n]
+                .iter()
+                .map(|x| format!("{x:>13.5e}"))
+                .collect();
+            let _ = writeln!(o, "  {:<6} {}", m.coordinates[i].name, row.join(" "));
+        }
+    }
+    Ok(o)
+}
+
 fn mode_json(md: &analysis::Mode) -> Value {
     json!({
         "re": md.re, "im": md.im,
@@ -438,8 +498,15 @@ fn run(cli: Cli) -> Result<String, Error> {
             model,
             p,
             speed,
+            split,
             json,
-        } => cmd_matrices(model::find(&model)?, &p, &speed, json),
+        } => {
+            if split {
+                cmd_split(model::find(&model)?, &p, &speed, json)
+            } else {
+                cmd_matrices(model::find(&model)?, &p, &speed, json)
+            }
+        }
         Command::Eig {
             model,
             p,

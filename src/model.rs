@@ -26,7 +26,12 @@ pub struct Model {
     pub checks: &'static [Check],
     /// Fills M, C, K (row-major n × n) for parameter values and a speed in ft/s.
     pub assemble: AssembleFn,
+    /// The same matrices split by powers of the speed.
+    pub assemble_split: SplitFn,
 }
+
+/// `assemble_split(params, out)`: generated code calling `out(matrix, power, index, value)`.
+pub type SplitFn = fn(&[f64], &mut dyn FnMut(char, i32, usize, f64));
 
 /// `assemble(params, speed_fps, m_out, c_out, k_out)`: generated code that writes every element.
 pub type AssembleFn = fn(&[f64], f64, &mut [f64], &mut [f64], &mut [f64]);

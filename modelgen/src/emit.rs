@@ -112,6 +112,20 @@ fn assignments(name: &str, n: usize, mat: &Sparse) -> Vec<TokenStream> {
         .collect()
 }
 
+/// One `out(matrix, power, index, value)` call per non-zero part of each element
+/// split by powers of the speed.
+fn split_calls(mat_name: char, n: usize, mat: &Sparse) -> Vec<TokenStream> {
+    let mut out = Vec::new();
+    for ((i, j), e) in mat {
+        let idx = i * n + j;
+        for (p, part) in e.split_by_power(SPEED) {
+            let v = expr_tokens(&part);
+            out.push(quote!(out(#mat_name, #p, #idx, #v);));
+        }
+    }
+    out
+}
+
 fn str_lit(s: &str) -> Literal {
     Literal::string(s)
 }
@@ -241,6 +255,10 @@ pub fn rust_module(model: &Model, d: &Derived) -> String {
         assignments("c_out", n, &d.c),
         assignments("k_out", n, &d.k),
     );
+    let split: Vec<TokenStream> = [('M', &d.m), ('C', &d.c), ('K', &d.k)]
+        .into_iter()
+        .flat_map(|(c, m)| split_calls(c, n, m))
+        .collect();
     let n_lit = n;
     let np = used.len();
     let tokens = quote! {
@@ -259,6 +277,7 @@ pub fn rust_module(model: &Model, d: &Derived) -> String {
             listing: LISTING,
             checks: &[#(#check_items),*],
             assemble,
+            assemble_split,
         };
 
         #(#check_fns)*
@@ -274,6 +293,15 @@ pub fn rust_module(model: &Model, d: &Derived) -> String {
             #(#am)*
             #(#ac)*
             #(#ak)*
+        }
+
+        /// The matrices split by powers of the speed V (ft/s): calls
+        /// `out(matrix, power, index, value)` for every non-zero part, so that
+        /// M = Σ_p V^p M_p, and likewise C and K (row-major, n × n indices).
+        pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)) {
+            assert!(params.len() == #np, "assemble_split: wrong parameter count");
+            #(#bind)*
+            #(#split)*
         }
     };
     let file: syn::File = syn::parse2(tokens.clone())

@@ -217,3 +217,24 @@ fn every_model_and_set_runs_critical() {
         }
     }
 }
+
+#[test]
+fn matrices_split_json() {
+    let v = json(&[
+        "matrices",
+        "wheelset_3dof",
+        "--params",
+        "table_3_1",
+        "--split",
+        "--json",
+    ]);
+    assert_eq!(v["speed_unit"], "ft/s");
+    // C = C₋₁/V + C₀ + C₁ V for the wheelset: creep terms over V, the gyroscopic ones times V.
+    let c = v["C"].as_object().expect("C");
+    assert_eq!(c.keys().cloned().collect::<Vec<_>>(), ["-1", "0", "1"]);
+    assert_eq!(v["C"]["-1"][0][0], 2.0 * 2.49e6, "2 f11");
+    assert_eq!(v["M"]["0"][2][2], 50.0);
+    let (code, _, err) = run(&["matrices", "wheelset_3dof", "--split", "--speed", "10"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("--split"));
+}

@@ -172,3 +172,43 @@ fn mode_shapes_are_normalised() {
         }
     }
 }
+
+/// The matrices split by powers of V recombine to the assembled ones at any speed,
+/// for every built-in model and set: M = Σ V^p M_p (likewise C, K), to rounding.
+#[test]
+fn split_by_speed_recombines() {
+    for m in model::models() {
+        for set in m.sets {
+            let v = params::resolve(m, Some(set.name), &[]).expect("set");
+            let parts = analysis::split_matrices(m, &v);
+            assert!(
+                parts.keys().all(|(_, p)| (-1..=1).contains(p)),
+                "{}: powers {:?}",
+                m.name,
+                parts.keys().collect::<Vec<_>>()
+            );
+            for mph in [3.0, 77.0, 250.0] {
+                let fps = mph_to_fps(mph);
+                let mx = analysis::matrices(m, &v, fps);
+                for (name, whole) in [('M', &mx.m), ('C', &mx.c), ('K', &mx.k)] {
+                    let mut sum = vec![0.0; whole.len()];
+                    for ((mat, p), a) in &parts {
+                        if *mat == name {
+                            for (s, x) in sum.iter_mut().zip(a) {
+                                *s += x * fps.powi(*p);
+                            }
+                        }
+                    }
+                    for (i, (a, b)) in sum.iter().zip(whole.iter()).enumerate() {
+                        assert!(
+                            (a - b).abs() <= 1e-12 * b.abs().max(1.0),
+                            "{} {}[{i}] at {mph} mph: {a} against {b}",
+                            m.name,
+                            name
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
