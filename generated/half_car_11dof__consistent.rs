@@ -3,6 +3,1708 @@
 
 const LISTING: &str = include_str!(concat!(env!("OUT_DIR"), "/modelgen/half_car_11dof__consistent.listing.txt"));
 
+/// The parameters the matrices use, in the order `assemble` takes them.
+pub const PARAMETERS: &[crate::model::Parameter] = &[
+    crate::model::Parameter {
+        name: "m_w",
+        symbol: "m_W",
+        unit: "slug",
+        dim: [1i32, -1i32, 2i32],
+        rad: 0i32,
+        description: "wheelset mass",
+    },
+    crate::model::Parameter {
+        name: "i_w1",
+        symbol: "I_W1",
+        unit: "slug*ft^2",
+        dim: [1i32, 1i32, 2i32],
+        rad: 0i32,
+        description: "wheelset moment of inertia about the axle (spin); each wheel carries half",
+    },
+    crate::model::Parameter {
+        name: "i_w2",
+        symbol: "I_W2",
+        unit: "slug*ft^2",
+        dim: [1i32, 1i32, 2i32],
+        rad: 0i32,
+        description: "wheelset moment of inertia about a diameter (yaw and roll)",
+    },
+    crate::model::Parameter {
+        name: "a",
+        symbol: "a",
+        unit: "ft",
+        dim: [0i32, 1i32, 0i32],
+        rad: 0i32,
+        description: "half the distance between the wheel/rail contact points",
+    },
+    crate::model::Parameter {
+        name: "r0",
+        symbol: "r0",
+        unit: "ft",
+        dim: [0i32, 1i32, 0i32],
+        rad: 0i32,
+        description: "centred rolling radius",
+    },
+    crate::model::Parameter {
+        name: "k_xp",
+        symbol: "k_XP",
+        unit: "lb/ft",
+        dim: [1i32, -1i32, 0i32],
+        rad: 0i32,
+        description: "lateral suspension stiffness, per side",
+    },
+    crate::model::Parameter {
+        name: "d_xp",
+        symbol: "D_XP",
+        unit: "lb*s/ft",
+        dim: [1i32, -1i32, 1i32],
+        rad: 0i32,
+        description: "lateral suspension damping, per side",
+    },
+    crate::model::Parameter {
+        name: "k_ax",
+        symbol: "k_AX",
+        unit: "lb*ft/rad",
+        dim: [1i32, 1i32, 0i32],
+        rad: -1i32,
+        description: "axle torsional stiffness",
+    },
+    crate::model::Parameter {
+        name: "d_ax",
+        symbol: "D_AX",
+        unit: "lb*ft*s/rad",
+        dim: [1i32, 1i32, 1i32],
+        rad: -1i32,
+        description: "axle torsional damping",
+    },
+    crate::model::Parameter {
+        name: "lambda1",
+        symbol: "λ1",
+        unit: "1",
+        dim: [0i32, 0i32, 0i32],
+        rad: 0i32,
+        description: "effective conicity: r_L = r0 + λ1 x",
+    },
+    crate::model::Parameter {
+        name: "delta1",
+        symbol: "Δ1",
+        unit: "1",
+        dim: [0i32, 0i32, 0i32],
+        rad: 0i32,
+        description: "contact-angle-difference coefficient: δ_L = δ0 + Δ1 x/a",
+    },
+    crate::model::Parameter {
+        name: "a1",
+        symbol: "a1",
+        unit: "1",
+        dim: [0i32, 0i32, 0i32],
+        rad: 0i32,
+        description: "roll coefficient: φ = a1 x/a",
+    },
+    crate::model::Parameter {
+        name: "f11",
+        symbol: "f11",
+        unit: "lb",
+        dim: [1i32, 0i32, 0i32],
+        rad: 0i32,
+        description: "lateral creep coefficient, per wheel",
+    },
+    crate::model::Parameter {
+        name: "f12",
+        symbol: "f12",
+        unit: "lb*ft",
+        dim: [1i32, 1i32, 0i32],
+        rad: 0i32,
+        description: "lateral/spin creep coefficient, per wheel",
+    },
+    crate::model::Parameter {
+        name: "f22",
+        symbol: "f22",
+        unit: "lb*ft^2",
+        dim: [1i32, 2i32, 0i32],
+        rad: 0i32,
+        description: "spin creep coefficient, per wheel",
+    },
+    crate::model::Parameter {
+        name: "f33",
+        symbol: "f33",
+        unit: "lb",
+        dim: [1i32, 0i32, 0i32],
+        rad: 0i32,
+        description: "longitudinal creep coefficient, per wheel",
+    },
+    crate::model::Parameter {
+        name: "w_app",
+        symbol: "W_APP",
+        unit: "lb",
+        dim: [1i32, 0i32, 0i32],
+        rad: 0i32,
+        description: "axle load carried by the wheelset (applied load plus wheelset weight, p. 172)",
+    },
+    crate::model::Parameter {
+        name: "m_s",
+        symbol: "m_S",
+        unit: "slug",
+        dim: [1i32, -1i32, 2i32],
+        rad: 0i32,
+        description: "mass of one sideframe",
+    },
+    crate::model::Parameter {
+        name: "i_s2",
+        symbol: "I_S2",
+        unit: "slug*ft^2",
+        dim: [1i32, 1i32, 2i32],
+        rad: 0i32,
+        description: "yaw moment of inertia of one sideframe",
+    },
+    crate::model::Parameter {
+        name: "m_b",
+        symbol: "m_B",
+        unit: "slug",
+        dim: [1i32, -1i32, 2i32],
+        rad: 0i32,
+        description: "bolster mass",
+    },
+    crate::model::Parameter {
+        name: "i_b2",
+        symbol: "I_B2",
+        unit: "slug*ft^2",
+        dim: [1i32, 1i32, 2i32],
+        rad: 0i32,
+        description: "bolster yaw moment of inertia",
+    },
+    crate::model::Parameter {
+        name: "i_b3",
+        symbol: "I_B3",
+        unit: "slug*ft^2",
+        dim: [1i32, 1i32, 2i32],
+        rad: 0i32,
+        description: "bolster roll moment of inertia",
+    },
+    crate::model::Parameter {
+        name: "l",
+        symbol: "ℓ",
+        unit: "ft",
+        dim: [0i32, 1i32, 0i32],
+        rad: 0i32,
+        description: "half the truck wheelbase",
+    },
+    crate::model::Parameter {
+        name: "d",
+        symbol: "d",
+        unit: "ft",
+        dim: [0i32, 1i32, 0i32],
+        rad: 0i32,
+        description: "half the lateral distance between the sideframes (and the primary and secondary springs)",
+    },
+    crate::model::Parameter {
+        name: "g",
+        symbol: "g",
+        unit: "ft/s^2",
+        dim: [0i32, 1i32, -2i32],
+        rad: 0i32,
+        description: "acceleration of gravity",
+    },
+    crate::model::Parameter {
+        name: "k_zp",
+        symbol: "k_ZP",
+        unit: "lb/ft",
+        dim: [1i32, -1i32, 0i32],
+        rad: 0i32,
+        description: "longitudinal primary stiffness, per journal",
+    },
+    crate::model::Parameter {
+        name: "d_zp",
+        symbol: "D_ZP",
+        unit: "lb*s/ft",
+        dim: [1i32, -1i32, 1i32],
+        rad: 0i32,
+        description: "longitudinal primary damping, per journal",
+    },
+    crate::model::Parameter {
+        name: "k_x",
+        symbol: "k_X",
+        unit: "lb/ft",
+        dim: [1i32, -1i32, 0i32],
+        rad: 0i32,
+        description: "lateral secondary stiffness, per spring group",
+    },
+    crate::model::Parameter {
+        name: "d_x",
+        symbol: "D_X",
+        unit: "lb*s/ft",
+        dim: [1i32, -1i32, 1i32],
+        rad: 0i32,
+        description: "lateral secondary damping, per spring group",
+    },
+    crate::model::Parameter {
+        name: "k_y",
+        symbol: "k_Y",
+        unit: "lb/ft",
+        dim: [1i32, -1i32, 0i32],
+        rad: 0i32,
+        description: "vertical secondary stiffness, per spring group",
+    },
+    crate::model::Parameter {
+        name: "d_y",
+        symbol: "D_Y",
+        unit: "lb*s/ft",
+        dim: [1i32, -1i32, 1i32],
+        rad: 0i32,
+        description: "vertical secondary damping, per spring group",
+    },
+    crate::model::Parameter {
+        name: "k_theta_w",
+        symbol: "k_θW",
+        unit: "lb*ft/rad",
+        dim: [1i32, 1i32, 0i32],
+        rad: -1i32,
+        description: "truck warp stiffness",
+    },
+    crate::model::Parameter {
+        name: "d_theta_w",
+        symbol: "D_θW",
+        unit: "lb*ft*s/rad",
+        dim: [1i32, 1i32, 1i32],
+        rad: -1i32,
+        description: "truck warp damping",
+    },
+    crate::model::Parameter {
+        name: "k_psi_cp",
+        symbol: "k_ψCP",
+        unit: "lb*ft/rad",
+        dim: [1i32, 1i32, 0i32],
+        rad: -1i32,
+        description: "centre-plate yaw stiffness",
+    },
+    crate::model::Parameter {
+        name: "d_psi_cp",
+        symbol: "D_ψCP",
+        unit: "lb*ft*s/rad",
+        dim: [1i32, 1i32, 1i32],
+        rad: -1i32,
+        description: "centre-plate yaw damping",
+    },
+    crate::model::Parameter {
+        name: "k_xl",
+        symbol: "k_XL",
+        unit: "lb/ft",
+        dim: [1i32, -1i32, 0i32],
+        rad: 0i32,
+        description: "wheelset interconnection shear stiffness",
+    },
+    crate::model::Parameter {
+        name: "k_theta_l",
+        symbol: "k_θL",
+        unit: "lb*ft/rad",
+        dim: [1i32, 1i32, 0i32],
+        rad: -1i32,
+        description: "wheelset interconnection bending stiffness",
+    },
+    crate::model::Parameter {
+        name: "d_theta_l",
+        symbol: "D_θL",
+        unit: "lb*ft*s/rad",
+        dim: [1i32, 1i32, 1i32],
+        rad: -1i32,
+        description: "wheelset interconnection bending damping",
+    },
+    crate::model::Parameter {
+        name: "m_c",
+        symbol: "m_C",
+        unit: "slug",
+        dim: [1i32, -1i32, 2i32],
+        rad: 0i32,
+        description: "car body mass carried by the truck (pseudo car body)",
+    },
+    crate::model::Parameter {
+        name: "i_c3",
+        symbol: "I_C3",
+        unit: "slug*ft^2",
+        dim: [1i32, 1i32, 2i32],
+        rad: 0i32,
+        description: "car body roll moment of inertia about its centroid",
+    },
+    crate::model::Parameter {
+        name: "h",
+        symbol: "h",
+        unit: "ft",
+        dim: [0i32, 1i32, 0i32],
+        rad: 0i32,
+        description: "height of the car body centroid above the secondary springs",
+    },
+];
+/// The parameter sets, values in `PARAMETERS` order.
+pub const SETS: &[crate::model::ParamSet] = &[
+    crate::model::ParamSet {
+        name: "mft",
+        base: Some("table_4_1_truck"),
+        source: "Table 4.1, pp. 83-84",
+        values: &[
+            crate::model::SetValue {
+                value: 76.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 53.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 448.5,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.46,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 1.375,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 290000.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2260000.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 994670.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 4607.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 77.5,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 1153000.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 12695.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 24.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 77.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 36.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.8,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 3.25,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 32.174,
+                source: "standard gravity (not printed in the report)",
+            },
+            crate::model::SetValue {
+                value: 380000.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 24000.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 12645.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 265800.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 7587.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 4011000.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 9318.0,
+                source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
+            },
+            crate::model::SetValue {
+                value: 50.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2409.0,
+                source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
+            },
+            crate::model::SetValue {
+                value: 551.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 6500.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.994,
+                source: "Table 4.1, pp. 83-84",
+            },
+        ],
+    },
+    crate::model::ParamSet {
+        name: "mft_dampers_swapped",
+        base: Some("mft"),
+        source: "Table 4.1 with the two unlabelled yaw dampers the other way round (hypothesis)",
+        values: &[
+            crate::model::SetValue {
+                value: 76.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 53.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 448.5,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.46,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 1.375,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 290000.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2260000.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 994670.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 4607.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 77.5,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 1153000.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 12695.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 24.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 77.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 36.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.8,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 3.25,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 32.174,
+                source: "standard gravity (not printed in the report)",
+            },
+            crate::model::SetValue {
+                value: 380000.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 24000.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 12645.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 265800.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 7587.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 4011000.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2409.0,
+                source: "Table 4.1 with the two unlabelled yaw dampers the other way round (hypothesis)",
+            },
+            crate::model::SetValue {
+                value: 50.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 9318.0,
+                source: "Table 4.1 with the two unlabelled yaw dampers the other way round (hypothesis)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
+            },
+            crate::model::SetValue {
+                value: 551.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 6500.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.994,
+                source: "Table 4.1, pp. 83-84",
+            },
+        ],
+    },
+    crate::model::ParamSet {
+        name: "rbt",
+        base: Some("mft"),
+        source: "roller bearing truck, p. 96: primary stiffnesses 100 × nominal, nominal warp",
+        values: &[
+            crate::model::SetValue {
+                value: 76.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 53.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 448.5,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.46,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 1.375,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 29000000.0,
+                source: "roller bearing truck, p. 96: primary stiffnesses 100 × nominal, nominal warp",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2260000.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 994670.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 4607.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 77.5,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 1153000.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 12695.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 24.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 77.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 36.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.8,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 3.25,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 32.174,
+                source: "standard gravity (not printed in the report)",
+            },
+            crate::model::SetValue {
+                value: 38000000.0,
+                source: "roller bearing truck, p. 96: primary stiffnesses 100 × nominal, nominal warp",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 24000.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 12645.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 265800.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 7587.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 4011000.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 9318.0,
+                source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
+            },
+            crate::model::SetValue {
+                value: 50.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2409.0,
+                source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
+            },
+            crate::model::SetValue {
+                value: 551.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 6500.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.994,
+                source: "Table 4.1, pp. 83-84",
+            },
+        ],
+    },
+    crate::model::ParamSet {
+        name: "pbt",
+        base: Some("mft"),
+        source: "plain bearing truck, p. 96: k_ZP 100 × nominal, k_XP = 0, D_XP = 4.5e4 lb·s/ft",
+        values: &[
+            crate::model::SetValue {
+                value: 76.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 53.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 448.5,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.46,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 1.375,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "plain bearing truck, p. 96: k_ZP 100 × nominal, k_XP = 0, D_XP = 4.5e4 lb·s/ft",
+            },
+            crate::model::SetValue {
+                value: 45000.0,
+                source: "plain bearing truck, p. 96: k_ZP 100 × nominal, k_XP = 0, D_XP = 4.5e4 lb·s/ft",
+            },
+            crate::model::SetValue {
+                value: 2260000.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 994670.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 4607.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 77.5,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 1153000.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 12695.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 24.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 77.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 36.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.8,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 3.25,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 32.174,
+                source: "standard gravity (not printed in the report)",
+            },
+            crate::model::SetValue {
+                value: 38000000.0,
+                source: "plain bearing truck, p. 96: k_ZP 100 × nominal, k_XP = 0, D_XP = 4.5e4 lb·s/ft",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 24000.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 12645.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 265800.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 7587.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 4011000.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 9318.0,
+                source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
+            },
+            crate::model::SetValue {
+                value: 50.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2409.0,
+                source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
+            },
+            crate::model::SetValue {
+                value: 551.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 6500.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.994,
+                source: "Table 4.1, pp. 83-84",
+            },
+        ],
+    },
+    crate::model::ParamSet {
+        name: "pt",
+        base: Some("mft"),
+        source: "passenger truck, p. 96: nominal primary, warp stiffness 1e4 × nominal",
+        values: &[
+            crate::model::SetValue {
+                value: 76.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 53.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 448.5,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.46,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 1.375,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 290000.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2260000.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 994670.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 4607.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 77.5,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 1153000.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 12695.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 24.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 77.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 36.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.8,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 3.25,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 32.174,
+                source: "standard gravity (not printed in the report)",
+            },
+            crate::model::SetValue {
+                value: 380000.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 24000.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 12645.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 265800.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 7587.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 40110000000.0,
+                source: "passenger truck, p. 96: nominal primary, warp stiffness 1e4 × nominal",
+            },
+            crate::model::SetValue {
+                value: 9318.0,
+                source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
+            },
+            crate::model::SetValue {
+                value: 50.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2409.0,
+                source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
+            },
+            crate::model::SetValue {
+                value: 551.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 6500.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.994,
+                source: "Table 4.1, pp. 83-84",
+            },
+        ],
+    },
+    crate::model::ParamSet {
+        name: "rigid",
+        base: Some("mft"),
+        source: "rigid truck, p. 95: stiff primary (100 × nominal, as the RBT) and warp (1e4 × nominal, as the PT)",
+        values: &[
+            crate::model::SetValue {
+                value: 76.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 53.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 448.5,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.46,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 1.375,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 29000000.0,
+                source: "rigid truck, p. 95: stiff primary (100 × nominal, as the RBT) and warp (1e4 × nominal, as the PT)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2260000.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 994670.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 4607.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 77.5,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 1153000.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 12695.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 24.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 77.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 36.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.8,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 3.25,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 32.174,
+                source: "standard gravity (not printed in the report)",
+            },
+            crate::model::SetValue {
+                value: 38000000.0,
+                source: "rigid truck, p. 95: stiff primary (100 × nominal, as the RBT) and warp (1e4 × nominal, as the PT)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 24000.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 12645.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 265800.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 7587.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 40110000000.0,
+                source: "rigid truck, p. 95: stiff primary (100 × nominal, as the RBT) and warp (1e4 × nominal, as the PT)",
+            },
+            crate::model::SetValue {
+                value: 9318.0,
+                source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
+            },
+            crate::model::SetValue {
+                value: 50.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2409.0,
+                source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
+            },
+            crate::model::SetValue {
+                value: 551.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 6500.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.994,
+                source: "Table 4.1, pp. 83-84",
+            },
+        ],
+    },
+    crate::model::ParamSet {
+        name: "rigid_k_cp",
+        base: Some("rigid"),
+        source: "rigid truck with a stiff centre plate, p. 95: k_θCP = 2.666e5 lb·ft/rad",
+        values: &[
+            crate::model::SetValue {
+                value: 76.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 53.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 448.5,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.46,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 1.375,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 29000000.0,
+                source: "rigid truck, p. 95: stiff primary (100 × nominal, as the RBT) and warp (1e4 × nominal, as the PT)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2260000.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 994670.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 4607.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 77.5,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 1153000.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 12695.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 24.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 77.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 36.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.8,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 3.25,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 32.174,
+                source: "standard gravity (not printed in the report)",
+            },
+            crate::model::SetValue {
+                value: 38000000.0,
+                source: "rigid truck, p. 95: stiff primary (100 × nominal, as the RBT) and warp (1e4 × nominal, as the PT)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 24000.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 12645.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 265800.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 7587.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 40110000000.0,
+                source: "rigid truck, p. 95: stiff primary (100 × nominal, as the RBT) and warp (1e4 × nominal, as the PT)",
+            },
+            crate::model::SetValue {
+                value: 9318.0,
+                source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
+            },
+            crate::model::SetValue {
+                value: 266600.0,
+                source: "rigid truck with a stiff centre plate, p. 95: k_θCP = 2.666e5 lb·ft/rad",
+            },
+            crate::model::SetValue {
+                value: 2409.0,
+                source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
+            },
+            crate::model::SetValue {
+                value: 551.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 6500.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.994,
+                source: "Table 4.1, pp. 83-84",
+            },
+        ],
+    },
+    crate::model::ParamSet {
+        name: "interconnected",
+        base: Some("mft"),
+        source: "Table 4.3, p. 106 (changes to Table 4.1)",
+        values: &[
+            crate::model::SetValue {
+                value: 92.13,
+                source: "Table 4.3, p. 106 (changes to Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 53.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 539.43,
+                source: "Table 4.3, p. 106 (changes to Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 2.46,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 1.375,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 290000.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2260000000.0,
+                source: "Table 4.3, p. 106 (changes to Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 994670.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 4607.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 77.5,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 1153000.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 13195.0,
+                source: "Table 4.3, p. 106 (changes to Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 24.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 77.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 36.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.8,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 3.25,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 32.174,
+                source: "standard gravity (not printed in the report)",
+            },
+            crate::model::SetValue {
+                value: 72000.0,
+                source: "Table 4.3, p. 106 (changes to Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 24000.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 12645.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 265800.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 7587.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 4011000.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 9318.0,
+                source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
+            },
+            crate::model::SetValue {
+                value: 50.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2409.0,
+                source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
+            },
+            crate::model::SetValue {
+                value: 551.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 6500.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.994,
+                source: "Table 4.1, pp. 83-84",
+            },
+        ],
+    },
+];
 /// The model's description, parameters, parameter sets and symbolic elements.
 pub static MODEL: crate::model::Model = crate::model::Model {
     name: "half_car_11dof/consistent",
@@ -82,1706 +1784,8 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             description: "car body roll",
         },
     ],
-    parameters: &[
-        crate::model::Parameter {
-            name: "m_w",
-            symbol: "m_W",
-            unit: "slug",
-            dim: [1i32, -1i32, 2i32],
-            rad: 0i32,
-            description: "wheelset mass",
-        },
-        crate::model::Parameter {
-            name: "i_w1",
-            symbol: "I_W1",
-            unit: "slug*ft^2",
-            dim: [1i32, 1i32, 2i32],
-            rad: 0i32,
-            description: "wheelset moment of inertia about the axle (spin); each wheel carries half",
-        },
-        crate::model::Parameter {
-            name: "i_w2",
-            symbol: "I_W2",
-            unit: "slug*ft^2",
-            dim: [1i32, 1i32, 2i32],
-            rad: 0i32,
-            description: "wheelset moment of inertia about a diameter (yaw and roll)",
-        },
-        crate::model::Parameter {
-            name: "a",
-            symbol: "a",
-            unit: "ft",
-            dim: [0i32, 1i32, 0i32],
-            rad: 0i32,
-            description: "half the distance between the wheel/rail contact points",
-        },
-        crate::model::Parameter {
-            name: "r0",
-            symbol: "r0",
-            unit: "ft",
-            dim: [0i32, 1i32, 0i32],
-            rad: 0i32,
-            description: "centred rolling radius",
-        },
-        crate::model::Parameter {
-            name: "k_xp",
-            symbol: "k_XP",
-            unit: "lb/ft",
-            dim: [1i32, -1i32, 0i32],
-            rad: 0i32,
-            description: "lateral suspension stiffness, per side",
-        },
-        crate::model::Parameter {
-            name: "d_xp",
-            symbol: "D_XP",
-            unit: "lb*s/ft",
-            dim: [1i32, -1i32, 1i32],
-            rad: 0i32,
-            description: "lateral suspension damping, per side",
-        },
-        crate::model::Parameter {
-            name: "k_ax",
-            symbol: "k_AX",
-            unit: "lb*ft/rad",
-            dim: [1i32, 1i32, 0i32],
-            rad: -1i32,
-            description: "axle torsional stiffness",
-        },
-        crate::model::Parameter {
-            name: "d_ax",
-            symbol: "D_AX",
-            unit: "lb*ft*s/rad",
-            dim: [1i32, 1i32, 1i32],
-            rad: -1i32,
-            description: "axle torsional damping",
-        },
-        crate::model::Parameter {
-            name: "lambda1",
-            symbol: "λ1",
-            unit: "1",
-            dim: [0i32, 0i32, 0i32],
-            rad: 0i32,
-            description: "effective conicity: r_L = r0 + λ1 x",
-        },
-        crate::model::Parameter {
-            name: "delta1",
-            symbol: "Δ1",
-            unit: "1",
-            dim: [0i32, 0i32, 0i32],
-            rad: 0i32,
-            description: "contact-angle-difference coefficient: δ_L = δ0 + Δ1 x/a",
-        },
-        crate::model::Parameter {
-            name: "a1",
-            symbol: "a1",
-            unit: "1",
-            dim: [0i32, 0i32, 0i32],
-            rad: 0i32,
-            description: "roll coefficient: φ = a1 x/a",
-        },
-        crate::model::Parameter {
-            name: "f11",
-            symbol: "f11",
-            unit: "lb",
-            dim: [1i32, 0i32, 0i32],
-            rad: 0i32,
-            description: "lateral creep coefficient, per wheel",
-        },
-        crate::model::Parameter {
-            name: "f12",
-            symbol: "f12",
-            unit: "lb*ft",
-            dim: [1i32, 1i32, 0i32],
-            rad: 0i32,
-            description: "lateral/spin creep coefficient, per wheel",
-        },
-        crate::model::Parameter {
-            name: "f22",
-            symbol: "f22",
-            unit: "lb*ft^2",
-            dim: [1i32, 2i32, 0i32],
-            rad: 0i32,
-            description: "spin creep coefficient, per wheel",
-        },
-        crate::model::Parameter {
-            name: "f33",
-            symbol: "f33",
-            unit: "lb",
-            dim: [1i32, 0i32, 0i32],
-            rad: 0i32,
-            description: "longitudinal creep coefficient, per wheel",
-        },
-        crate::model::Parameter {
-            name: "w_app",
-            symbol: "W_APP",
-            unit: "lb",
-            dim: [1i32, 0i32, 0i32],
-            rad: 0i32,
-            description: "axle load carried by the wheelset (applied load plus wheelset weight, p. 172)",
-        },
-        crate::model::Parameter {
-            name: "m_s",
-            symbol: "m_S",
-            unit: "slug",
-            dim: [1i32, -1i32, 2i32],
-            rad: 0i32,
-            description: "mass of one sideframe",
-        },
-        crate::model::Parameter {
-            name: "i_s2",
-            symbol: "I_S2",
-            unit: "slug*ft^2",
-            dim: [1i32, 1i32, 2i32],
-            rad: 0i32,
-            description: "yaw moment of inertia of one sideframe",
-        },
-        crate::model::Parameter {
-            name: "m_b",
-            symbol: "m_B",
-            unit: "slug",
-            dim: [1i32, -1i32, 2i32],
-            rad: 0i32,
-            description: "bolster mass",
-        },
-        crate::model::Parameter {
-            name: "i_b2",
-            symbol: "I_B2",
-            unit: "slug*ft^2",
-            dim: [1i32, 1i32, 2i32],
-            rad: 0i32,
-            description: "bolster yaw moment of inertia",
-        },
-        crate::model::Parameter {
-            name: "i_b3",
-            symbol: "I_B3",
-            unit: "slug*ft^2",
-            dim: [1i32, 1i32, 2i32],
-            rad: 0i32,
-            description: "bolster roll moment of inertia",
-        },
-        crate::model::Parameter {
-            name: "l",
-            symbol: "ℓ",
-            unit: "ft",
-            dim: [0i32, 1i32, 0i32],
-            rad: 0i32,
-            description: "half the truck wheelbase",
-        },
-        crate::model::Parameter {
-            name: "d",
-            symbol: "d",
-            unit: "ft",
-            dim: [0i32, 1i32, 0i32],
-            rad: 0i32,
-            description: "half the lateral distance between the sideframes (and the primary and secondary springs)",
-        },
-        crate::model::Parameter {
-            name: "g",
-            symbol: "g",
-            unit: "ft/s^2",
-            dim: [0i32, 1i32, -2i32],
-            rad: 0i32,
-            description: "acceleration of gravity",
-        },
-        crate::model::Parameter {
-            name: "k_zp",
-            symbol: "k_ZP",
-            unit: "lb/ft",
-            dim: [1i32, -1i32, 0i32],
-            rad: 0i32,
-            description: "longitudinal primary stiffness, per journal",
-        },
-        crate::model::Parameter {
-            name: "d_zp",
-            symbol: "D_ZP",
-            unit: "lb*s/ft",
-            dim: [1i32, -1i32, 1i32],
-            rad: 0i32,
-            description: "longitudinal primary damping, per journal",
-        },
-        crate::model::Parameter {
-            name: "k_x",
-            symbol: "k_X",
-            unit: "lb/ft",
-            dim: [1i32, -1i32, 0i32],
-            rad: 0i32,
-            description: "lateral secondary stiffness, per spring group",
-        },
-        crate::model::Parameter {
-            name: "d_x",
-            symbol: "D_X",
-            unit: "lb*s/ft",
-            dim: [1i32, -1i32, 1i32],
-            rad: 0i32,
-            description: "lateral secondary damping, per spring group",
-        },
-        crate::model::Parameter {
-            name: "k_y",
-            symbol: "k_Y",
-            unit: "lb/ft",
-            dim: [1i32, -1i32, 0i32],
-            rad: 0i32,
-            description: "vertical secondary stiffness, per spring group",
-        },
-        crate::model::Parameter {
-            name: "d_y",
-            symbol: "D_Y",
-            unit: "lb*s/ft",
-            dim: [1i32, -1i32, 1i32],
-            rad: 0i32,
-            description: "vertical secondary damping, per spring group",
-        },
-        crate::model::Parameter {
-            name: "k_theta_w",
-            symbol: "k_θW",
-            unit: "lb*ft/rad",
-            dim: [1i32, 1i32, 0i32],
-            rad: -1i32,
-            description: "truck warp stiffness",
-        },
-        crate::model::Parameter {
-            name: "d_theta_w",
-            symbol: "D_θW",
-            unit: "lb*ft*s/rad",
-            dim: [1i32, 1i32, 1i32],
-            rad: -1i32,
-            description: "truck warp damping",
-        },
-        crate::model::Parameter {
-            name: "k_psi_cp",
-            symbol: "k_ψCP",
-            unit: "lb*ft/rad",
-            dim: [1i32, 1i32, 0i32],
-            rad: -1i32,
-            description: "centre-plate yaw stiffness",
-        },
-        crate::model::Parameter {
-            name: "d_psi_cp",
-            symbol: "D_ψCP",
-            unit: "lb*ft*s/rad",
-            dim: [1i32, 1i32, 1i32],
-            rad: -1i32,
-            description: "centre-plate yaw damping",
-        },
-        crate::model::Parameter {
-            name: "k_xl",
-            symbol: "k_XL",
-            unit: "lb/ft",
-            dim: [1i32, -1i32, 0i32],
-            rad: 0i32,
-            description: "wheelset interconnection shear stiffness",
-        },
-        crate::model::Parameter {
-            name: "k_theta_l",
-            symbol: "k_θL",
-            unit: "lb*ft/rad",
-            dim: [1i32, 1i32, 0i32],
-            rad: -1i32,
-            description: "wheelset interconnection bending stiffness",
-        },
-        crate::model::Parameter {
-            name: "d_theta_l",
-            symbol: "D_θL",
-            unit: "lb*ft*s/rad",
-            dim: [1i32, 1i32, 1i32],
-            rad: -1i32,
-            description: "wheelset interconnection bending damping",
-        },
-        crate::model::Parameter {
-            name: "m_c",
-            symbol: "m_C",
-            unit: "slug",
-            dim: [1i32, -1i32, 2i32],
-            rad: 0i32,
-            description: "car body mass carried by the truck (pseudo car body)",
-        },
-        crate::model::Parameter {
-            name: "i_c3",
-            symbol: "I_C3",
-            unit: "slug*ft^2",
-            dim: [1i32, 1i32, 2i32],
-            rad: 0i32,
-            description: "car body roll moment of inertia about its centroid",
-        },
-        crate::model::Parameter {
-            name: "h",
-            symbol: "h",
-            unit: "ft",
-            dim: [0i32, 1i32, 0i32],
-            rad: 0i32,
-            description: "height of the car body centroid above the secondary springs",
-        },
-    ],
-    sets: &[
-        crate::model::ParamSet {
-            name: "mft",
-            base: Some("table_4_1_truck"),
-            source: "Table 4.1, pp. 83-84",
-            values: &[
-                crate::model::SetValue {
-                    value: 76.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 53.1,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 448.5,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.46,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 1.375,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 290000.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2260000.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.05,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.05,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 994670.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 4607.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 77.5,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 1153000.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 12695.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 24.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 77.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 36.1,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 178.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 178.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.8,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 32.174,
-                    source: "standard gravity (not printed in the report)",
-                },
-                crate::model::SetValue {
-                    value: 380000.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 24000.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 12645.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 265800.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 7587.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 4011000.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 9318.0,
-                    source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
-                },
-                crate::model::SetValue {
-                    value: 50.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2409.0,
-                    source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "not printed in Table 4.1: no interconnection",
-                },
-                crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
-                    source: "Table 4.1, pp. 83-84",
-                },
-            ],
-        },
-        crate::model::ParamSet {
-            name: "mft_dampers_swapped",
-            base: Some("mft"),
-            source: "Table 4.1 with the two unlabelled yaw dampers the other way round (hypothesis)",
-            values: &[
-                crate::model::SetValue {
-                    value: 76.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 53.1,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 448.5,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.46,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 1.375,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 290000.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2260000.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.05,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.05,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 994670.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 4607.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 77.5,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 1153000.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 12695.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 24.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 77.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 36.1,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 178.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 178.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.8,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 32.174,
-                    source: "standard gravity (not printed in the report)",
-                },
-                crate::model::SetValue {
-                    value: 380000.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 24000.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 12645.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 265800.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 7587.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 4011000.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2409.0,
-                    source: "Table 4.1 with the two unlabelled yaw dampers the other way round (hypothesis)",
-                },
-                crate::model::SetValue {
-                    value: 50.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 9318.0,
-                    source: "Table 4.1 with the two unlabelled yaw dampers the other way round (hypothesis)",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "not printed in Table 4.1: no interconnection",
-                },
-                crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
-                    source: "Table 4.1, pp. 83-84",
-                },
-            ],
-        },
-        crate::model::ParamSet {
-            name: "rbt",
-            base: Some("mft"),
-            source: "roller bearing truck, p. 96: primary stiffnesses 100 × nominal, nominal warp",
-            values: &[
-                crate::model::SetValue {
-                    value: 76.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 53.1,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 448.5,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.46,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 1.375,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 29000000.0,
-                    source: "roller bearing truck, p. 96: primary stiffnesses 100 × nominal, nominal warp",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2260000.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.05,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.05,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 994670.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 4607.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 77.5,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 1153000.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 12695.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 24.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 77.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 36.1,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 178.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 178.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.8,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 32.174,
-                    source: "standard gravity (not printed in the report)",
-                },
-                crate::model::SetValue {
-                    value: 38000000.0,
-                    source: "roller bearing truck, p. 96: primary stiffnesses 100 × nominal, nominal warp",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 24000.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 12645.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 265800.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 7587.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 4011000.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 9318.0,
-                    source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
-                },
-                crate::model::SetValue {
-                    value: 50.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2409.0,
-                    source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "not printed in Table 4.1: no interconnection",
-                },
-                crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
-                    source: "Table 4.1, pp. 83-84",
-                },
-            ],
-        },
-        crate::model::ParamSet {
-            name: "pbt",
-            base: Some("mft"),
-            source: "plain bearing truck, p. 96: k_ZP 100 × nominal, k_XP = 0, D_XP = 4.5e4 lb·s/ft",
-            values: &[
-                crate::model::SetValue {
-                    value: 76.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 53.1,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 448.5,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.46,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 1.375,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "plain bearing truck, p. 96: k_ZP 100 × nominal, k_XP = 0, D_XP = 4.5e4 lb·s/ft",
-                },
-                crate::model::SetValue {
-                    value: 45000.0,
-                    source: "plain bearing truck, p. 96: k_ZP 100 × nominal, k_XP = 0, D_XP = 4.5e4 lb·s/ft",
-                },
-                crate::model::SetValue {
-                    value: 2260000.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.05,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.05,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 994670.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 4607.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 77.5,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 1153000.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 12695.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 24.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 77.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 36.1,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 178.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 178.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.8,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 32.174,
-                    source: "standard gravity (not printed in the report)",
-                },
-                crate::model::SetValue {
-                    value: 38000000.0,
-                    source: "plain bearing truck, p. 96: k_ZP 100 × nominal, k_XP = 0, D_XP = 4.5e4 lb·s/ft",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 24000.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 12645.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 265800.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 7587.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 4011000.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 9318.0,
-                    source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
-                },
-                crate::model::SetValue {
-                    value: 50.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2409.0,
-                    source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "not printed in Table 4.1: no interconnection",
-                },
-                crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
-                    source: "Table 4.1, pp. 83-84",
-                },
-            ],
-        },
-        crate::model::ParamSet {
-            name: "pt",
-            base: Some("mft"),
-            source: "passenger truck, p. 96: nominal primary, warp stiffness 1e4 × nominal",
-            values: &[
-                crate::model::SetValue {
-                    value: 76.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 53.1,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 448.5,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.46,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 1.375,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 290000.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2260000.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.05,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.05,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 994670.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 4607.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 77.5,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 1153000.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 12695.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 24.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 77.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 36.1,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 178.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 178.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.8,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 32.174,
-                    source: "standard gravity (not printed in the report)",
-                },
-                crate::model::SetValue {
-                    value: 380000.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 24000.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 12645.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 265800.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 7587.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 40110000000.0,
-                    source: "passenger truck, p. 96: nominal primary, warp stiffness 1e4 × nominal",
-                },
-                crate::model::SetValue {
-                    value: 9318.0,
-                    source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
-                },
-                crate::model::SetValue {
-                    value: 50.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2409.0,
-                    source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "not printed in Table 4.1: no interconnection",
-                },
-                crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
-                    source: "Table 4.1, pp. 83-84",
-                },
-            ],
-        },
-        crate::model::ParamSet {
-            name: "rigid",
-            base: Some("mft"),
-            source: "rigid truck, p. 95: stiff primary (100 × nominal, as the RBT) and warp (1e4 × nominal, as the PT)",
-            values: &[
-                crate::model::SetValue {
-                    value: 76.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 53.1,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 448.5,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.46,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 1.375,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 29000000.0,
-                    source: "rigid truck, p. 95: stiff primary (100 × nominal, as the RBT) and warp (1e4 × nominal, as the PT)",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2260000.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.05,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.05,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 994670.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 4607.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 77.5,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 1153000.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 12695.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 24.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 77.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 36.1,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 178.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 178.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.8,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 32.174,
-                    source: "standard gravity (not printed in the report)",
-                },
-                crate::model::SetValue {
-                    value: 38000000.0,
-                    source: "rigid truck, p. 95: stiff primary (100 × nominal, as the RBT) and warp (1e4 × nominal, as the PT)",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 24000.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 12645.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 265800.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 7587.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 40110000000.0,
-                    source: "rigid truck, p. 95: stiff primary (100 × nominal, as the RBT) and warp (1e4 × nominal, as the PT)",
-                },
-                crate::model::SetValue {
-                    value: 9318.0,
-                    source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
-                },
-                crate::model::SetValue {
-                    value: 50.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2409.0,
-                    source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "not printed in Table 4.1: no interconnection",
-                },
-                crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
-                    source: "Table 4.1, pp. 83-84",
-                },
-            ],
-        },
-        crate::model::ParamSet {
-            name: "rigid_k_cp",
-            base: Some("rigid"),
-            source: "rigid truck with a stiff centre plate, p. 95: k_θCP = 2.666e5 lb·ft/rad",
-            values: &[
-                crate::model::SetValue {
-                    value: 76.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 53.1,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 448.5,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.46,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 1.375,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 29000000.0,
-                    source: "rigid truck, p. 95: stiff primary (100 × nominal, as the RBT) and warp (1e4 × nominal, as the PT)",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2260000.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.05,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.05,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 994670.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 4607.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 77.5,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 1153000.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 12695.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 24.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 77.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 36.1,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 178.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 178.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.8,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 32.174,
-                    source: "standard gravity (not printed in the report)",
-                },
-                crate::model::SetValue {
-                    value: 38000000.0,
-                    source: "rigid truck, p. 95: stiff primary (100 × nominal, as the RBT) and warp (1e4 × nominal, as the PT)",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 24000.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 12645.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 265800.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 7587.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 40110000000.0,
-                    source: "rigid truck, p. 95: stiff primary (100 × nominal, as the RBT) and warp (1e4 × nominal, as the PT)",
-                },
-                crate::model::SetValue {
-                    value: 9318.0,
-                    source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
-                },
-                crate::model::SetValue {
-                    value: 266600.0,
-                    source: "rigid truck with a stiff centre plate, p. 95: k_θCP = 2.666e5 lb·ft/rad",
-                },
-                crate::model::SetValue {
-                    value: 2409.0,
-                    source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "not printed in Table 4.1: no interconnection",
-                },
-                crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
-                    source: "Table 4.1, pp. 83-84",
-                },
-            ],
-        },
-        crate::model::ParamSet {
-            name: "interconnected",
-            base: Some("mft"),
-            source: "Table 4.3, p. 106 (changes to Table 4.1)",
-            values: &[
-                crate::model::SetValue {
-                    value: 92.13,
-                    source: "Table 4.3, p. 106 (changes to Table 4.1)",
-                },
-                crate::model::SetValue {
-                    value: 53.1,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 539.43,
-                    source: "Table 4.3, p. 106 (changes to Table 4.1)",
-                },
-                crate::model::SetValue {
-                    value: 2.46,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 1.375,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 290000.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2260000000.0,
-                    source: "Table 4.3, p. 106 (changes to Table 4.1)",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.05,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.05,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 994670.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 4607.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 77.5,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 1153000.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 13195.0,
-                    source: "Table 4.3, p. 106 (changes to Table 4.1)",
-                },
-                crate::model::SetValue {
-                    value: 24.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 77.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 36.1,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 178.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 178.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.8,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 32.174,
-                    source: "standard gravity (not printed in the report)",
-                },
-                crate::model::SetValue {
-                    value: 72000.0,
-                    source: "Table 4.3, p. 106 (changes to Table 4.1)",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 24000.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 12645.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 265800.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 7587.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 4011000.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 9318.0,
-                    source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
-                },
-                crate::model::SetValue {
-                    value: 50.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2409.0,
-                    source: "Table 4.1, p. 84 (symbol lost; assigned by order: models/blocks/table_4_1.inc)",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "not printed in Table 4.1: no interconnection",
-                },
-                crate::model::SetValue {
-                    value: 551.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 6500.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
-                    source: "Table 4.1, pp. 83-84",
-                },
-            ],
-        },
-    ],
+    parameters: PARAMETERS,
+    sets: SETS,
     elements: &[
         crate::model::Element {
             matrix: 'M',

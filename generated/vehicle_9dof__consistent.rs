@@ -3,6 +3,1791 @@
 
 const LISTING: &str = include_str!(concat!(env!("OUT_DIR"), "/modelgen/vehicle_9dof__consistent.listing.txt"));
 
+/// The parameters the matrices use, in the order `assemble` takes them.
+pub const PARAMETERS: &[crate::model::Parameter] = &[
+    crate::model::Parameter {
+        name: "m_w",
+        symbol: "m_W",
+        unit: "slug",
+        dim: [1i32, -1i32, 2i32],
+        rad: 0i32,
+        description: "wheelset mass",
+    },
+    crate::model::Parameter {
+        name: "i_w1",
+        symbol: "I_W1",
+        unit: "slug*ft^2",
+        dim: [1i32, 1i32, 2i32],
+        rad: 0i32,
+        description: "wheelset moment of inertia about the axle (spin); each wheel carries half",
+    },
+    crate::model::Parameter {
+        name: "i_w2",
+        symbol: "I_W2",
+        unit: "slug*ft^2",
+        dim: [1i32, 1i32, 2i32],
+        rad: 0i32,
+        description: "wheelset moment of inertia about a diameter (yaw and roll)",
+    },
+    crate::model::Parameter {
+        name: "a",
+        symbol: "a",
+        unit: "ft",
+        dim: [0i32, 1i32, 0i32],
+        rad: 0i32,
+        description: "half the distance between the wheel/rail contact points",
+    },
+    crate::model::Parameter {
+        name: "r0",
+        symbol: "r0",
+        unit: "ft",
+        dim: [0i32, 1i32, 0i32],
+        rad: 0i32,
+        description: "centred rolling radius",
+    },
+    crate::model::Parameter {
+        name: "lambda1",
+        symbol: "λ1",
+        unit: "1",
+        dim: [0i32, 0i32, 0i32],
+        rad: 0i32,
+        description: "effective conicity: r_L = r0 + λ1 x",
+    },
+    crate::model::Parameter {
+        name: "delta1",
+        symbol: "Δ1",
+        unit: "1",
+        dim: [0i32, 0i32, 0i32],
+        rad: 0i32,
+        description: "contact-angle-difference coefficient: δ_L = δ0 + Δ1 x/a",
+    },
+    crate::model::Parameter {
+        name: "a1",
+        symbol: "a1",
+        unit: "1",
+        dim: [0i32, 0i32, 0i32],
+        rad: 0i32,
+        description: "roll coefficient: φ = a1 x/a",
+    },
+    crate::model::Parameter {
+        name: "f11",
+        symbol: "f11",
+        unit: "lb",
+        dim: [1i32, 0i32, 0i32],
+        rad: 0i32,
+        description: "lateral creep coefficient, per wheel",
+    },
+    crate::model::Parameter {
+        name: "f12",
+        symbol: "f12",
+        unit: "lb*ft",
+        dim: [1i32, 1i32, 0i32],
+        rad: 0i32,
+        description: "lateral/spin creep coefficient, per wheel",
+    },
+    crate::model::Parameter {
+        name: "f22",
+        symbol: "f22",
+        unit: "lb*ft^2",
+        dim: [1i32, 2i32, 0i32],
+        rad: 0i32,
+        description: "spin creep coefficient, per wheel",
+    },
+    crate::model::Parameter {
+        name: "f33",
+        symbol: "f33",
+        unit: "lb",
+        dim: [1i32, 0i32, 0i32],
+        rad: 0i32,
+        description: "longitudinal creep coefficient, per wheel",
+    },
+    crate::model::Parameter {
+        name: "w_app",
+        symbol: "W_APP",
+        unit: "lb",
+        dim: [1i32, 0i32, 0i32],
+        rad: 0i32,
+        description: "axle load carried by the wheelset (applied load plus wheelset weight, p. 172)",
+    },
+    crate::model::Parameter {
+        name: "m_s",
+        symbol: "m_S",
+        unit: "slug",
+        dim: [1i32, -1i32, 2i32],
+        rad: 0i32,
+        description: "mass of one sideframe",
+    },
+    crate::model::Parameter {
+        name: "i_s2",
+        symbol: "I_S2",
+        unit: "slug*ft^2",
+        dim: [1i32, 1i32, 2i32],
+        rad: 0i32,
+        description: "yaw moment of inertia of one sideframe",
+    },
+    crate::model::Parameter {
+        name: "m_b",
+        symbol: "m_B",
+        unit: "slug",
+        dim: [1i32, -1i32, 2i32],
+        rad: 0i32,
+        description: "bolster mass",
+    },
+    crate::model::Parameter {
+        name: "i_b2",
+        symbol: "I_B2",
+        unit: "slug*ft^2",
+        dim: [1i32, 1i32, 2i32],
+        rad: 0i32,
+        description: "bolster yaw moment of inertia",
+    },
+    crate::model::Parameter {
+        name: "i_b3",
+        symbol: "I_B3",
+        unit: "slug*ft^2",
+        dim: [1i32, 1i32, 2i32],
+        rad: 0i32,
+        description: "bolster roll moment of inertia",
+    },
+    crate::model::Parameter {
+        name: "l",
+        symbol: "ℓ",
+        unit: "ft",
+        dim: [0i32, 1i32, 0i32],
+        rad: 0i32,
+        description: "half the truck wheelbase",
+    },
+    crate::model::Parameter {
+        name: "d",
+        symbol: "d",
+        unit: "ft",
+        dim: [0i32, 1i32, 0i32],
+        rad: 0i32,
+        description: "half the lateral distance between the sideframes (and the primary and secondary springs)",
+    },
+    crate::model::Parameter {
+        name: "g",
+        symbol: "g",
+        unit: "ft/s^2",
+        dim: [0i32, 1i32, -2i32],
+        rad: 0i32,
+        description: "acceleration of gravity",
+    },
+    crate::model::Parameter {
+        name: "k_x",
+        symbol: "k_X",
+        unit: "lb/ft",
+        dim: [1i32, -1i32, 0i32],
+        rad: 0i32,
+        description: "lateral secondary stiffness, per spring group",
+    },
+    crate::model::Parameter {
+        name: "d_x",
+        symbol: "D_X",
+        unit: "lb*s/ft",
+        dim: [1i32, -1i32, 1i32],
+        rad: 0i32,
+        description: "lateral secondary damping, per spring group",
+    },
+    crate::model::Parameter {
+        name: "k_y",
+        symbol: "k_Y",
+        unit: "lb/ft",
+        dim: [1i32, -1i32, 0i32],
+        rad: 0i32,
+        description: "vertical secondary stiffness, per spring group",
+    },
+    crate::model::Parameter {
+        name: "d_y",
+        symbol: "D_Y",
+        unit: "lb*s/ft",
+        dim: [1i32, -1i32, 1i32],
+        rad: 0i32,
+        description: "vertical secondary damping, per spring group",
+    },
+    crate::model::Parameter {
+        name: "k_theta_w",
+        symbol: "k_θW",
+        unit: "lb*ft/rad",
+        dim: [1i32, 1i32, 0i32],
+        rad: -1i32,
+        description: "truck warp stiffness",
+    },
+    crate::model::Parameter {
+        name: "d_theta_w",
+        symbol: "D_θW",
+        unit: "lb*ft*s/rad",
+        dim: [1i32, 1i32, 1i32],
+        rad: -1i32,
+        description: "truck warp damping",
+    },
+    crate::model::Parameter {
+        name: "k_psi_cp",
+        symbol: "k_ψCP",
+        unit: "lb*ft/rad",
+        dim: [1i32, 1i32, 0i32],
+        rad: -1i32,
+        description: "centre-plate yaw stiffness",
+    },
+    crate::model::Parameter {
+        name: "d_psi_cp",
+        symbol: "D_ψCP",
+        unit: "lb*ft*s/rad",
+        dim: [1i32, 1i32, 1i32],
+        rad: -1i32,
+        description: "centre-plate yaw damping",
+    },
+    crate::model::Parameter {
+        name: "m_c",
+        symbol: "m_C",
+        unit: "slug",
+        dim: [1i32, -1i32, 2i32],
+        rad: 0i32,
+        description: "car body mass (both halves)",
+    },
+    crate::model::Parameter {
+        name: "i_c2",
+        symbol: "I_C2",
+        unit: "slug*ft^2",
+        dim: [1i32, 1i32, 2i32],
+        rad: 0i32,
+        description: "car body yaw moment of inertia about its centroid",
+    },
+    crate::model::Parameter {
+        name: "i_c3",
+        symbol: "I_C3",
+        unit: "slug*ft^2",
+        dim: [1i32, 1i32, 2i32],
+        rad: 0i32,
+        description: "car body roll moment of inertia about its centroid (half to each half body)",
+    },
+    crate::model::Parameter {
+        name: "h",
+        symbol: "h",
+        unit: "ft",
+        dim: [0i32, 1i32, 0i32],
+        rad: 0i32,
+        description: "hinge height above the centre plates (the height of the car body reference line)",
+    },
+    crate::model::Parameter {
+        name: "h_cg",
+        symbol: "h_CG",
+        unit: "ft",
+        dim: [0i32, 1i32, 0i32],
+        rad: 0i32,
+        description: "car body centroid height above the centre plates",
+    },
+    crate::model::Parameter {
+        name: "h_sp",
+        symbol: "h_SP",
+        unit: "ft",
+        dim: [0i32, 1i32, 0i32],
+        rad: 0i32,
+        description: "height of the secondary spring groups",
+    },
+    crate::model::Parameter {
+        name: "b0",
+        symbol: "b0",
+        unit: "ft",
+        dim: [0i32, 1i32, 0i32],
+        rad: 0i32,
+        description: "longitudinal distance from a half body's centroid to its centre plate",
+    },
+    crate::model::Parameter {
+        name: "l_car",
+        symbol: "L",
+        unit: "ft",
+        dim: [0i32, 1i32, 0i32],
+        rad: 0i32,
+        description: "distance between the centroids of the two half bodies",
+    },
+    crate::model::Parameter {
+        name: "k_sp",
+        symbol: "k_SP",
+        unit: "lb*ft/rad",
+        dim: [1i32, 1i32, 0i32],
+        rad: -1i32,
+        description: "roll stiffness of a secondary spring group with fixed ends",
+    },
+    crate::model::Parameter {
+        name: "d_sp",
+        symbol: "D_SP",
+        unit: "lb*ft*s/rad",
+        dim: [1i32, 1i32, 1i32],
+        rad: -1i32,
+        description: "roll damping of a secondary spring group with fixed ends",
+    },
+];
+/// The parameter sets, values in `PARAMETERS` order.
+pub const SETS: &[crate::model::ParamSet] = &[
+    crate::model::ParamSet {
+        name: "hopper_empty_new",
+        base: Some("table_5_1_common"),
+        source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+        values: &[
+            crate::model::SetValue {
+                value: 76.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 53.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 448.5,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.46,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 1.375,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 497300.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 2300.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 38.75,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 576300.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 12695.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 24.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 77.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 36.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.8,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 3.25,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 32.174,
+                source: "standard gravity (not printed in the report)",
+            },
+            crate::model::SetValue {
+                value: 24000.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 12645.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 265800.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 7587.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 4011000.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 9318.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 50.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2409.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 1102.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 234000.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 13000.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 2.994,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 2.994,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.824,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 8.425,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 16.85,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+        ],
+    },
+    crate::model::ParamSet {
+        name: "hopper_loaded_new",
+        base: Some("table_5_1_common"),
+        source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+        values: &[
+            crate::model::SetValue {
+                value: 76.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 53.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 448.5,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.46,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 1.375,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 1600000.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 15560.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 168.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 1740000.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 54394.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 24.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 77.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 36.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.8,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 3.25,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 32.174,
+                source: "standard gravity (not printed in the report)",
+            },
+            crate::model::SetValue {
+                value: 110300.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 12645.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 265800.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 7587.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 4610000.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 44660.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 50.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 13733.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 6282.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 1070000.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 87700.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 4.62,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 4.62,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.667,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 8.425,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 16.85,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+        ],
+    },
+    crate::model::ParamSet {
+        name: "hopper_loaded_new_dflex_3_45e6",
+        base: Some("hopper_loaded_new"),
+        source: "Table 5.1: the loaded hopper's D_FLEX as its US-unit column prints it (3.45e6), against its SI twin",
+        values: &[
+            crate::model::SetValue {
+                value: 76.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 53.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 448.5,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.46,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 1.375,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 1600000.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 15560.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 168.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 1740000.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 54394.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 24.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 77.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 36.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.8,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 3.25,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 32.174,
+                source: "standard gravity (not printed in the report)",
+            },
+            crate::model::SetValue {
+                value: 110300.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 12645.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 265800.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 7587.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 4610000.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 44660.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 50.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 13733.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 6282.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 1070000.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 87700.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 4.62,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 4.62,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.667,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 8.425,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 16.85,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+        ],
+    },
+    crate::model::ParamSet {
+        name: "hopper_empty_heumann",
+        base: Some("hopper_empty_new"),
+        source: "Table 5.1, p. 126: hopper car, empty, Heumann wheel profiles (amplitude 0.3 in)",
+        values: &[
+            crate::model::SetValue {
+                value: 76.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 53.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 448.5,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.46,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 1.375,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.31,
+                source: "Table 5.1, p. 126: hopper car, empty, Heumann wheel profiles (amplitude 0.3 in)",
+            },
+            crate::model::SetValue {
+                value: 0.12,
+                source: "Table 5.1, p. 126: hopper car, empty, Heumann wheel profiles (amplitude 0.3 in)",
+            },
+            crate::model::SetValue {
+                value: 0.12,
+                source: "Table 5.1, p. 126: hopper car, empty, Heumann wheel profiles (amplitude 0.3 in)",
+            },
+            crate::model::SetValue {
+                value: 497300.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 2300.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 38.75,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 576300.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 12695.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 24.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 77.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 36.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.8,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 3.25,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 32.174,
+                source: "standard gravity (not printed in the report)",
+            },
+            crate::model::SetValue {
+                value: 24000.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 12645.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 265800.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 7587.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 4011000.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 9318.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 50.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2409.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 1102.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 234000.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 13000.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 2.994,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 2.994,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.824,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 8.425,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 16.85,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+        ],
+    },
+    crate::model::ParamSet {
+        name: "hopper_loaded_heumann",
+        base: Some("hopper_loaded_new"),
+        source: "Table 5.1, p. 126: hopper car, loaded, Heumann wheel profiles (amplitude 0.3 in)",
+        values: &[
+            crate::model::SetValue {
+                value: 76.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 53.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 448.5,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.46,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 1.375,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.31,
+                source: "Table 5.1, p. 126: hopper car, loaded, Heumann wheel profiles (amplitude 0.3 in)",
+            },
+            crate::model::SetValue {
+                value: 0.12,
+                source: "Table 5.1, p. 126: hopper car, loaded, Heumann wheel profiles (amplitude 0.3 in)",
+            },
+            crate::model::SetValue {
+                value: 0.12,
+                source: "Table 5.1, p. 126: hopper car, loaded, Heumann wheel profiles (amplitude 0.3 in)",
+            },
+            crate::model::SetValue {
+                value: 1600000.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 15560.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 168.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 1740000.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 54394.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 24.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 77.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 36.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.8,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 3.25,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 32.174,
+                source: "standard gravity (not printed in the report)",
+            },
+            crate::model::SetValue {
+                value: 110300.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 12645.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 265800.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 7587.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 4610000.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 44660.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 50.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 13733.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 6282.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 1070000.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 87700.0,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 4.62,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 4.62,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.667,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 8.425,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 16.85,
+                source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+        ],
+    },
+    crate::model::ParamSet {
+        name: "flat_empty_new",
+        base: Some("table_5_1_common"),
+        source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
+        values: &[
+            crate::model::SetValue {
+                value: 76.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 53.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 448.5,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.46,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 1.375,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 758500.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 5051.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 37.4,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 819600.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 17650.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 24.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 77.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 36.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.8,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 3.25,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 32.174,
+                source: "standard gravity (not printed in the report)",
+            },
+            crate::model::SetValue {
+                value: 33132.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 12645.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 265800.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 7587.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 3893000.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 13060.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 50.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 3756.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 1718.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 1146000.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 117000.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.805,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 16.52,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 33.04,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+        ],
+    },
+    crate::model::ParamSet {
+        name: "flat_loaded_new",
+        base: Some("table_5_1_common"),
+        source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+        values: &[
+            crate::model::SetValue {
+                value: 76.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 53.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 448.5,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.46,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 1.375,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 1617000.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 15740.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 170.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 1748000.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 55000.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 24.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 77.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 36.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.8,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 3.25,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 32.174,
+                source: "standard gravity (not printed in the report)",
+            },
+            crate::model::SetValue {
+                value: 111600.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 12645.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 265800.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 7587.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 4610000.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 45189.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 50.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 13898.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 6358.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 4240000.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 312200.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 7.36,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.665,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 16.52,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 33.04,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+        ],
+    },
+    crate::model::ParamSet {
+        name: "tofc_top_loaded",
+        base: Some("flat_loaded_new"),
+        source: "Figure 5.10, p. 141: TOFC car loaded in the top half only",
+        values: &[
+            crate::model::SetValue {
+                value: 76.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 53.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 448.5,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.46,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 1.375,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 1617000.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 15740.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 170.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 1748000.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 55000.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 24.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 77.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 36.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.8,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 3.25,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 32.174,
+                source: "standard gravity (not printed in the report)",
+            },
+            crate::model::SetValue {
+                value: 111600.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 12645.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 265800.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 7587.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 4610000.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 45189.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 50.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 13898.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 6358.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 4240000.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 368000.0,
+                source: "Figure 5.10, p. 141: TOFC car loaded in the top half only",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 9.27,
+                source: "Figure 5.10, p. 141: TOFC car loaded in the top half only",
+            },
+            crate::model::SetValue {
+                value: 0.665,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 16.52,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 33.04,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+        ],
+    },
+    crate::model::ParamSet {
+        name: "cofc_bottom_loaded",
+        base: Some("flat_loaded_new"),
+        source: "Figure 5.10, p. 141: COFC car loaded in the bottom half only",
+        values: &[
+            crate::model::SetValue {
+                value: 76.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 53.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 448.5,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.46,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 1.375,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 1617000.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 15740.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 170.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 1748000.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 55000.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 24.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 77.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 36.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.8,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 3.25,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 32.174,
+                source: "standard gravity (not printed in the report)",
+            },
+            crate::model::SetValue {
+                value: 111600.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 12645.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 265800.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 7587.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 4610000.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 45189.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 50.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 13898.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 6358.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 4240000.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 180000.0,
+                source: "Figure 5.10, p. 141: COFC car loaded in the bottom half only",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 2.43,
+                source: "Figure 5.10, p. 141: COFC car loaded in the bottom half only",
+            },
+            crate::model::SetValue {
+                value: 0.665,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 16.52,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 33.04,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+        ],
+    },
+];
 /// The model's description, parameters, parameter sets and symbolic elements.
 pub static MODEL: crate::model::Model = crate::model::Model {
     name: "vehicle_9dof/consistent",
@@ -72,1789 +1857,8 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             description: "car body roll",
         },
     ],
-    parameters: &[
-        crate::model::Parameter {
-            name: "m_w",
-            symbol: "m_W",
-            unit: "slug",
-            dim: [1i32, -1i32, 2i32],
-            rad: 0i32,
-            description: "wheelset mass",
-        },
-        crate::model::Parameter {
-            name: "i_w1",
-            symbol: "I_W1",
-            unit: "slug*ft^2",
-            dim: [1i32, 1i32, 2i32],
-            rad: 0i32,
-            description: "wheelset moment of inertia about the axle (spin); each wheel carries half",
-        },
-        crate::model::Parameter {
-            name: "i_w2",
-            symbol: "I_W2",
-            unit: "slug*ft^2",
-            dim: [1i32, 1i32, 2i32],
-            rad: 0i32,
-            description: "wheelset moment of inertia about a diameter (yaw and roll)",
-        },
-        crate::model::Parameter {
-            name: "a",
-            symbol: "a",
-            unit: "ft",
-            dim: [0i32, 1i32, 0i32],
-            rad: 0i32,
-            description: "half the distance between the wheel/rail contact points",
-        },
-        crate::model::Parameter {
-            name: "r0",
-            symbol: "r0",
-            unit: "ft",
-            dim: [0i32, 1i32, 0i32],
-            rad: 0i32,
-            description: "centred rolling radius",
-        },
-        crate::model::Parameter {
-            name: "lambda1",
-            symbol: "λ1",
-            unit: "1",
-            dim: [0i32, 0i32, 0i32],
-            rad: 0i32,
-            description: "effective conicity: r_L = r0 + λ1 x",
-        },
-        crate::model::Parameter {
-            name: "delta1",
-            symbol: "Δ1",
-            unit: "1",
-            dim: [0i32, 0i32, 0i32],
-            rad: 0i32,
-            description: "contact-angle-difference coefficient: δ_L = δ0 + Δ1 x/a",
-        },
-        crate::model::Parameter {
-            name: "a1",
-            symbol: "a1",
-            unit: "1",
-            dim: [0i32, 0i32, 0i32],
-            rad: 0i32,
-            description: "roll coefficient: φ = a1 x/a",
-        },
-        crate::model::Parameter {
-            name: "f11",
-            symbol: "f11",
-            unit: "lb",
-            dim: [1i32, 0i32, 0i32],
-            rad: 0i32,
-            description: "lateral creep coefficient, per wheel",
-        },
-        crate::model::Parameter {
-            name: "f12",
-            symbol: "f12",
-            unit: "lb*ft",
-            dim: [1i32, 1i32, 0i32],
-            rad: 0i32,
-            description: "lateral/spin creep coefficient, per wheel",
-        },
-        crate::model::Parameter {
-            name: "f22",
-            symbol: "f22",
-            unit: "lb*ft^2",
-            dim: [1i32, 2i32, 0i32],
-            rad: 0i32,
-            description: "spin creep coefficient, per wheel",
-        },
-        crate::model::Parameter {
-            name: "f33",
-            symbol: "f33",
-            unit: "lb",
-            dim: [1i32, 0i32, 0i32],
-            rad: 0i32,
-            description: "longitudinal creep coefficient, per wheel",
-        },
-        crate::model::Parameter {
-            name: "w_app",
-            symbol: "W_APP",
-            unit: "lb",
-            dim: [1i32, 0i32, 0i32],
-            rad: 0i32,
-            description: "axle load carried by the wheelset (applied load plus wheelset weight, p. 172)",
-        },
-        crate::model::Parameter {
-            name: "m_s",
-            symbol: "m_S",
-            unit: "slug",
-            dim: [1i32, -1i32, 2i32],
-            rad: 0i32,
-            description: "mass of one sideframe",
-        },
-        crate::model::Parameter {
-            name: "i_s2",
-            symbol: "I_S2",
-            unit: "slug*ft^2",
-            dim: [1i32, 1i32, 2i32],
-            rad: 0i32,
-            description: "yaw moment of inertia of one sideframe",
-        },
-        crate::model::Parameter {
-            name: "m_b",
-            symbol: "m_B",
-            unit: "slug",
-            dim: [1i32, -1i32, 2i32],
-            rad: 0i32,
-            description: "bolster mass",
-        },
-        crate::model::Parameter {
-            name: "i_b2",
-            symbol: "I_B2",
-            unit: "slug*ft^2",
-            dim: [1i32, 1i32, 2i32],
-            rad: 0i32,
-            description: "bolster yaw moment of inertia",
-        },
-        crate::model::Parameter {
-            name: "i_b3",
-            symbol: "I_B3",
-            unit: "slug*ft^2",
-            dim: [1i32, 1i32, 2i32],
-            rad: 0i32,
-            description: "bolster roll moment of inertia",
-        },
-        crate::model::Parameter {
-            name: "l",
-            symbol: "ℓ",
-            unit: "ft",
-            dim: [0i32, 1i32, 0i32],
-            rad: 0i32,
-            description: "half the truck wheelbase",
-        },
-        crate::model::Parameter {
-            name: "d",
-            symbol: "d",
-            unit: "ft",
-            dim: [0i32, 1i32, 0i32],
-            rad: 0i32,
-            description: "half the lateral distance between the sideframes (and the primary and secondary springs)",
-        },
-        crate::model::Parameter {
-            name: "g",
-            symbol: "g",
-            unit: "ft/s^2",
-            dim: [0i32, 1i32, -2i32],
-            rad: 0i32,
-            description: "acceleration of gravity",
-        },
-        crate::model::Parameter {
-            name: "k_x",
-            symbol: "k_X",
-            unit: "lb/ft",
-            dim: [1i32, -1i32, 0i32],
-            rad: 0i32,
-            description: "lateral secondary stiffness, per spring group",
-        },
-        crate::model::Parameter {
-            name: "d_x",
-            symbol: "D_X",
-            unit: "lb*s/ft",
-            dim: [1i32, -1i32, 1i32],
-            rad: 0i32,
-            description: "lateral secondary damping, per spring group",
-        },
-        crate::model::Parameter {
-            name: "k_y",
-            symbol: "k_Y",
-            unit: "lb/ft",
-            dim: [1i32, -1i32, 0i32],
-            rad: 0i32,
-            description: "vertical secondary stiffness, per spring group",
-        },
-        crate::model::Parameter {
-            name: "d_y",
-            symbol: "D_Y",
-            unit: "lb*s/ft",
-            dim: [1i32, -1i32, 1i32],
-            rad: 0i32,
-            description: "vertical secondary damping, per spring group",
-        },
-        crate::model::Parameter {
-            name: "k_theta_w",
-            symbol: "k_θW",
-            unit: "lb*ft/rad",
-            dim: [1i32, 1i32, 0i32],
-            rad: -1i32,
-            description: "truck warp stiffness",
-        },
-        crate::model::Parameter {
-            name: "d_theta_w",
-            symbol: "D_θW",
-            unit: "lb*ft*s/rad",
-            dim: [1i32, 1i32, 1i32],
-            rad: -1i32,
-            description: "truck warp damping",
-        },
-        crate::model::Parameter {
-            name: "k_psi_cp",
-            symbol: "k_ψCP",
-            unit: "lb*ft/rad",
-            dim: [1i32, 1i32, 0i32],
-            rad: -1i32,
-            description: "centre-plate yaw stiffness",
-        },
-        crate::model::Parameter {
-            name: "d_psi_cp",
-            symbol: "D_ψCP",
-            unit: "lb*ft*s/rad",
-            dim: [1i32, 1i32, 1i32],
-            rad: -1i32,
-            description: "centre-plate yaw damping",
-        },
-        crate::model::Parameter {
-            name: "m_c",
-            symbol: "m_C",
-            unit: "slug",
-            dim: [1i32, -1i32, 2i32],
-            rad: 0i32,
-            description: "car body mass (both halves)",
-        },
-        crate::model::Parameter {
-            name: "i_c2",
-            symbol: "I_C2",
-            unit: "slug*ft^2",
-            dim: [1i32, 1i32, 2i32],
-            rad: 0i32,
-            description: "car body yaw moment of inertia about its centroid",
-        },
-        crate::model::Parameter {
-            name: "i_c3",
-            symbol: "I_C3",
-            unit: "slug*ft^2",
-            dim: [1i32, 1i32, 2i32],
-            rad: 0i32,
-            description: "car body roll moment of inertia about its centroid (half to each half body)",
-        },
-        crate::model::Parameter {
-            name: "h",
-            symbol: "h",
-            unit: "ft",
-            dim: [0i32, 1i32, 0i32],
-            rad: 0i32,
-            description: "hinge height above the centre plates (the height of the car body reference line)",
-        },
-        crate::model::Parameter {
-            name: "h_cg",
-            symbol: "h_CG",
-            unit: "ft",
-            dim: [0i32, 1i32, 0i32],
-            rad: 0i32,
-            description: "car body centroid height above the centre plates",
-        },
-        crate::model::Parameter {
-            name: "h_sp",
-            symbol: "h_SP",
-            unit: "ft",
-            dim: [0i32, 1i32, 0i32],
-            rad: 0i32,
-            description: "height of the secondary spring groups",
-        },
-        crate::model::Parameter {
-            name: "b0",
-            symbol: "b0",
-            unit: "ft",
-            dim: [0i32, 1i32, 0i32],
-            rad: 0i32,
-            description: "longitudinal distance from a half body's centroid to its centre plate",
-        },
-        crate::model::Parameter {
-            name: "l_car",
-            symbol: "L",
-            unit: "ft",
-            dim: [0i32, 1i32, 0i32],
-            rad: 0i32,
-            description: "distance between the centroids of the two half bodies",
-        },
-        crate::model::Parameter {
-            name: "k_sp",
-            symbol: "k_SP",
-            unit: "lb*ft/rad",
-            dim: [1i32, 1i32, 0i32],
-            rad: -1i32,
-            description: "roll stiffness of a secondary spring group with fixed ends",
-        },
-        crate::model::Parameter {
-            name: "d_sp",
-            symbol: "D_SP",
-            unit: "lb*ft*s/rad",
-            dim: [1i32, 1i32, 1i32],
-            rad: -1i32,
-            description: "roll damping of a secondary spring group with fixed ends",
-        },
-    ],
-    sets: &[
-        crate::model::ParamSet {
-            name: "hopper_empty_new",
-            base: Some("table_5_1_common"),
-            source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
-            values: &[
-                crate::model::SetValue {
-                    value: 76.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 53.1,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 448.5,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.46,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 1.375,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.05,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-                crate::model::SetValue {
-                    value: 0.05,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-                crate::model::SetValue {
-                    value: 497300.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 2300.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 38.75,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 576300.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 12695.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 24.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 77.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 36.1,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 178.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 178.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.8,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 32.174,
-                    source: "standard gravity (not printed in the report)",
-                },
-                crate::model::SetValue {
-                    value: 24000.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 12645.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 265800.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 7587.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 4011000.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 9318.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 50.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2409.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 1102.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 234000.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 13000.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 0.824,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 8.425,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 16.85,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-            ],
-        },
-        crate::model::ParamSet {
-            name: "hopper_loaded_new",
-            base: Some("table_5_1_common"),
-            source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-            values: &[
-                crate::model::SetValue {
-                    value: 76.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 53.1,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 448.5,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.46,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 1.375,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.05,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-                crate::model::SetValue {
-                    value: 0.05,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-                crate::model::SetValue {
-                    value: 1600000.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 15560.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 168.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 1740000.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 54394.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 24.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 77.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 36.1,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 178.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 178.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.8,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 32.174,
-                    source: "standard gravity (not printed in the report)",
-                },
-                crate::model::SetValue {
-                    value: 110300.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 12645.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 265800.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 7587.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 4610000.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 44660.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 50.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 13733.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 6282.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 1070000.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 87700.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 4.62,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 4.62,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 0.667,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 8.425,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 16.85,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-            ],
-        },
-        crate::model::ParamSet {
-            name: "hopper_loaded_new_dflex_3_45e6",
-            base: Some("hopper_loaded_new"),
-            source: "Table 5.1: the loaded hopper's D_FLEX as its US-unit column prints it (3.45e6), against its SI twin",
-            values: &[
-                crate::model::SetValue {
-                    value: 76.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 53.1,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 448.5,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.46,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 1.375,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.05,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-                crate::model::SetValue {
-                    value: 0.05,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-                crate::model::SetValue {
-                    value: 1600000.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 15560.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 168.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 1740000.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 54394.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 24.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 77.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 36.1,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 178.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 178.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.8,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 32.174,
-                    source: "standard gravity (not printed in the report)",
-                },
-                crate::model::SetValue {
-                    value: 110300.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 12645.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 265800.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 7587.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 4610000.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 44660.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 50.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 13733.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 6282.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 1070000.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 87700.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 4.62,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 4.62,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 0.667,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 8.425,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 16.85,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-            ],
-        },
-        crate::model::ParamSet {
-            name: "hopper_empty_heumann",
-            base: Some("hopper_empty_new"),
-            source: "Table 5.1, p. 126: hopper car, empty, Heumann wheel profiles (amplitude 0.3 in)",
-            values: &[
-                crate::model::SetValue {
-                    value: 76.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 53.1,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 448.5,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.46,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 1.375,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.31,
-                    source: "Table 5.1, p. 126: hopper car, empty, Heumann wheel profiles (amplitude 0.3 in)",
-                },
-                crate::model::SetValue {
-                    value: 0.12,
-                    source: "Table 5.1, p. 126: hopper car, empty, Heumann wheel profiles (amplitude 0.3 in)",
-                },
-                crate::model::SetValue {
-                    value: 0.12,
-                    source: "Table 5.1, p. 126: hopper car, empty, Heumann wheel profiles (amplitude 0.3 in)",
-                },
-                crate::model::SetValue {
-                    value: 497300.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 2300.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 38.75,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 576300.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 12695.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 24.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 77.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 36.1,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 178.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 178.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.8,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 32.174,
-                    source: "standard gravity (not printed in the report)",
-                },
-                crate::model::SetValue {
-                    value: 24000.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 12645.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 265800.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 7587.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 4011000.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 9318.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 50.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2409.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 1102.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 234000.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 13000.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 2.994,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 0.824,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 8.425,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 16.85,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-            ],
-        },
-        crate::model::ParamSet {
-            name: "hopper_loaded_heumann",
-            base: Some("hopper_loaded_new"),
-            source: "Table 5.1, p. 126: hopper car, loaded, Heumann wheel profiles (amplitude 0.3 in)",
-            values: &[
-                crate::model::SetValue {
-                    value: 76.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 53.1,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 448.5,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.46,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 1.375,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.31,
-                    source: "Table 5.1, p. 126: hopper car, loaded, Heumann wheel profiles (amplitude 0.3 in)",
-                },
-                crate::model::SetValue {
-                    value: 0.12,
-                    source: "Table 5.1, p. 126: hopper car, loaded, Heumann wheel profiles (amplitude 0.3 in)",
-                },
-                crate::model::SetValue {
-                    value: 0.12,
-                    source: "Table 5.1, p. 126: hopper car, loaded, Heumann wheel profiles (amplitude 0.3 in)",
-                },
-                crate::model::SetValue {
-                    value: 1600000.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 15560.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 168.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 1740000.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 54394.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 24.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 77.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 36.1,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 178.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 178.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.8,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 32.174,
-                    source: "standard gravity (not printed in the report)",
-                },
-                crate::model::SetValue {
-                    value: 110300.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 12645.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 265800.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 7587.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 4610000.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 44660.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 50.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 13733.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 6282.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 1070000.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 87700.0,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 4.62,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 4.62,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 0.667,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 8.425,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 16.85,
-                    source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-            ],
-        },
-        crate::model::ParamSet {
-            name: "flat_empty_new",
-            base: Some("table_5_1_common"),
-            source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
-            values: &[
-                crate::model::SetValue {
-                    value: 76.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 53.1,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 448.5,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.46,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 1.375,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.05,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-                crate::model::SetValue {
-                    value: 0.05,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-                crate::model::SetValue {
-                    value: 758500.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 5051.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 37.4,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 819600.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 17650.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 24.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 77.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 36.1,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 178.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 178.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.8,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 32.174,
-                    source: "standard gravity (not printed in the report)",
-                },
-                crate::model::SetValue {
-                    value: 33132.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 12645.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 265800.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 7587.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 3893000.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 13060.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 50.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 3756.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 1718.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 1146000.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 117000.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 0.805,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 16.52,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 33.04,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-            ],
-        },
-        crate::model::ParamSet {
-            name: "flat_loaded_new",
-            base: Some("table_5_1_common"),
-            source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-            values: &[
-                crate::model::SetValue {
-                    value: 76.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 53.1,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 448.5,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.46,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 1.375,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.05,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-                crate::model::SetValue {
-                    value: 0.05,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-                crate::model::SetValue {
-                    value: 1617000.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 15740.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 170.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 1748000.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 55000.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 24.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 77.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 36.1,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 178.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 178.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.8,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 32.174,
-                    source: "standard gravity (not printed in the report)",
-                },
-                crate::model::SetValue {
-                    value: 111600.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 12645.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 265800.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 7587.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 4610000.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 45189.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 50.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 13898.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 6358.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 4240000.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 312200.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 7.36,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 0.665,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 16.52,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 33.04,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-            ],
-        },
-        crate::model::ParamSet {
-            name: "tofc_top_loaded",
-            base: Some("flat_loaded_new"),
-            source: "Figure 5.10, p. 141: TOFC car loaded in the top half only",
-            values: &[
-                crate::model::SetValue {
-                    value: 76.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 53.1,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 448.5,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.46,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 1.375,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.05,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-                crate::model::SetValue {
-                    value: 0.05,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-                crate::model::SetValue {
-                    value: 1617000.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 15740.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 170.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 1748000.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 55000.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 24.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 77.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 36.1,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 178.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 178.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.8,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 32.174,
-                    source: "standard gravity (not printed in the report)",
-                },
-                crate::model::SetValue {
-                    value: 111600.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 12645.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 265800.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 7587.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 4610000.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 45189.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 50.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 13898.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 6358.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 4240000.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 368000.0,
-                    source: "Figure 5.10, p. 141: TOFC car loaded in the top half only",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 9.27,
-                    source: "Figure 5.10, p. 141: TOFC car loaded in the top half only",
-                },
-                crate::model::SetValue {
-                    value: 0.665,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 16.52,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 33.04,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-            ],
-        },
-        crate::model::ParamSet {
-            name: "cofc_bottom_loaded",
-            base: Some("flat_loaded_new"),
-            source: "Figure 5.10, p. 141: COFC car loaded in the bottom half only",
-            values: &[
-                crate::model::SetValue {
-                    value: 76.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 53.1,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 448.5,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.46,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 1.375,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 0.05,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-                crate::model::SetValue {
-                    value: 0.05,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-                crate::model::SetValue {
-                    value: 1617000.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 15740.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 170.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 1748000.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 55000.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 24.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 77.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 36.1,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 178.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 178.6,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 2.8,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 3.25,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 32.174,
-                    source: "standard gravity (not printed in the report)",
-                },
-                crate::model::SetValue {
-                    value: 111600.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 12645.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 265800.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 7587.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 4610000.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 45189.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 50.0,
-                    source: "Table 4.1, pp. 83-84",
-                },
-                crate::model::SetValue {
-                    value: 13898.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 6358.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 4240000.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 180000.0,
-                    source: "Figure 5.10, p. 141: COFC car loaded in the bottom half only",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 2.43,
-                    source: "Figure 5.10, p. 141: COFC car loaded in the bottom half only",
-                },
-                crate::model::SetValue {
-                    value: 0.665,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 16.52,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 33.04,
-                    source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 5.1, pp. 124-126 (with Table 4.1)",
-                },
-            ],
-        },
-    ],
+    parameters: PARAMETERS,
+    sets: SETS,
     elements: &[
         crate::model::Element {
             matrix: 'M',

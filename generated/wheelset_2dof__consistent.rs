@@ -3,6 +3,223 @@
 
 const LISTING: &str = include_str!(concat!(env!("OUT_DIR"), "/modelgen/wheelset_2dof__consistent.listing.txt"));
 
+/// The parameters the matrices use, in the order `assemble` takes them.
+pub const PARAMETERS: &[crate::model::Parameter] = &[
+    crate::model::Parameter {
+        name: "m_w",
+        symbol: "m_W",
+        unit: "slug",
+        dim: [1i32, -1i32, 2i32],
+        rad: 0i32,
+        description: "wheelset mass",
+    },
+    crate::model::Parameter {
+        name: "i_w1",
+        symbol: "I_W1",
+        unit: "slug*ft^2",
+        dim: [1i32, 1i32, 2i32],
+        rad: 0i32,
+        description: "wheelset moment of inertia about the axle (spin); each wheel carries half",
+    },
+    crate::model::Parameter {
+        name: "i_w2",
+        symbol: "I_W2",
+        unit: "slug*ft^2",
+        dim: [1i32, 1i32, 2i32],
+        rad: 0i32,
+        description: "wheelset moment of inertia about a diameter (yaw and roll)",
+    },
+    crate::model::Parameter {
+        name: "a",
+        symbol: "a",
+        unit: "ft",
+        dim: [0i32, 1i32, 0i32],
+        rad: 0i32,
+        description: "half the distance between the wheel/rail contact points",
+    },
+    crate::model::Parameter {
+        name: "r0",
+        symbol: "r0",
+        unit: "ft",
+        dim: [0i32, 1i32, 0i32],
+        rad: 0i32,
+        description: "centred rolling radius",
+    },
+    crate::model::Parameter {
+        name: "k_xp",
+        symbol: "k_XP",
+        unit: "lb/ft",
+        dim: [1i32, -1i32, 0i32],
+        rad: 0i32,
+        description: "lateral suspension stiffness, per side",
+    },
+    crate::model::Parameter {
+        name: "d_xp",
+        symbol: "D_XP",
+        unit: "lb*s/ft",
+        dim: [1i32, -1i32, 1i32],
+        rad: 0i32,
+        description: "lateral suspension damping, per side",
+    },
+    crate::model::Parameter {
+        name: "lambda1",
+        symbol: "λ1",
+        unit: "1",
+        dim: [0i32, 0i32, 0i32],
+        rad: 0i32,
+        description: "effective conicity: r_L = r0 + λ1 x",
+    },
+    crate::model::Parameter {
+        name: "delta1",
+        symbol: "Δ1",
+        unit: "1",
+        dim: [0i32, 0i32, 0i32],
+        rad: 0i32,
+        description: "contact-angle-difference coefficient: δ_L = δ0 + Δ1 x/a",
+    },
+    crate::model::Parameter {
+        name: "a1",
+        symbol: "a1",
+        unit: "1",
+        dim: [0i32, 0i32, 0i32],
+        rad: 0i32,
+        description: "roll coefficient: φ = a1 x/a",
+    },
+    crate::model::Parameter {
+        name: "f11",
+        symbol: "f11",
+        unit: "lb",
+        dim: [1i32, 0i32, 0i32],
+        rad: 0i32,
+        description: "lateral creep coefficient, per wheel",
+    },
+    crate::model::Parameter {
+        name: "f12",
+        symbol: "f12",
+        unit: "lb*ft",
+        dim: [1i32, 1i32, 0i32],
+        rad: 0i32,
+        description: "lateral/spin creep coefficient, per wheel",
+    },
+    crate::model::Parameter {
+        name: "f22",
+        symbol: "f22",
+        unit: "lb*ft^2",
+        dim: [1i32, 2i32, 0i32],
+        rad: 0i32,
+        description: "spin creep coefficient, per wheel",
+    },
+    crate::model::Parameter {
+        name: "f33",
+        symbol: "f33",
+        unit: "lb",
+        dim: [1i32, 0i32, 0i32],
+        rad: 0i32,
+        description: "longitudinal creep coefficient, per wheel",
+    },
+    crate::model::Parameter {
+        name: "w_app",
+        symbol: "W_APP",
+        unit: "lb",
+        dim: [1i32, 0i32, 0i32],
+        rad: 0i32,
+        description: "axle load carried by the wheelset (applied load plus wheelset weight, p. 172)",
+    },
+    crate::model::Parameter {
+        name: "k_psi",
+        symbol: "k_ψ",
+        unit: "lb*ft/rad",
+        dim: [1i32, 1i32, 0i32],
+        rad: -1i32,
+        description: "yaw suspension stiffness of the wheelset",
+    },
+    crate::model::Parameter {
+        name: "d_psi",
+        symbol: "D_ψ",
+        unit: "lb*ft*s/rad",
+        dim: [1i32, 1i32, 1i32],
+        rad: -1i32,
+        description: "yaw suspension damping of the wheelset",
+    },
+];
+/// The parameter sets, values in `PARAMETERS` order.
+pub const SETS: &[crate::model::ParamSet] = &[
+    crate::model::ParamSet {
+        name: "table_3_1",
+        base: None,
+        source: "Table 3.1, p. 51",
+        values: &[
+            crate::model::SetValue {
+                value: 62.5,
+                source: "Table 3.1, p. 51",
+            },
+            crate::model::SetValue {
+                value: 100.0,
+                source: "Table 3.1, p. 51",
+            },
+            crate::model::SetValue {
+                value: 348.0,
+                source: "Table 3.1, p. 51",
+            },
+            crate::model::SetValue {
+                value: 2.5,
+                source: "Table 3.1, p. 51",
+            },
+            crate::model::SetValue {
+                value: 1.33,
+                source: "Table 3.1, p. 51",
+            },
+            crate::model::SetValue {
+                value: 50000.0,
+                source: "Table 3.1, p. 51",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 3.1, p. 51",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 3.1, p. 51",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 3.1, p. 51",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 3.1, p. 51",
+            },
+            crate::model::SetValue {
+                value: 2490000.0,
+                source: "Table 3.1, p. 51",
+            },
+            crate::model::SetValue {
+                value: 20500.0,
+                source: "Table 3.1, p. 51",
+            },
+            crate::model::SetValue {
+                value: 258.0,
+                source: "Table 3.1, p. 51",
+            },
+            crate::model::SetValue {
+                value: 2750000.0,
+                source: "Table 3.1, p. 51",
+            },
+            crate::model::SetValue {
+                value: 10000.0,
+                source: "Table 3.1, p. 51",
+            },
+            crate::model::SetValue {
+                value: 1250000.0,
+                source: "Table 3.1, p. 51",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 3.1, p. 51",
+            },
+        ],
+    },
+];
 /// The model's description, parameters, parameter sets and symbolic elements.
 pub static MODEL: crate::model::Model = crate::model::Model {
     name: "wheelset_2dof/consistent",
@@ -37,221 +254,8 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             description: "wheelset yaw",
         },
     ],
-    parameters: &[
-        crate::model::Parameter {
-            name: "m_w",
-            symbol: "m_W",
-            unit: "slug",
-            dim: [1i32, -1i32, 2i32],
-            rad: 0i32,
-            description: "wheelset mass",
-        },
-        crate::model::Parameter {
-            name: "i_w1",
-            symbol: "I_W1",
-            unit: "slug*ft^2",
-            dim: [1i32, 1i32, 2i32],
-            rad: 0i32,
-            description: "wheelset moment of inertia about the axle (spin); each wheel carries half",
-        },
-        crate::model::Parameter {
-            name: "i_w2",
-            symbol: "I_W2",
-            unit: "slug*ft^2",
-            dim: [1i32, 1i32, 2i32],
-            rad: 0i32,
-            description: "wheelset moment of inertia about a diameter (yaw and roll)",
-        },
-        crate::model::Parameter {
-            name: "a",
-            symbol: "a",
-            unit: "ft",
-            dim: [0i32, 1i32, 0i32],
-            rad: 0i32,
-            description: "half the distance between the wheel/rail contact points",
-        },
-        crate::model::Parameter {
-            name: "r0",
-            symbol: "r0",
-            unit: "ft",
-            dim: [0i32, 1i32, 0i32],
-            rad: 0i32,
-            description: "centred rolling radius",
-        },
-        crate::model::Parameter {
-            name: "k_xp",
-            symbol: "k_XP",
-            unit: "lb/ft",
-            dim: [1i32, -1i32, 0i32],
-            rad: 0i32,
-            description: "lateral suspension stiffness, per side",
-        },
-        crate::model::Parameter {
-            name: "d_xp",
-            symbol: "D_XP",
-            unit: "lb*s/ft",
-            dim: [1i32, -1i32, 1i32],
-            rad: 0i32,
-            description: "lateral suspension damping, per side",
-        },
-        crate::model::Parameter {
-            name: "lambda1",
-            symbol: "λ1",
-            unit: "1",
-            dim: [0i32, 0i32, 0i32],
-            rad: 0i32,
-            description: "effective conicity: r_L = r0 + λ1 x",
-        },
-        crate::model::Parameter {
-            name: "delta1",
-            symbol: "Δ1",
-            unit: "1",
-            dim: [0i32, 0i32, 0i32],
-            rad: 0i32,
-            description: "contact-angle-difference coefficient: δ_L = δ0 + Δ1 x/a",
-        },
-        crate::model::Parameter {
-            name: "a1",
-            symbol: "a1",
-            unit: "1",
-            dim: [0i32, 0i32, 0i32],
-            rad: 0i32,
-            description: "roll coefficient: φ = a1 x/a",
-        },
-        crate::model::Parameter {
-            name: "f11",
-            symbol: "f11",
-            unit: "lb",
-            dim: [1i32, 0i32, 0i32],
-            rad: 0i32,
-            description: "lateral creep coefficient, per wheel",
-        },
-        crate::model::Parameter {
-            name: "f12",
-            symbol: "f12",
-            unit: "lb*ft",
-            dim: [1i32, 1i32, 0i32],
-            rad: 0i32,
-            description: "lateral/spin creep coefficient, per wheel",
-        },
-        crate::model::Parameter {
-            name: "f22",
-            symbol: "f22",
-            unit: "lb*ft^2",
-            dim: [1i32, 2i32, 0i32],
-            rad: 0i32,
-            description: "spin creep coefficient, per wheel",
-        },
-        crate::model::Parameter {
-            name: "f33",
-            symbol: "f33",
-            unit: "lb",
-            dim: [1i32, 0i32, 0i32],
-            rad: 0i32,
-            description: "longitudinal creep coefficient, per wheel",
-        },
-        crate::model::Parameter {
-            name: "w_app",
-            symbol: "W_APP",
-            unit: "lb",
-            dim: [1i32, 0i32, 0i32],
-            rad: 0i32,
-            description: "axle load carried by the wheelset (applied load plus wheelset weight, p. 172)",
-        },
-        crate::model::Parameter {
-            name: "k_psi",
-            symbol: "k_ψ",
-            unit: "lb*ft/rad",
-            dim: [1i32, 1i32, 0i32],
-            rad: -1i32,
-            description: "yaw suspension stiffness of the wheelset",
-        },
-        crate::model::Parameter {
-            name: "d_psi",
-            symbol: "D_ψ",
-            unit: "lb*ft*s/rad",
-            dim: [1i32, 1i32, 1i32],
-            rad: -1i32,
-            description: "yaw suspension damping of the wheelset",
-        },
-    ],
-    sets: &[
-        crate::model::ParamSet {
-            name: "table_3_1",
-            base: None,
-            source: "Table 3.1, p. 51",
-            values: &[
-                crate::model::SetValue {
-                    value: 62.5,
-                    source: "Table 3.1, p. 51",
-                },
-                crate::model::SetValue {
-                    value: 100.0,
-                    source: "Table 3.1, p. 51",
-                },
-                crate::model::SetValue {
-                    value: 348.0,
-                    source: "Table 3.1, p. 51",
-                },
-                crate::model::SetValue {
-                    value: 2.5,
-                    source: "Table 3.1, p. 51",
-                },
-                crate::model::SetValue {
-                    value: 1.33,
-                    source: "Table 3.1, p. 51",
-                },
-                crate::model::SetValue {
-                    value: 50000.0,
-                    source: "Table 3.1, p. 51",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 3.1, p. 51",
-                },
-                crate::model::SetValue {
-                    value: 0.05,
-                    source: "Table 3.1, p. 51",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 3.1, p. 51",
-                },
-                crate::model::SetValue {
-                    value: 0.05,
-                    source: "Table 3.1, p. 51",
-                },
-                crate::model::SetValue {
-                    value: 2490000.0,
-                    source: "Table 3.1, p. 51",
-                },
-                crate::model::SetValue {
-                    value: 20500.0,
-                    source: "Table 3.1, p. 51",
-                },
-                crate::model::SetValue {
-                    value: 258.0,
-                    source: "Table 3.1, p. 51",
-                },
-                crate::model::SetValue {
-                    value: 2750000.0,
-                    source: "Table 3.1, p. 51",
-                },
-                crate::model::SetValue {
-                    value: 10000.0,
-                    source: "Table 3.1, p. 51",
-                },
-                crate::model::SetValue {
-                    value: 1250000.0,
-                    source: "Table 3.1, p. 51",
-                },
-                crate::model::SetValue {
-                    value: 0.0,
-                    source: "Table 3.1, p. 51",
-                },
-            ],
-        },
-    ],
+    parameters: PARAMETERS,
+    sets: SETS,
     elements: &[
         crate::model::Element {
             matrix: 'M',

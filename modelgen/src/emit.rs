@@ -131,7 +131,10 @@ fn str_lit(s: &str) -> Literal {
 }
 
 /// The Rust source of one derived model: its metadata and `assemble`.
-pub fn rust_module(model: &Model, d: &Derived) -> String {
+/// A variant whose matrices use the same parameters as its base model (`base`,
+/// the first derived) takes the base's parameter and set tables instead of
+/// repeating them.
+pub fn rust_module(model: &Model, d: &Derived, base: &Derived) -> String {
     let n = model.coords.len();
     let used: Vec<&crate::model::Param> = d.used_params.iter().map(|&i| &model.params[i]).collect();
     let name = str_lit(&d.name);
@@ -261,7 +264,29 @@ pub fn rust_module(model: &Model, d: &Derived) -> String {
         .collect();
     let n_lit = n;
     let np = used.len();
+    let shared = d.variant.is_some() && d.used_params == base.used_params;
+    let (params_ref, sets_ref, tables) = if shared {
+        let b = format_ident!("{}", module_name(base));
+        (
+            quote!(super::#b::PARAMETERS),
+            quote!(super::#b::SETS),
+            quote!(),
+        )
+    } else {
+        (
+            quote!(PARAMETERS),
+            quote!(SETS),
+            quote! {
+                /// The parameters the matrices use, in the order `assemble` takes them.
+                pub const PARAMETERS: &[crate::model::Parameter] = &[#(#params),*];
+                /// The parameter sets, values in `PARAMETERS` order.
+                pub const SETS: &[crate::model::ParamSet] = &[#(#sets),*];
+            },
+        )
+    };
     let tokens = quote! {
+        #tables
+
         /// The model's description, parameters, parameter sets and symbolic elements.
         pub static MODEL: crate::model::Model = crate::model::Model {
             name: #name,
@@ -271,8 +296,8 @@ pub fn rust_module(model: &Model, d: &Derived) -> String {
             variant: #variant,
             options: &[#(#options),*],
             coordinates: &[#(#coords),*],
-            parameters: &[#(#params),*],
-            sets: &[#(#sets),*],
+            parameters: #params_ref,
+            sets: #sets_ref,
             elements: &[#(#elements),*],
             listing: LISTING,
             checks: &[#(#check_items),*],

@@ -97,12 +97,12 @@ pub fn generate_with(
                         ),
                     ));
                 }
-                for d in derived {
-                    let m = emit::module_name(&d);
-                    out.push((format!("{m}.rs"), emit::rust_module(&model, &d)));
-                    out.push((format!("{m}.listing.txt"), emit::listing(&model, &d)));
-                    all.push(d);
+                for d in &derived {
+                    let m = emit::module_name(d);
+                    out.push((format!("{m}.rs"), emit::rust_module(&model, d, &derived[0])));
+                    out.push((format!("{m}.listing.txt"), emit::listing(&model, d)));
                 }
+                all.extend(derived);
             }
             Err(e) => diags.extend(e),
         }
