@@ -9,6 +9,7 @@ pub mod analysis;
 pub mod eigen;
 pub mod model;
 pub mod params;
+pub mod plot;
 pub mod reproduce;
 pub mod speed;
 
