@@ -12,6 +12,8 @@ pub mod params;
 pub mod plot;
 pub mod reproduce;
 pub mod speed;
+pub mod sweep;
+pub mod track;
 
 use std::fmt;
 

@@ -1,0 +1,466 @@
+//! Sweeps: many analyses over a grid of speeds or parameter values, evaluated in
+//! parallel (rayon) with a progress bar on a terminal (none when stderr is not
+//! one), and the axes users write for them: `--vary NAME=LO..HI[:log]`,
+//! `--family NAME=v1,v2,…` (`NAME*=` for ratios to the set's value, as the report
+//! plots stiffnesses). This module knows no particular model: it runs
+//! `analysis` over points and tracks modes with `track`.
+
+use std::io::IsTerminal as _;
+
+use rayon::prelude::*;
+
+use crate::Error;
+use crate::analysis::{self, Mode, ModeKind, Stability};
+use crate::model::Model;
+use crate::params::{Override, Values};
+use crate::track::{self, Branch, Candidate};
+
+/// Evaluates `f` on every item in parallel, results in the items' order; the first
+/// error in that order wins (so errors are deterministic too). A progress bar
+/// labelled `what` shows on stderr when it is a terminal.
+pub fn par_map<T, R, F>(items: &[T], what: &str, f: F) -> Result<Vec<R>, Error>
+where
+    T: Sync,
+    R: Send,
+    F: Fn(&T) -> Result<R, Error> + Sync + Send,
+{
+    let bar = if std::io::stderr().is_terminal() && items.len() > 1 {
+        let b = indicatif::ProgressBar::new(items.len() as u64);
+        if let Ok(style) = indicatif::ProgressStyle::with_template(
+            "{msg} [{bar:40}] {pos}/{len} points, {elapsed} elapsed, ~{eta} left",
+        ) {
+            b.set_style(style.progress_chars("=> "));
+        }
+        b.set_message(what.to_string());
+        b
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let out: Vec<Result<R, Error>> = items
+        .par_iter()
+        .map(|t| {
+            let r = f(t);
+            bar.inc(1);
+            r
+        })
+        .collect();
+    bar.finish_and_clear();
+    out.into_iter().collect()
+}
+
+fn split_name(text: &str, flag: &str, example: &str) -> Result<(String, bool, String), Error> {
+    let Some((name, rest)) = text.split_once('=') else {
+        return Err(Error::new(format!(
+            "malformed {flag} `{text}` (expected {example})"
+        )));
+    };
+    let name = name.trim();
+    let (name, ratio) = match name.strip_suffix('*') {
+        Some(n) => (n.trim(), true),
+        None => (name, false),
+    };
+    if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+        return Err(Error::new(format!(
+            "malformed parameter name `{name}` in {flag} `{text}` (expected {example})"
+        )));
+    }
+    Ok((name.to_string(), ratio, rest.trim().to_string()))
+}
+
+fn number(s: &str, flag: &str, text: &str) -> Result<f64, Error> {
+    let v: f64 = s.trim().parse().map_err(|_| {
+        Error::new(format!(
+            "malformed value `{s}` in {flag} `{text}` (expected a number)"
+        ))
+    })?;
+    if !v.is_finite() {
+        return Err(Error::new(format!(
+            "value `{s}` in {flag} `{text}` is not finite"
+        )));
+    }
+    Ok(v)
+}
+
+/// A parameter varied over a range: `k_psi=1e5..1e7:log` in the parameter's unit, or
+/// `k_ax*=0.001..10:log` as a ratio to the set's value.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Vary {
+    pub name: String,
+    pub ratio: bool,
+    pub lo: f64,
+    pub hi: f64,
+    pub log: bool,
+}
+
+const VARY_EXAMPLE: &str = "NAME=LO..HI[:log], or NAME*=LO..HI[:log] for a ratio to the set's value, e.g. k_ax*=0.001..10:log";
+
+impl Vary {
+    pub fn parse(text: &str) -> Result<Vary, Error> {
+        let flag = "--vary";
+        let (name, ratio, rest) = split_name(text, flag, VARY_EXAMPLE)?;
+        let (range, log) = match rest.rsplit_once(':') {
+            Some((r, "log")) => (r, true),
+            Some((r, "lin")) => (r, false),
+            Some((_, opt)) => {
+                return Err(Error::new(format!(
+                    "unknown scale `{opt}` in {flag} `{text}` (expected `log` or `lin`)"
+                )));
+            }
+            None => (rest.as_str(), false),
+        };
+        let Some((lo, hi)) = range.split_once("..") else {
+            return Err(Error::new(format!(
+                "malformed range `{range}` in {flag} `{text}` (expected {VARY_EXAMPLE})"
+            )));
+        };
+        let (lo, hi) = (number(lo, flag, text)?, number(hi, flag, text)?);
+        if lo >= hi {
+            return Err(Error::new(format!(
+                "empty or reversed range `{range}` in {flag} `{text}` (expected LO < HI)"
+            )));
+        }
+        if log && lo <= 0.0 {
+            return Err(Error::new(format!(
+                "logarithmic range `{range}` in {flag} `{text}` must be positive"
+            )));
+        }
+        Ok(Vary {
+            name,
+            ratio,
+            lo,
+            hi,
+            log,
+        })
+    }
+
+    /// `n` points from LO to HI inclusive, evenly spaced (in log when `:log`).
+    pub fn points(&self, n: usize) -> Vec<f64> {
+        let n = n.max(2);
+        (0..n)
+            .map(|i| {
+                let t = i as f64 / (n - 1) as f64;
+                if i == n - 1 {
+                    self.hi
+                } else if self.log {
+                    // In powers of ten, so decades fall on round values (1, 10, 0.01).
+                    10f64.powf(self.lo.log10() + t * (self.hi.log10() - self.lo.log10()))
+                } else {
+                    self.lo + t * (self.hi - self.lo)
+                }
+            })
+            .collect()
+    }
+
+    pub fn override_at(&self, x: f64) -> Override {
+        axis_override(&self.name, self.ratio, x)
+    }
+
+    /// `k_ax/k_ax0` for ratios, else the name.
+    pub fn label(&self) -> String {
+        axis_label(&self.name, self.ratio)
+    }
+}
+
+fn axis_override(name: &str, ratio: bool, x: f64) -> Override {
+    if ratio {
+        Override::Scale(name.to_string(), x)
+    } else {
+        Override::Set(name.to_string(), x)
+    }
+}
+
+fn axis_label(name: &str, ratio: bool) -> String {
+    if ratio {
+        format!("{name}/{name}0")
+    } else {
+        name.to_string()
+    }
+}
+
+/// Several curves, one per value: `lambda1=0,0.033,0.05,0.1`, or `k_ax*=0.07,1` as ratios.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Family {
+    pub name: String,
+    pub ratio: bool,
+    pub values: Vec<f64>,
+}
+
+const FAMILY_EXAMPLE: &str =
+    "NAME=V1,V2,…, or NAME*=R1,R2,… for ratios to the set's value, e.g. lambda1=0,0.033,0.05,0.1";
+
+impl Family {
+    pub fn parse(text: &str) -> Result<Family, Error> {
+        let flag = "--family";
+        let (name, ratio, rest) = split_name(text, flag, FAMILY_EXAMPLE)?;
+        let values = rest
+            .split(',')
+            .map(|v| number(v, flag, text))
+            .collect::<Result<Vec<f64>, Error>>()?;
+        Ok(Family {
+            name,
+            ratio,
+            values,
+        })
+    }
+    pub fn override_at(&self, x: f64) -> Override {
+        axis_override(&self.name, self.ratio, x)
+    }
+    pub fn label(&self) -> String {
+        axis_label(&self.name, self.ratio)
+    }
+    /// `k_ax/k_ax0 = 0.07`.
+    pub fn describe(&self, x: f64) -> String {
+        format!("{} = {x}", self.label())
+    }
+}
+
+/// `values` with extra overrides applied after the user's (so a ratio is to the
+/// set's value as the user left it); the result's override list says so.
+pub fn with_overrides(model: &Model, base: &Values, extra: &[Override]) -> Result<Values, Error> {
+    let mut v = base.clone();
+    for o in extra {
+        let i = model.parameter_index(o.name()).ok_or_else(|| {
+            let names: Vec<&str> = model.parameters.iter().map(|p| p.name).collect();
+            Error::new(format!(
+                "unknown parameter `{}` for model {} (parameters: {})",
+                o.name(),
+                model.name,
+                names.join(", ")
+            ))
+        })?;
+        match o {
+            Override::Set(_, x) => v.values[i] = *x,
+            Override::Scale(_, f) => v.values[i] *= f,
+        }
+        v.overrides.push(o.clone());
+    }
+    Ok(v)
+}
+
+/// Speeds (ft/s) from `lo` to `hi` inclusive, `n` of them.
+pub fn speed_grid(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    Vary {
+        name: String::new(),
+        ratio: false,
+        lo,
+        hi,
+        log: false,
+    }
+    .points(n)
+}
+
+/// A mode shape as complex numbers, relative to its reference coordinate.
+pub fn shape_vector(m: &Mode) -> Vec<(f64, f64)> {
+    m.shape
+        .iter()
+        .map(|s| {
+            let p = s.phase_deg.to_radians();
+            (s.amplitude * p.cos(), s.amplitude * p.sin())
+        })
+        .collect()
+}
+
+/// The eigenvalues along a sweep, tracked into branches.
+#[derive(Clone, Debug)]
+pub struct Locus {
+    /// The swept value at each step (speed in ft/s, or the parameter as the user gave it).
+    pub steps: Vec<f64>,
+    /// The modes at each step (zero eigenvalues left out).
+    pub modes: Vec<Vec<Mode>>,
+    pub branches: Vec<Branch>,
+}
+
+/// Tracks the modes of a sweep by eigenvector continuity, weighted by diag(M) at
+/// the first step (kinetic-energy metric, independent of the coordinates' units).
+pub fn track_modes(weights: &[f64], modes: &[Vec<Mode>]) -> Vec<Branch> {
+    let cands: Vec<Vec<Candidate>> = modes
+        .iter()
+        .map(|ms| {
+            ms.iter()
+                .map(|m| Candidate {
+                    re: m.re,
+                    im: m.im,
+                    vector: shape_vector(m),
+                })
+                .collect()
+        })
+        .collect();
+    track::track(&cands, weights)
+}
+
+fn mass_weights(model: &Model, values: &Values, speed_fps: f64) -> Vec<f64> {
+    let mx = analysis::matrices(model, values, speed_fps);
+    (0..mx.n)
+        .map(|i| {
+            let w = mx.m[i * mx.n + i].abs();
+            if w > 0.0 && w.is_finite() { w } else { 1.0 }
+        })
+        .collect()
+}
+
+fn nonzero(ms: Vec<Mode>) -> Vec<Mode> {
+    ms.into_iter()
+        .filter(|m| m.kind != ModeKind::Zero)
+        .collect()
+}
+
+/// Root locus against speed.
+pub fn locus_speed(
+    model: &Model,
+    values: &Values,
+    speeds_fps: &[f64],
+    what: &str,
+) -> Result<Locus, Error> {
+    let modes = par_map(speeds_fps, what, |&v| {
+        analysis::modes(model, values, v).map(nonzero)
+    })?;
+    let w = mass_weights(model, values, speeds_fps[0]);
+    Ok(Locus {
+        steps: speeds_fps.to_vec(),
+        branches: track_modes(&w, &modes),
+        modes,
+    })
+}
+
+/// Root locus against a parameter at one speed.
+pub fn locus_param(
+    model: &Model,
+    values: &Values,
+    vary: &Vary,
+    xs: &[f64],
+    speed_fps: f64,
+    what: &str,
+) -> Result<Locus, Error> {
+    let modes = par_map(xs, what, |&x| {
+        let v = with_overrides(model, values, &[vary.override_at(x)])?;
+        analysis::modes(model, &v, speed_fps).map(nonzero)
+    })?;
+    let v0 = with_overrides(model, values, &[vary.override_at(xs[0])])?;
+    let w = mass_weights(model, &v0, speed_fps);
+    Ok(Locus {
+        steps: xs.to_vec(),
+        branches: track_modes(&w, &modes),
+        modes,
+    })
+}
+
+/// The stability over a speed range at each parameter value, for each family value.
+#[derive(Clone, Debug)]
+pub struct BoundaryCurve {
+    pub family_value: Option<f64>,
+    /// (value as given, the parameter's value in its unit, the stability there).
+    pub points: Vec<(f64, f64, Stability)>,
+}
+
+pub fn boundary(
+    model: &Model,
+    values: &Values,
+    vary: &Vary,
+    xs: &[f64],
+    family: Option<&Family>,
+    (lo_fps, hi_fps): (f64, f64),
+    what: &str,
+) -> Result<Vec<BoundaryCurve>, Error> {
+    let fam: Vec<Option<f64>> = match family {
+        Some(f) => f.values.iter().map(|v| Some(*v)).collect(),
+        None => vec![None],
+    };
+    let index = model.parameter_index(&vary.name);
+    let jobs: Vec<(Option<f64>, f64)> = fam
+        .iter()
+        .flat_map(|fv| xs.iter().map(move |x| (*fv, *x)))
+        .collect();
+    let res = par_map(&jobs, what, |&(fv, x)| {
+        let mut extra = Vec::new();
+        if let (Some(f), Some(fv)) = (family, fv) {
+            extra.push(f.override_at(fv));
+        }
+        extra.push(vary.override_at(x));
+        let v = with_overrides(model, values, &extra)?;
+        let abs = index.map(|i| v.values[i]).unwrap_or(f64::NAN);
+        Ok((x, abs, analysis::stability(model, &v, lo_fps, hi_fps)?))
+    })?;
+    let mut it = res.into_iter();
+    Ok(fam
+        .into_iter()
+        .map(|fv| BoundaryCurve {
+            family_value: fv,
+            points: it.by_ref().take(xs.len()).collect(),
+        })
+        .collect())
+}
+
+/// The least-damped oscillatory mode at each speed: the one that decays slowest
+/// (largest real part, `eig`'s first oscillatory mode), the one that becomes
+/// unstable at the critical speed; None where no mode oscillates. (By smallest
+/// damping ratio a lightly damped stiff mode, e.g. axle torsion at hundreds of Hz,
+/// would win at every speed.)
+pub fn least_damped(
+    model: &Model,
+    sets: &[Values],
+    speeds_fps: &[f64],
+    what: &str,
+) -> Result<Vec<Vec<Option<Mode>>>, Error> {
+    let jobs: Vec<(usize, f64)> = (0..sets.len())
+        .flat_map(|s| speeds_fps.iter().map(move |v| (s, *v)))
+        .collect();
+    let res = par_map(&jobs, what, |&(s, v)| {
+        let ms = analysis::modes(model, &sets[s], v)?;
+        Ok(ms
+            .into_iter()
+            .filter(|m| m.kind == ModeKind::Oscillatory)
+            .max_by(|a, b| a.re.total_cmp(&b.re).then(b.im.total_cmp(&a.im))))
+    })?;
+    let mut it = res.into_iter();
+    Ok(sets
+        .iter()
+        .map(|_| it.by_ref().take(speeds_fps.len()).collect())
+        .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn vary_parses() {
+        let v = Vary::parse("k_ax*=0.001..10:log").unwrap();
+        assert!(v.ratio && v.log && v.lo == 0.001 && v.hi == 10.0 && v.name == "k_ax");
+        let p = v.points(5);
+        assert!((p[2] - 0.1).abs() < 1e-12 && p[4] == 10.0);
+        assert!(Vary::parse("k_ax=1..2").is_ok());
+        for bad in [
+            "k_ax",
+            "k_ax=1",
+            "k_ax=2..1",
+            "k_ax=0..1:log",
+            "k_ax=1..x",
+            "=1..2",
+            "k_ax=1..2:sqrt",
+        ] {
+            assert!(Vary::parse(bad).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn family_parses() {
+        let f = Family::parse("lambda1=0,0.033,0.05,0.1").unwrap();
+        assert_eq!(f.values, vec![0.0, 0.033, 0.05, 0.1]);
+        assert!(Family::parse("lambda1=0,,1").is_err());
+        assert!(Family::parse("lambda1").is_err());
+    }
+
+    #[test]
+    fn par_map_keeps_order_and_first_error() {
+        let xs: Vec<u32> = (0..100).collect();
+        assert_eq!(par_map(&xs, "t", |x| Ok(x * 2)).unwrap()[99], 198);
+        let e = par_map(&xs, "t", |&x| {
+            if x % 10 == 3 {
+                Err(Error::new(format!("bad {x}")))
+            } else {
+                Ok(x)
+            }
+        });
+        assert_eq!(e.unwrap_err().0, "bad 3");
+    }
+}
