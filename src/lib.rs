@@ -7,6 +7,8 @@
 
 pub mod analysis;
 pub mod eigen;
+pub mod figure;
+pub mod figures;
 pub mod model;
 pub mod params;
 pub mod plot;

@@ -11,7 +11,7 @@ use railstab::analysis::{self, ModeKind};
 use railstab::model::{self, Model};
 use railstab::params::{self, Override, Values};
 use railstab::speed::{self, fps_to_mph};
-use railstab::{Error, reproduce};
+use railstab::{Error, figure, figures, plot, reproduce, sweep};
 
 #[derive(Parser)]
 #[command(
@@ -92,7 +92,434 @@ enum Command {
     Reproduce {
         #[arg(long)]
         json: bool,
+        /// Write the report's figure set (SVG, PNG, CSV) and an index.html into DIR instead.
+        #[arg(long, value_name = "DIR")]
+        figures: Option<std::path::PathBuf>,
     },
+    /// Root locus: the eigenvalues in the complex plane as the speed, or a parameter
+    /// (--vary at one --speed), changes; modes tracked by eigenvector continuity.
+    Locus {
+        model: String,
+        #[command(flatten)]
+        p: ParamArgs,
+        /// Speed range LO..HI (mph by default) of a locus against speed.
+        #[arg(long, default_value = "25..300mph", allow_hyphen_values = true)]
+        speeds: String,
+        /// Vary a parameter instead: NAME=LO..HI[:log] in its unit, NAME*=LO..HI[:log] as a
+        /// ratio to the set's value (needs --speed).
+        #[arg(long, value_name = "NAME=LO..HI[:log]", allow_hyphen_values = true)]
+        vary: Option<String>,
+        /// The speed of a locus against a parameter.
+        #[arg(long, allow_hyphen_values = true)]
+        speed: Option<String>,
+        /// One locus per value: NAME=V1,V2,… (NAME*= for ratios).
+        #[arg(long, value_name = "NAME=V1,V2,…", allow_hyphen_values = true)]
+        family: Option<String>,
+        /// Points along the sweep.
+        #[arg(long, default_value = "100", allow_hyphen_values = true)]
+        points: String,
+        /// Leave out of the picture branches above this frequency (Hz).
+        #[arg(long, value_name = "HZ", allow_hyphen_values = true)]
+        max_freq: Option<String>,
+        #[command(flatten)]
+        o: OutArgs,
+    },
+    /// Stability boundary: every crossing speed against a parameter, unstable regions shaded.
+    Boundary {
+        model: String,
+        #[command(flatten)]
+        p: ParamArgs,
+        /// The parameter: NAME=LO..HI[:log] in its unit, NAME*=LO..HI[:log] as a ratio to the set's value.
+        #[arg(long, value_name = "NAME=LO..HI[:log]", allow_hyphen_values = true)]
+        vary: String,
+        /// One curve per value: NAME=V1,V2,… (NAME*= for ratios).
+        #[arg(long, value_name = "NAME=V1,V2,…", allow_hyphen_values = true)]
+        family: Option<String>,
+        /// Speed range LO..HI searched at each point (mph by default).
+        #[arg(long, default_value = "1..600mph", allow_hyphen_values = true)]
+        speeds: String,
+        /// Points along the parameter.
+        #[arg(long, default_value = "40", allow_hyphen_values = true)]
+        points: String,
+        #[command(flatten)]
+        o: OutArgs,
+    },
+    /// Frequency and damping ratio of the least-damped mode against speed, one curve per
+    /// parameter set (--params SET[,SET…]).
+    SpeedSweep {
+        model: String,
+        #[command(flatten)]
+        p: ParamArgs,
+        #[arg(long, default_value = "1..100mph", allow_hyphen_values = true)]
+        speeds: String,
+        #[arg(long, default_value = "100", allow_hyphen_values = true)]
+        points: String,
+        #[command(flatten)]
+        o: OutArgs,
+    },
+    /// Pictures of one mode: phasors, plan and rear views at quarter-cycle steps.
+    ModeShape {
+        model: String,
+        #[command(flatten)]
+        p: ParamArgs,
+        #[arg(long, allow_hyphen_values = true)]
+        speed: String,
+        /// Which mode, in `eig`'s order (1 = least stable).
+        #[arg(long, default_value = "1", allow_hyphen_values = true)]
+        mode: String,
+        #[command(flatten)]
+        o: OutArgs,
+    },
+}
+
+#[derive(Args, Clone)]
+struct OutArgs {
+    /// Write the figure to FILE (.svg or .png) and its data beside it (.csv, or .json
+    /// with --json); without it the data goes to stdout.
+    #[arg(long, value_name = "FILE")]
+    out: Option<std::path::PathBuf>,
+    /// The data as JSON instead of CSV.
+    #[arg(long)]
+    json: bool,
+}
+
+fn check_out(o: &OutArgs) -> Result<(), Error> {
+    if let Some(p) = &o.out {
+        match p.extension().and_then(|e| e.to_str()) {
+            Some("svg") | Some("png") => {}
+            _ => {
+                return Err(Error::new(format!(
+                    "output file `{}` must end in .svg or .png",
+                    p.display()
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
+fn emit(fig: &plot::Figure, csv: String, o: &OutArgs) -> Result<String, Error> {
+    let data = if o.json {
+        format!(
+            "{}\n",
+            serde_json::to_string_pretty(&figure::csv_to_json(&csv)).expect("json")
+        )
+    } else {
+        csv
+    };
+    let Some(path) = &o.out else {
+        return Ok(data);
+    };
+    let pic = if path.extension().and_then(|e| e.to_str()) == Some("png") {
+        plot::png(fig)?
+    } else {
+        plot::svg(fig)?.into_bytes()
+    };
+    let data_path = path.with_extension(if o.json { "json" } else { "csv" });
+    plot::write_atomic(path, &pic)?;
+    plot::write_atomic(&data_path, data.as_bytes())?;
+    Ok(format!(
+        "wrote {} and {}\n",
+        path.display(),
+        data_path.display()
+    ))
+}
+
+fn points_arg(text: &str) -> Result<usize, Error> {
+    match text.trim().parse::<usize>() {
+        Ok(n) if (2..=10_000).contains(&n) => Ok(n),
+        _ => Err(Error::new(format!(
+            "malformed --points `{text}` (expected a whole number from 2 to 10000)"
+        ))),
+    }
+}
+
+fn describe_values(v: &Values) -> String {
+    if v.overrides.is_empty() {
+        v.set.to_string()
+    } else {
+        format!(
+            "{} ({})",
+            v.set,
+            v.overrides
+                .iter()
+                .map(|o| o.describe())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    }
+}
+
+fn vary_label(m: &Model, v: &Values, vary: &sweep::Vary) -> String {
+    let unit = m
+        .parameter_index(&vary.name)
+        .map(|i| m.parameters[i].unit)
+        .unwrap_or("");
+    if vary.ratio {
+        format!("{} (ratio to {}'s value)", vary.label(), v.set)
+    } else {
+        format!("{} ({unit})", vary.name)
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn cmd_locus(
+    m: &Model,
+    p: &ParamArgs,
+    speeds: &str,
+    vary: &Option<String>,
+    speed_arg: &Option<String>,
+    family: &Option<String>,
+    points: &str,
+    max_freq: &Option<String>,
+    o: &OutArgs,
+) -> Result<String, Error> {
+    check_out(o)?;
+    let n = points_arg(points)?;
+    let max_hz = match max_freq {
+        Some(t) => Some(
+            t.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|f| f.is_finite() && *f > 0.0)
+                .ok_or_else(|| {
+                    Error::new(format!(
+                        "malformed --max-freq `{t}` (expected a positive frequency in Hz)"
+                    ))
+                })?,
+        ),
+        None => None,
+    };
+    let v = values(m, p)?;
+    let fam = family.as_deref().map(sweep::Family::parse).transpose()?;
+    let members: Vec<(String, Values)> = match &fam {
+        Some(f) => f
+            .values
+            .iter()
+            .map(|x| {
+                Ok((
+                    f.describe(*x),
+                    sweep::with_overrides(m, &v, &[f.override_at(*x)])?,
+                ))
+            })
+            .collect::<Result<_, Error>>()?,
+        None => vec![(describe_values(&v), v.clone())],
+    };
+    let mut curves = Vec::new();
+    let (axis, title) = if let Some(vt) = vary {
+        let vary = sweep::Vary::parse(vt)?;
+        let Some(sp) = speed_arg else {
+            return Err(Error::new(format!(
+                "a locus against `{}` needs --speed V",
+                vary.name
+            )));
+        };
+        let fps = speed::parse(sp)?;
+        sweep::with_overrides(m, &v, &[vary.override_at(vary.lo)])?;
+        let xs = vary.points(n);
+        for (name, vals) in &members {
+            curves.push(figure::LocusCurve {
+                name: name.clone(),
+                locus: sweep::locus_param(m, vals, &vary, &xs, fps, "locus")?,
+            });
+        }
+        (
+            figure::StepAxis {
+                column: vary.label(),
+                convert: |x| x,
+                unit: String::new(),
+            },
+            format!(
+                "Root locus of {} with {} against {}, {}..{} at {:.1} mph",
+                m.name,
+                describe_values(&v),
+                vary.label(),
+                vary.lo,
+                vary.hi,
+                fps_to_mph(fps)
+            ),
+        )
+    } else {
+        if speed_arg.is_some() {
+            return Err(Error::new(
+                "--speed is for a locus against a parameter (--vary); use --speeds LO..HI",
+            ));
+        }
+        let (lo, hi) = speed::parse_range(speeds)?;
+        let grid = sweep::speed_grid(lo, hi, n);
+        for (name, vals) in &members {
+            curves.push(figure::LocusCurve {
+                name: name.clone(),
+                locus: sweep::locus_speed(m, vals, &grid, "locus")?,
+            });
+        }
+        (
+            figure::StepAxis {
+                column: "speed_mph".into(),
+                convert: fps_to_mph,
+                unit: "mph".into(),
+            },
+            format!(
+                "Root locus of {} with {} against speed, {:.1}..{:.1} mph",
+                m.name,
+                describe_values(&v),
+                fps_to_mph(lo),
+                fps_to_mph(hi)
+            ),
+        )
+    };
+    let fig = figure::locus_figure(
+        &title,
+        &format!(
+            "{n} points; branches tracked by eigenvector continuity; labels at each branch's ends"
+        ),
+        &curves,
+        &axis,
+        max_hz,
+    );
+    emit(&fig, figure::locus_csv(&curves, &axis, m), o)
+}
+
+fn cmd_boundary(
+    m: &Model,
+    p: &ParamArgs,
+    vary: &str,
+    family: &Option<String>,
+    speeds: &str,
+    points: &str,
+    o: &OutArgs,
+) -> Result<String, Error> {
+    check_out(o)?;
+    let n = points_arg(points)?;
+    let vary = sweep::Vary::parse(vary)?;
+    let fam = family.as_deref().map(sweep::Family::parse).transpose()?;
+    let (lo, hi) = speed::parse_range(speeds)?;
+    let v = values(m, p)?;
+    // Name checks before the sweep.
+    sweep::with_overrides(m, &v, &[vary.override_at(vary.lo)])?;
+    if let Some(f) = &fam {
+        sweep::with_overrides(m, &v, &[f.override_at(f.values[0])])?;
+    }
+    let xs = vary.points(n);
+    let res = sweep::boundary(m, &v, &vary, &xs, fam.as_ref(), (lo, hi), "boundary")?;
+    let curves: Vec<(String, sweep::BoundaryCurve)> = res
+        .into_iter()
+        .map(|c| {
+            let name = match (&fam, c.family_value) {
+                (Some(f), Some(x)) => f.describe(x),
+                _ => "crossing speeds".to_string(),
+            };
+            (name, c)
+        })
+        .collect();
+    let unit = m
+        .parameter_index(&vary.name)
+        .map(|i| m.parameters[i].unit)
+        .unwrap_or("");
+    let fig = figure::boundary_figure(
+        &format!(
+            "Stability boundary of {} with {} against {}",
+            m.name,
+            describe_values(&v),
+            vary.label()
+        ),
+        &format!(
+            "Speeds where an eigenvalue's real part changes sign, {:.1}..{:.1} mph ({n} points); shaded: unstable",
+            fps_to_mph(lo),
+            fps_to_mph(hi)
+        ),
+        &vary_label(m, &v, &vary),
+        vary.log,
+        &curves,
+        vec![],
+    );
+    emit(&fig, figure::boundary_csv(&vary.label(), unit, &curves), o)
+}
+
+fn cmd_speed_sweep(
+    m: &Model,
+    p: &ParamArgs,
+    speeds: &str,
+    points: &str,
+    o: &OutArgs,
+) -> Result<String, Error> {
+    check_out(o)?;
+    let n = points_arg(points)?;
+    let (lo, hi) = speed::parse_range(speeds)?;
+    let set_names: Vec<Option<String>> = match &p.set {
+        Some(s) => s.split(',').map(|x| Some(x.trim().to_string())).collect(),
+        None => vec![None],
+    };
+    let mut sets = Vec::new();
+    for s in &set_names {
+        let mut q = p.clone();
+        q.set = s.clone();
+        sets.push(values(m, &q)?);
+    }
+    let names: Vec<String> = sets.iter().map(describe_values).collect();
+    let grid = sweep::speed_grid(lo, hi, n);
+    let modes = sweep::least_damped(m, &sets, &grid, "speed-sweep")?;
+    let fig = figure::speed_sweep_figure(
+        &format!(
+            "{}: least-damped mode against speed, {:.1}..{:.1} mph",
+            m.name,
+            fps_to_mph(lo),
+            fps_to_mph(hi)
+        ),
+        &format!("{n} speeds; at each, the oscillatory mode with the smallest damping ratio"),
+        &names,
+        &grid,
+        &modes,
+    );
+    emit(&fig, figure::speed_sweep_csv(&names, &grid, &modes), o)
+}
+
+fn cmd_mode_shape(
+    m: &Model,
+    p: &ParamArgs,
+    sp: &str,
+    which: &str,
+    o: &OutArgs,
+) -> Result<String, Error> {
+    check_out(o)?;
+    let v = values(m, p)?;
+    let fps = speed::parse(sp)?;
+    let ms = analysis::modes(m, &v, fps)?;
+    let k = which
+        .trim()
+        .parse::<usize>()
+        .ok()
+        .filter(|k| (1..=ms.len()).contains(k))
+        .ok_or_else(|| {
+            Error::new(format!(
+                "malformed --mode `{which}` (expected 1 to {}, in `eig`'s order)",
+                ms.len()
+            ))
+        })?;
+    let md = &ms[k - 1];
+    let what = match md.kind {
+        ModeKind::Oscillatory => format!(
+            "{:.3} Hz, ζ = {:.4}",
+            md.frequency_hz.unwrap_or(0.0),
+            md.damping_ratio.unwrap_or(0.0)
+        ),
+        _ => format!("real eigenvalue {:.4}", md.re),
+    };
+    let fig = figure::mode_figure(
+        &format!(
+            "{} with {} at {:.2} mph: mode {k} ({what})",
+            m.name,
+            describe_values(&v),
+            fps_to_mph(fps)
+        ),
+        &format!(
+            "Phases relative to {}; bodies grouped by coordinate name, coordinates as the model defines them",
+            md.reference
+        ),
+        m,
+        md,
+    );
+    emit(&fig, figure::mode_csv(m, md), o)
 }
 
 fn values(m: &Model, p: &ParamArgs) -> Result<Values, Error> {
@@ -519,7 +946,62 @@ fn run(cli: Cli) -> Result<String, Error> {
             speeds,
             json,
         } => cmd_critical(model::find(&model)?, &p, &speeds, json),
-        Command::Reproduce { json } => reproduce::run(json),
+        Command::Reproduce { json, figures } => match figures {
+            Some(dir) => figures::write_all(&dir),
+            None => reproduce::run(json),
+        },
+        Command::Locus {
+            model,
+            p,
+            speeds,
+            vary,
+            speed,
+            family,
+            points,
+            max_freq,
+            o,
+        } => cmd_locus(
+            model::find(&model)?,
+            &p,
+            &speeds,
+            &vary,
+            &speed,
+            &family,
+            &points,
+            &max_freq,
+            &o,
+        ),
+        Command::Boundary {
+            model,
+            p,
+            vary,
+            family,
+            speeds,
+            points,
+            o,
+        } => cmd_boundary(
+            model::find(&model)?,
+            &p,
+            &vary,
+            &family,
+            &speeds,
+            &points,
+            &o,
+        ),
+        Command::SpeedSweep {
+            model,
+            p,
+            speeds,
+            points,
+            o,
+        } => cmd_speed_sweep(model::find(&model)?, &p, &speeds, &points, &o),
+        Command::ModeShape {
+            model,
+            p,
+            speed,
+            mode,
+            o,
+        } => cmd_mode_shape(model::find(&model)?, &p, &speed, &mode, &o),
     }
 }
 
@@ -548,7 +1030,7 @@ fn main() -> ExitCode {
                 }
                 clap::error::ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
                 | clap::error::ErrorKind::MissingSubcommand => {
-                    "a command is required (models, params, matrices, eig, critical, reproduce)"
+                    "a command is required (models, params, matrices, eig, critical, reproduce, locus, boundary, speed-sweep, mode-shape)"
                         .to_string()
                 }
                 _ => first.to_string(),

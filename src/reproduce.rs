@@ -64,6 +64,45 @@ pub struct Case {
 /// which is Table 3.1's nominal k_ax.
 pub const K_AX0: f64 = 2.26e6;
 
+/// Chapter 3's models and set: the torsionally flexible and the rigid wheelset, Table 3.1.
+pub const WHEELSET: &str = "wheelset_3dof";
+pub const RIGID_WHEELSET: &str = "wheelset_2dof";
+pub const WHEELSET_SET: &str = "table_3_1";
+/// The speed range (mph) of Chapter 3's critical-speed searches.
+pub const WHEELSET_SPEEDS_MPH: (f64, f64) = (1.0, 600.0);
+/// Figure 3.5: the k_AX/k_AX0 values of its loci and its speed range (loci start at 25 mph).
+pub const FIGURE_3_5_RATIOS: [f64; 5] = [0.0015, 0.070, 0.088, 0.15, 1.0];
+pub const FIGURE_3_5_SPEEDS_MPH: (f64, f64) = (25.0, 300.0);
+
+/// Chapter 4's model, and Table 4.2's truck types: (case id, set, name, V_c mph, f_c Hz).
+pub const TRUCK_MODEL: &str = "half_car_11dof";
+pub const TABLE_4_2: [(&str, &str, &str, f64, f64); 4] = [
+    (
+        "4.table-4.2-rbt",
+        "rbt",
+        "roller bearing truck (RBT)",
+        83.2,
+        1.67,
+    ),
+    (
+        "4.table-4.2-pbt",
+        "pbt",
+        "plain bearing truck (PBT)",
+        76.4,
+        1.49,
+    ),
+    ("4.table-4.2-pt", "pt", "passenger truck (PT)", 87.0, 1.75),
+    (
+        "4.table-4.2-mft",
+        "mft",
+        "modified freight truck (MFT)",
+        93.2,
+        2.08,
+    ),
+];
+/// The upper end (mph) of Chapter 4's critical-speed searches, from 1 mph.
+pub const TRUCK_MAX_MPH: f64 = 200.0;
+
 fn stability(
     model_name: &str,
     set: &str,
@@ -77,7 +116,13 @@ fn stability(
 }
 
 fn critical_fps(model_name: &str, overrides: &[Override]) -> Result<(f64, f64), Error> {
-    let st = stability(model_name, "table_3_1", overrides, 1.0, 600.0)?;
+    let st = stability(
+        model_name,
+        WHEELSET_SET,
+        overrides,
+        WHEELSET_SPEEDS_MPH.0,
+        WHEELSET_SPEEDS_MPH.1,
+    )?;
     let c = st
         .critical()
         .ok_or_else(|| Error::new(format!("{model_name}: no critical speed in 1..600 mph")))?;
@@ -265,8 +310,10 @@ pub fn chapter3() -> Result<Vec<Case>, Error> {
         ("3.spin-1.0", 1.0, "none: spin mode always stable", vec![]),
     ];
     for (id, ratio, report, expect) in spin_cases {
-        let (text, spin) = crossings_text("wheelset_3dof", ratio, 25.0, 300.0)?;
-        let (text_h, _) = crossings_text("wheelset_3dof/c21_delta1", ratio, 25.0, 300.0)?;
+        debug_assert!(FIGURE_3_5_RATIOS.contains(&ratio));
+        let (lo, hi) = FIGURE_3_5_SPEEDS_MPH;
+        let (text, spin) = crossings_text("wheelset_3dof", ratio, lo, hi)?;
+        let (text_h, _) = crossings_text("wheelset_3dof/c21_delta1", ratio, lo, hi)?;
         let matches = spin.len() == expect.len()
             && spin
                 .iter()
@@ -372,33 +419,10 @@ fn wrap_deg(x: f64) -> f64 {
 pub fn chapter4() -> Result<Vec<Case>, Error> {
     let mut cases = Vec::new();
     let rigid_axle = scale_overrides(&[("k_ax", RIGID_AXLE)]);
-    let table42: [(&'static str, &str, &str, f64, f64); 4] = [
-        (
-            "4.table-4.2-rbt",
-            "rbt",
-            "roller bearing truck (RBT)",
-            83.2,
-            1.67,
-        ),
-        (
-            "4.table-4.2-pbt",
-            "pbt",
-            "plain bearing truck (PBT)",
-            76.4,
-            1.49,
-        ),
-        ("4.table-4.2-pt", "pt", "passenger truck (PT)", 87.0, 1.75),
-        (
-            "4.table-4.2-mft",
-            "mft",
-            "modified freight truck (MFT)",
-            93.2,
-            2.08,
-        ),
-    ];
+    let table42 = TABLE_4_2;
     let within = |c: &Option<(f64, f64, Option<analysis::Mode>)>, v: f64, f: f64| matches!(c, Some((cv, cf, Some(_))) if (cv - v).abs() <= 1.0 && (cf - f).abs() <= 0.03);
     for (id, set, name, rv, rf) in table42 {
-        let ours = critical_of("half_car_11dof", set, &[], 200.0)?;
+        let ours = critical_of(TRUCK_MODEL, set, &[], TRUCK_MAX_MPH)?;
         let rigid = critical_of("half_car_11dof", set, &rigid_axle, 200.0)?;
         let cons = critical_of("half_car_11dof/consistent", set, &[], 200.0)?;
         let c21 = critical_of("half_car_11dof/c21_delta1", set, &[], 200.0)?;

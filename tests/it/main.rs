@@ -5,6 +5,7 @@ mod chapter4;
 mod chapter5;
 mod cli;
 mod diagnostics;
+mod figures;
 mod generator;
 mod invariants;
 mod table_a1;

@@ -1,0 +1,369 @@
+//! The report's figure set for `railstab reproduce --figures DIR`: Figures 3.3-3.6,
+//! 4.10 and Table 4.2's mode shapes, each as SVG, PNG and CSV, and an index.html
+//! that shows each figure with the report's numbers (the `reproduce` cases that
+//! cite it) beside it. Which model, set and values reproduce which figure is
+//! `reproduce`'s knowledge (its constants); this module only draws them.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use crate::Error;
+use crate::analysis;
+use crate::figure::{self, LocusCurve, StepAxis};
+use crate::model;
+use crate::params::{self, Override};
+use crate::plot::{Mark, Series};
+use crate::reproduce::{
+    self, FIGURE_3_5_RATIOS, FIGURE_3_5_SPEEDS_MPH, RIGID_WHEELSET, TABLE_4_2, TRUCK_MAX_MPH,
+    TRUCK_MODEL, WHEELSET, WHEELSET_SET, WHEELSET_SPEEDS_MPH,
+};
+use crate::speed::{fps_to_mph, mph_to_fps};
+use crate::sweep::{self, Family, Vary};
+
+/// One figure written: the files and what the report says about it.
+pub struct Written {
+    pub id: String,
+    pub title: String,
+    pub files: Vec<String>,
+    /// Words under the figure in index.html: what was computed and how.
+    pub about: String,
+    /// The report's references this figure reproduces (matched against the cases).
+    pub references: Vec<&'static str>,
+}
+
+/// The k_ax sweep of Figures 3.3, 3.4 and 3.6: k_AX/k_AX0 from 0.001 to 10, logarithmic.
+fn kax_sweep() -> Vary {
+    Vary {
+        name: "k_ax".into(),
+        ratio: true,
+        lo: 0.001,
+        hi: 10.0,
+        log: true,
+    }
+}
+
+const KAX_LABEL: &str =
+    "nondimensional axle torsional stiffness, k_AX/k_AX0 (k_AX0 = 2.26e6 lb·ft/rad)";
+
+fn fig_3_3_4(dir: &Path, id: &str, number: &str, mph: f64) -> Result<Written, Error> {
+    let m = model::find(WHEELSET)?;
+    let v = params::resolve(m, Some(WHEELSET_SET), &[])?;
+    let vary = kax_sweep();
+    let xs = vary.points(81);
+    let locus = sweep::locus_param(m, &v, &vary, &xs, mph_to_fps(mph), id)?;
+    let curves = vec![LocusCurve {
+        name: format!("V = {mph} mph"),
+        locus,
+    }];
+    let axis = StepAxis {
+        column: "k_ax/k_ax0".into(),
+        convert: |x| x,
+        unit: String::new(),
+    };
+    let title = format!(
+        "Figure {number}: wheelset oscillatory modes against k_AX/k_AX0 at V = {mph} mph ({WHEELSET}, {WHEELSET_SET})"
+    );
+    let fig = figure::locus_figure(
+        &title,
+        "Branches tracked by eigenvector continuity; labels: k_AX/k_AX0 at the ends (0.001 and 10). Eigenvalues with Im s > 0 shown.",
+        &curves,
+        &axis,
+        None,
+    );
+    let files = figure::write_figure(dir, id, &fig, &figure::locus_csv(&curves, &axis, m))?;
+    Ok(Written {
+        id: id.into(),
+        title,
+        files,
+        about: format!(
+            "k_AX/k_AX0 from 0.001 to 10 (81 points, logarithmic) at {mph} mph; Table 3.1 otherwise."
+        ),
+        references: vec![if number == "3.3" {
+            "Figure 3.3"
+        } else {
+            "Figure 3.4"
+        }],
+    })
+}
+
+fn fig_3_5(dir: &Path) -> Result<Written, Error> {
+    let m = model::find(WHEELSET)?;
+    let base = params::resolve(m, Some(WHEELSET_SET), &[])?;
+    let (lo, hi) = FIGURE_3_5_SPEEDS_MPH;
+    let speeds = sweep::speed_grid(mph_to_fps(lo), mph_to_fps(hi), 111);
+    let fam = Family {
+        name: "k_ax".into(),
+        ratio: true,
+        values: FIGURE_3_5_RATIOS.to_vec(),
+    };
+    let mut curves = Vec::new();
+    for r in &fam.values {
+        let v = sweep::with_overrides(m, &base, &[fam.override_at(*r)])?;
+        curves.push(LocusCurve {
+            name: fam.describe(*r),
+            locus: sweep::locus_speed(m, &v, &speeds, "fig_3_5")?,
+        });
+    }
+    let axis = StepAxis {
+        column: "speed_mph".into(),
+        convert: fps_to_mph,
+        unit: "mph".into(),
+    };
+    let title = format!(
+        "Figure 3.5: wheelset oscillatory modes against speed, {lo}..{hi} mph ({WHEELSET}, {WHEELSET_SET})"
+    );
+    let fig = figure::locus_figure(
+        &title,
+        "One colour per k_AX/k_AX0; the hunting modes (low frequency) and spin modes (high); labels: speed at each branch's ends.",
+        &curves,
+        &axis,
+        None,
+    );
+    let files = figure::write_figure(dir, "fig_3_5", &fig, &figure::locus_csv(&curves, &axis, m))?;
+    Ok(Written {
+        id: "fig_3_5".into(),
+        title,
+        files,
+        about: format!(
+            "Speeds {lo} to {hi} mph (111 points) for k_AX/k_AX0 = {}.",
+            FIGURE_3_5_RATIOS.map(|r| r.to_string()).join(", ")
+        ),
+        references: vec!["Figure 3.5"],
+    })
+}
+
+/// Figure 3.6's sweep points: k_AX/k_AX0 from 0.001 to 10.
+pub const FIGURE_3_6_POINTS: usize = 61;
+
+fn fig_3_6(dir: &Path) -> Result<Written, Error> {
+    let m = model::find(WHEELSET)?;
+    let v = params::resolve(m, Some(WHEELSET_SET), &[])?;
+    let vary = kax_sweep();
+    let xs = vary.points(FIGURE_3_6_POINTS);
+    let (lo, hi) = WHEELSET_SPEEDS_MPH;
+    let curve = sweep::boundary(
+        m,
+        &v,
+        &vary,
+        &xs,
+        None,
+        (mph_to_fps(lo), mph_to_fps(hi)),
+        "fig_3_6",
+    )?
+    .remove(0);
+    let rigid_m = model::find(RIGID_WHEELSET)?;
+    let rigid_v = params::resolve(rigid_m, Some(WHEELSET_SET), &[])?;
+    let rigid = analysis::stability(rigid_m, &rigid_v, mph_to_fps(lo), mph_to_fps(hi))?;
+    let mut extra = Vec::new();
+    let mut about_rigid = String::new();
+    if let Some(c) = rigid.critical() {
+        let r = fps_to_mph(c.speed_fps);
+        extra.push(Series {
+            name: Some(format!("rigid wheelset ({RIGID_WHEELSET}): {r:.1} mph")),
+            points: vec![(vary.lo, r), (vary.hi, r)],
+            mark: Mark::Dashed,
+            color: 6,
+        });
+        about_rigid =
+            format!(" The dashed line is the rigid wheelset's critical speed, {r:.2} mph.");
+    }
+    let curves = vec![(format!("{WHEELSET}: crossing speeds"), curve)];
+    let title = format!(
+        "Figure 3.6: stability boundary of the wheelset against axle torsional stiffness ({WHEELSET}, {WHEELSET_SET})"
+    );
+    let fig = figure::boundary_figure(
+        &title,
+        &format!(
+            "Speeds where an eigenvalue's real part changes sign, {lo}..{hi} mph; shaded: unstable."
+        ),
+        KAX_LABEL,
+        true,
+        &curves,
+        extra,
+    );
+    let unit = m.parameters[m.parameter_index("k_ax").expect("k_ax")].unit;
+    let files = figure::write_figure(
+        dir,
+        "fig_3_6",
+        &fig,
+        &figure::boundary_csv("k_ax/k_ax0", unit, &curves),
+    )?;
+    Ok(Written {
+        id: "fig_3_6".into(),
+        title,
+        files,
+        about: format!(
+            "{FIGURE_3_6_POINTS} values of k_AX/k_AX0 from 0.001 to 10 (logarithmic), each a full crossing search over {lo}..{hi} mph as `railstab critical` does it.{about_rigid}"
+        ),
+        references: vec!["Figure 3.6", "p. 60"],
+    })
+}
+
+fn fig_4_10(dir: &Path) -> Result<Written, Error> {
+    let m = model::find(TRUCK_MODEL)?;
+    let order = ["mft", "rbt", "pbt", "pt"];
+    let mut sets = Vec::new();
+    let mut names = Vec::new();
+    for s in order {
+        let (_, _, name, vc, fc) = TABLE_4_2
+            .iter()
+            .find(|t| t.1 == s)
+            .copied()
+            .ok_or_else(|| Error::new(format!("Table 4.2 has no set {s}")))?;
+        sets.push(params::resolve(m, Some(s), &[])?);
+        names.push(format!("{name}; report {vc} mph, {fc} Hz"));
+    }
+    let speeds = sweep::speed_grid(mph_to_fps(1.0), mph_to_fps(100.0), 100);
+    let modes = sweep::least_damped(m, &sets, &speeds, "fig_4_10")?;
+    let title = format!(
+        "Figure 4.10: frequency and damping ratio of the least-damped mode against speed ({TRUCK_MODEL})"
+    );
+    let fig = figure::speed_sweep_figure(
+        &title,
+        "Truck types of Tables 4.1-4.3 as printed (k_AX of Table 4.1); the least-damped oscillatory mode at each speed.",
+        &names,
+        &speeds,
+        &modes,
+    );
+    let files = figure::write_figure(
+        dir,
+        "fig_4_10",
+        &fig,
+        &figure::speed_sweep_csv(&names, &speeds, &modes),
+    )?;
+    Ok(Written {
+        id: "fig_4_10".into(),
+        title,
+        files,
+        about: "1 to 100 mph, 100 points; sets mft, rbt, pbt, pt.".into(),
+        references: vec!["Figure 4.10", "Table 4.2"],
+    })
+}
+
+fn table_4_2(dir: &Path) -> Result<Vec<Written>, Error> {
+    let m = model::find(TRUCK_MODEL)?;
+    let mut out = Vec::new();
+    for (_, set, name, vc, fc) in TABLE_4_2 {
+        let v = params::resolve(m, Some(set), &[])?;
+        let st = analysis::stability(m, &v, mph_to_fps(1.0), mph_to_fps(TRUCK_MAX_MPH))?;
+        let Some(c) = st.critical() else {
+            continue;
+        };
+        let id = format!("table_4_2_{set}");
+        let title = format!(
+            "Table 4.2, {name}: hunting mode at the critical speed {:.2} mph, {:.3} Hz (report: {vc} mph, {fc} Hz)",
+            fps_to_mph(c.speed_fps),
+            c.frequency_hz
+        );
+        let fig = figure::mode_figure(
+            &title,
+            &format!(
+                "{TRUCK_MODEL} with {set}; phases relative to {}. Bodies grouped by coordinate name; coordinates as the model defines them (wheelsets relative to the truck).",
+                c.mode.reference
+            ),
+            m,
+            &c.mode,
+        );
+        let files = figure::write_figure(dir, &id, &fig, &figure::mode_csv(m, &c.mode))?;
+        out.push(Written {
+            id,
+            title,
+            files,
+            about: format!(
+                "Critical speed from a crossing search over 1..{TRUCK_MAX_MPH} mph; the mode of the crossing."
+            ),
+            references: vec!["Table 4.2", "p. 99"],
+        });
+    }
+    Ok(out)
+}
+
+fn html_escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+fn index_html(written: &[Written], cases: &[reproduce::Case]) -> String {
+    let mut o = String::from(
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>railstab: the report's figures</title>\n<style>\nbody { font-family: sans-serif; margin: 2em; max-width: 1500px; }\nsection { display: flex; gap: 2em; margin-bottom: 3em; border-top: 1px solid #ccc; padding-top: 1em; }\nsection img { width: 900px; max-width: 60vw; border: 1px solid #ddd; }\ntable { border-collapse: collapse; font-size: 90%; }\ntd, th { border: 1px solid #ccc; padding: 0.3em 0.5em; vertical-align: top; text-align: left; }\n</style>\n</head>\n<body>\n<h1>Figures of FRA/ORD-77/36 reproduced by railstab</h1>\n<p>Each figure is computed from the built-in models and parameter sets (nothing tuned); beside it the report's numbers for the cases it shows, from <code>railstab reproduce</code>. Files: SVG (shown), PNG and CSV (the data).</p>\n",
+    );
+    for w in written {
+        let _ = writeln!(o, "<section id=\"{}\">", html_escape(&w.id));
+        let svg = w.files.iter().find(|f| f.ends_with(".svg"));
+        if let Some(svg) = svg {
+            let _ = writeln!(
+                o,
+                "<div><img src=\"{}\" alt=\"{}\"></div>",
+                html_escape(svg),
+                html_escape(&w.title)
+            );
+        }
+        let _ = writeln!(o, "<div>\n<h2>{}</h2>", html_escape(&w.title));
+        let _ = writeln!(o, "<p>{}</p>", html_escape(&w.about));
+        let links: Vec<String> = w
+            .files
+            .iter()
+            .map(|f| format!("<a href=\"{0}\">{0}</a>", html_escape(f)))
+            .collect();
+        let _ = writeln!(o, "<p>{}</p>", links.join(" · "));
+        let rel: Vec<&reproduce::Case> = cases
+            .iter()
+            .filter(|c| w.references.iter().any(|r| c.reference.contains(r)))
+            .collect();
+        if !rel.is_empty() {
+            o.push_str(
+                "<table>\n<tr><th>case</th><th>report</th><th>railstab</th><th>verdict</th></tr>\n",
+            );
+            for c in rel {
+                let _ = writeln!(
+                    o,
+                    "<tr><td>{} ({})</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+                    html_escape(&c.quantity),
+                    html_escape(c.reference),
+                    html_escape(&c.report),
+                    html_escape(&c.ours),
+                    html_escape(c.verdict.as_str())
+                );
+            }
+            o.push_str("</table>\n");
+        }
+        o.push_str("</div>\n</section>\n");
+    }
+    o.push_str("</body>\n</html>\n");
+    o
+}
+
+/// Writes the figure set into `dir` (created if missing) and returns the list of
+/// files written, one per line.
+pub fn write_all(dir: &Path) -> Result<String, Error> {
+    std::fs::create_dir_all(dir)
+        .map_err(|e| Error::new(format!("cannot create `{}`: {e}", dir.display())))?;
+    let mut written = vec![
+        fig_3_3_4(dir, "fig_3_3", "3.3", 100.0)?,
+        fig_3_3_4(dir, "fig_3_4", "3.4", 300.0)?,
+        fig_3_5(dir)?,
+        fig_3_6(dir)?,
+        fig_4_10(dir)?,
+    ];
+    written.extend(table_4_2(dir)?);
+    let cases = reproduce::all_cases()?;
+    crate::plot::write_atomic(
+        &dir.join("index.html"),
+        index_html(&written, &cases).as_bytes(),
+    )?;
+    let mut o = String::new();
+    for w in &written {
+        for f in &w.files {
+            let _ = writeln!(o, "{}", dir.join(f).display());
+        }
+    }
+    let _ = writeln!(o, "{}", dir.join("index.html").display());
+    Ok(o)
+}
+
+/// The override a figure's k_ax ratio means (for tests and callers that check a CSV).
+pub fn kax_override(ratio: f64) -> Override {
+    Override::Scale("k_ax".into(), ratio)
+}

@@ -1,0 +1,441 @@
+//! Figures: `reproduce --figures`, `locus`, `boundary`, `speed-sweep`, `mode-shape`.
+//! The data beside Figure 3.6 is what `analysis::stability` and `critical` give;
+//! mode tracking follows eigenvectors; output is byte-identical run to run and
+//! written atomically; bad sweep arguments give one line naming the value.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::OnceLock;
+
+use railstab::analysis;
+use railstab::model;
+use railstab::params::{self, Override};
+use railstab::plot;
+use railstab::reproduce::{WHEELSET, WHEELSET_SET, WHEELSET_SPEEDS_MPH};
+use railstab::speed::mph_to_fps;
+use railstab::track::{self, Candidate};
+
+fn run(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_railstab"))
+        .args(args)
+        .output()
+        .expect("run railstab");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
+}
+
+fn write_figures(name: &str) -> PathBuf {
+    let dir = crate::scratch(name);
+    let out = dir.join("out");
+    let (code, stdout, err) = run(&["reproduce", "--figures", out.to_str().expect("utf-8")]);
+    assert_eq!(code, 0, "{err}");
+    assert!(stdout.contains("index.html"), "{stdout}");
+    out
+}
+
+/// The figure set, written once for the tests that read it.
+fn figures() -> &'static Path {
+    static DIR: OnceLock<PathBuf> = OnceLock::new();
+    DIR.get_or_init(|| write_figures("figures-a"))
+}
+
+fn files(dir: &Path) -> BTreeMap<String, Vec<u8>> {
+    std::fs::read_dir(dir)
+        .expect("read dir")
+        .map(|e| {
+            let p = e.expect("entry").path();
+            (
+                p.file_name().expect("name").to_string_lossy().into_owned(),
+                std::fs::read(&p).expect("read"),
+            )
+        })
+        .collect()
+}
+
+fn csv(text: &str) -> Vec<BTreeMap<String, String>> {
+    let mut lines = text.lines();
+    let head: Vec<String> = lines
+        .next()
+        .expect("header")
+        .split(',')
+        .map(String::from)
+        .collect();
+    lines
+        .map(|l| {
+            head.iter()
+                .cloned()
+                .zip(l.split(',').map(String::from))
+                .collect()
+        })
+        .collect()
+}
+
+#[test]
+fn reproduce_figures_writes_the_set_and_an_index() {
+    let dir = figures();
+    let fs = files(dir);
+    for stem in [
+        "fig_3_3",
+        "fig_3_4",
+        "fig_3_5",
+        "fig_3_6",
+        "fig_4_10",
+        "table_4_2_rbt",
+        "table_4_2_pbt",
+        "table_4_2_pt",
+        "table_4_2_mft",
+    ] {
+        for ext in ["svg", "png", "csv"] {
+            let f = format!("{stem}.{ext}");
+            assert!(fs.contains_key(&f), "{f} missing");
+        }
+        assert!(
+            fs[&format!("{stem}.svg")].starts_with(b"<svg"),
+            "{stem}.svg"
+        );
+        assert_eq!(&fs[&format!("{stem}.png")][1..4], b"PNG", "{stem}.png");
+    }
+    let index = String::from_utf8(fs["index.html"].clone()).expect("utf-8");
+    assert!(index.starts_with("<!DOCTYPE html>") && index.trim_end().ends_with("</html>"));
+    for f in fs.keys().filter(|f| f.ends_with(".svg")) {
+        assert!(
+            index.contains(&format!("<img src=\"{f}\"")),
+            "{f} not shown"
+        );
+    }
+    // The report's numbers beside the figures: Table 4.2's RBT and Figure 3.6's bound.
+    assert!(index.contains("83.2 mph, 1.67 Hz"), "Table 4.2 numbers");
+    assert!(index.contains("less than 1 % above"), "Figure 3.6 numbers");
+    // No temporary file left, no absolute path in any output.
+    for (name, bytes) in &fs {
+        assert!(!name.starts_with('.'), "{name} left behind");
+        let text = String::from_utf8_lossy(bytes);
+        assert!(
+            !text.contains(crate::root().to_str().expect("utf-8")),
+            "{name} holds an absolute path"
+        );
+    }
+}
+
+#[test]
+fn reproduce_figures_is_byte_identical_run_to_run() {
+    let a = files(figures());
+    let b = files(&write_figures("figures-b"));
+    assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>());
+    for (name, bytes) in &a {
+        assert!(*bytes == b[name], "{name} differs between runs");
+    }
+}
+
+#[test]
+fn figure_3_6_csv_holds_the_crossing_speeds_of_stability_and_critical() {
+    let text = std::fs::read_to_string(figures().join("fig_3_6.csv")).expect("csv");
+    let rows = csv(&text);
+    let m = model::find(WHEELSET).expect("model");
+    let (lo, hi) = WHEELSET_SPEEDS_MPH;
+    let mut by_ratio: BTreeMap<String, Vec<&BTreeMap<String, String>>> = BTreeMap::new();
+    for r in &rows {
+        by_ratio.entry(r["k_ax/k_ax0"].clone()).or_default().push(r);
+    }
+    assert!(by_ratio.len() >= 50, "{} points", by_ratio.len());
+    let mut crossings = 0;
+    for (ratio, rs) in &by_ratio {
+        let x: f64 = ratio.parse().expect("ratio");
+        let v = params::resolve(m, Some(WHEELSET_SET), &[Override::Scale("k_ax".into(), x)])
+            .expect("values");
+        let st = analysis::stability(m, &v, mph_to_fps(lo), mph_to_fps(hi)).expect("stability");
+        let ours: Vec<f64> = rs
+            .iter()
+            .filter(|r| !r["speed_mph"].is_empty())
+            .map(|r| r["speed_mph"].parse().expect("speed"))
+            .collect();
+        let theirs: Vec<f64> = st
+            .crossings
+            .iter()
+            .map(|c| railstab::speed::fps_to_mph(c.speed_fps))
+            .collect();
+        assert_eq!(ours, theirs, "k_ax/k_ax0 = {ratio}");
+        let dirs: Vec<&str> = rs
+            .iter()
+            .filter(|r| !r["direction"].is_empty())
+            .map(|r| r["direction"].as_str())
+            .collect();
+        let want: Vec<&str> = st.crossings.iter().map(|c| c.direction.as_str()).collect();
+        assert_eq!(dirs, want, "k_ax/k_ax0 = {ratio}");
+        crossings += ours.len();
+    }
+    assert!(crossings >= 50, "{crossings} crossings");
+    // And `critical` on the command line reports the same speeds (the nominal point
+    // and the stiffest).
+    for ratio in ["1", "10"] {
+        let (code, out, err) = run(&[
+            "critical",
+            WHEELSET,
+            "--params",
+            WHEELSET_SET,
+            "--scale",
+            &format!("k_ax={ratio}"),
+            "--speeds",
+            &format!("{lo}..{hi}mph"),
+            "--json",
+        ]);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+        let cli: Vec<f64> = v["crossings"]
+            .as_array()
+            .expect("crossings")
+            .iter()
+            .map(|c| c["speed_mph"].as_f64().expect("mph"))
+            .collect();
+        let csv_speeds: Vec<f64> = by_ratio[ratio]
+            .iter()
+            .filter(|r| !r["speed_mph"].is_empty())
+            .map(|r| r["speed_mph"].parse().expect("speed"))
+            .collect();
+        assert!(!cli.is_empty());
+        assert_eq!(cli, csv_speeds, "k_ax/k_ax0 = {ratio}");
+    }
+}
+
+#[test]
+fn tracking_follows_the_eigenvector_where_eigenvalues_pass_close() {
+    // Two modes whose eigenvalues pass within 0.01 of each other between steps 1 and
+    // 2: sorted by frequency (or matched to the nearest eigenvalue) the branches
+    // would swap modes; by eigenvector each stays with its own shape.
+    let a = [(1.0, 0.0), (0.1, 0.05), (0.0, 0.0)];
+    let b = [(0.05, 0.0), (0.0, 0.1), (1.0, 0.2)];
+    let step = |fa: f64, fb: f64, swap: bool| {
+        let ca = Candidate {
+            re: -1.0,
+            im: fa,
+            vector: a.iter().map(|z| (z.0 * 2.0, z.1 * 2.0)).collect(),
+        };
+        let cb = Candidate {
+            re: -1.0,
+            im: fb,
+            vector: b.iter().map(|z| (-z.1, z.0)).collect(), // i · b: phase-free
+        };
+        if swap { vec![cb, ca] } else { vec![ca, cb] }
+    };
+    let steps = vec![
+        step(10.0, 12.0, false),
+        step(10.995, 11.005, false),
+        step(11.005, 10.995, true),
+        step(12.0, 10.0, true),
+    ];
+    let branches = track::track(&steps, &[1.0, 1.0, 1.0]);
+    assert_eq!(branches.len(), 2, "{branches:?}");
+    for br in &branches {
+        assert_eq!(br.start, 0);
+        let shapes: Vec<&Vec<(f64, f64)>> = br.steps().map(|(k, i)| &steps[k][i].vector).collect();
+        for w in shapes.windows(2) {
+            assert!(track::similarity(w[0], w[1], &[1.0, 1.0, 1.0]) > 0.999);
+        }
+    }
+    // The branch that starts with the lower eigenvalue (mode a) ends with the higher.
+    let first = branches.iter().find(|b| b.indices[0] == 0).expect("mode a");
+    let (k, i) = first.steps().last().expect("last");
+    assert_eq!(steps[k][i].im, 12.0);
+}
+
+#[test]
+fn locus_tracks_every_step_of_the_wheelset() {
+    // Figure 3.5's nominal wheelset: its two oscillatory modes are tracked over the
+    // whole speed range, each a single branch with continuous shapes.
+    let (code, out, err) = run(&[
+        "locus",
+        WHEELSET,
+        "--params",
+        WHEELSET_SET,
+        "--speeds",
+        "25..300mph",
+        "--points",
+        "56",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let rows = csv(&out);
+    let mut per_branch: BTreeMap<String, usize> = BTreeMap::new();
+    for r in rows.iter().filter(|r| r["kind"] == "oscillatory") {
+        *per_branch.entry(r["branch"].clone()).or_default() += 1;
+    }
+    let full = per_branch.values().filter(|n| **n == 56).count();
+    assert!(full >= 2, "{per_branch:?}");
+}
+
+#[test]
+fn boundary_family_and_speed_sweep_and_mode_shape_write_their_files() {
+    let dir = crate::scratch("figures-cli");
+    let p = |f: &str| dir.join(f).to_str().expect("utf-8").to_string();
+    let (code, out, err) = run(&[
+        "boundary",
+        "wheelset_2dof",
+        "--params",
+        WHEELSET_SET,
+        "--vary",
+        "k_psi=0..2e6",
+        "--family",
+        "lambda1=0.033,0.05,0.1",
+        "--speeds",
+        "1..400mph",
+        "--points",
+        "5",
+        "--out",
+        &p("b.svg"),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.starts_with("wrote "), "{out}");
+    let rows = csv(&std::fs::read_to_string(dir.join("b.csv")).expect("csv"));
+    let curves: std::collections::BTreeSet<&str> =
+        rows.iter().map(|r| r["curve"].as_str()).collect();
+    assert_eq!(curves.len(), 3, "{curves:?}");
+    assert!(
+        std::fs::read(dir.join("b.svg"))
+            .expect("svg")
+            .starts_with(b"<svg")
+    );
+
+    let (code, _, err) = run(&[
+        "speed-sweep",
+        "half_car_11dof",
+        "--params",
+        "rbt,pbt",
+        "--speeds",
+        "10..100",
+        "--points",
+        "10",
+        "--out",
+        &p("s.png"),
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("s.json")).expect("json"))
+            .expect("json");
+    assert_eq!(v["rows"].as_array().expect("rows").len(), 20);
+    assert_eq!(
+        &std::fs::read(dir.join("s.png")).expect("png")[1..4],
+        b"PNG"
+    );
+
+    let (code, _, err) = run(&[
+        "mode-shape",
+        "half_car_11dof",
+        "--params",
+        "rbt",
+        "--speed",
+        "80",
+        "--out",
+        &p("m.svg"),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let rows = csv(&std::fs::read_to_string(dir.join("m.csv")).expect("csv"));
+    assert_eq!(rows.len(), 11);
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .expect("dir")
+        .map(|e| e.expect("e").file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with('.'))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+}
+
+#[test]
+fn bad_sweep_arguments_are_one_line_naming_the_value() {
+    let cases: &[(&[&str], &str)] = &[
+        (&["boundary", WHEELSET, "--vary", "k_ax*=10..1"], "10..1"),
+        (&["boundary", WHEELSET, "--vary", "k_ax*=0..1:log"], "0..1"),
+        (&["boundary", WHEELSET, "--vary", "k_ax*=1..x"], "x"),
+        (&["boundary", WHEELSET, "--vary", "k_ax"], "k_ax"),
+        (
+            &["boundary", WHEELSET, "--vary", "k_ax=1..2:cubic"],
+            "cubic",
+        ),
+        (&["boundary", WHEELSET, "--vary", "nope*=1..2"], "nope"),
+        (
+            &[
+                "boundary",
+                WHEELSET,
+                "--vary",
+                "k_ax*=1..2",
+                "--family",
+                "lambda1=0.1,,2",
+            ],
+            "lambda1=0.1,,2",
+        ),
+        (
+            &[
+                "boundary",
+                WHEELSET,
+                "--vary",
+                "k_ax*=1..2",
+                "--family",
+                "zeta9=1",
+            ],
+            "zeta9",
+        ),
+        (
+            &[
+                "boundary",
+                WHEELSET,
+                "--vary",
+                "k_ax*=1..2",
+                "--speeds",
+                "300..20mph",
+            ],
+            "300..20mph",
+        ),
+        (&["locus", WHEELSET, "--speeds", "fast..300"], "fast"),
+        (&["locus", WHEELSET, "--points", "1"], "1"),
+        (&["locus", WHEELSET, "--vary", "k_ax*=0.1..1"], "--speed"),
+        (&["locus", WHEELSET, "--out", "x.pdf"], "x.pdf"),
+        (
+            &["speed-sweep", "half_car_11dof", "--params", "rbt,nope"],
+            "nope",
+        ),
+        (
+            &["mode-shape", WHEELSET, "--speed", "100", "--mode", "9"],
+            "9",
+        ),
+    ];
+    for (args, needle) in cases {
+        let (code, out, err) = run(args);
+        assert_eq!(code, 2, "{args:?} succeeded: {out}");
+        assert!(out.is_empty(), "{args:?} printed {out}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: `{needle}` not in {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn files_are_written_atomically() {
+    let dir = crate::scratch("figures-atomic");
+    let f = dir.join("a.csv");
+    std::fs::write(&f, "old").expect("write");
+    plot::write_atomic(&f, b"new content").expect("atomic");
+    assert_eq!(std::fs::read_to_string(&f).expect("read"), "new content");
+    let names: Vec<String> = std::fs::read_dir(&dir)
+        .expect("dir")
+        .map(|e| e.expect("e").file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names, ["a.csv"]);
+    // Into a missing directory: an error naming the path, nothing written.
+    let bad = dir.join("missing").join("b.csv");
+    let e = plot::write_atomic(&bad, b"x").expect_err("no such dir");
+    assert!(e.0.contains("b.csv"), "{e}");
+    assert!(!dir.join("missing").exists());
+    // A figure whose data cannot be written leaves the old picture untouched.
+    let (code, _, err) = run(&[
+        "locus",
+        WHEELSET,
+        "--points",
+        "3",
+        "--out",
+        dir.join("missing").join("l.svg").to_str().expect("utf-8"),
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("l.svg"), "{err}");
+}
