@@ -31,7 +31,7 @@ pub struct StepAxis {
 
 fn fmt_num(v: f64) -> String {
     let a = v.abs();
-    if a != 0.0 && !(0.01..10000.0).contains(&a) {
+    if a != 0.0 && !(1e-4..1e5).contains(&a) {
         format!("{v:.2e}")
     } else if a >= 100.0 {
         format!("{v:.0}")
@@ -538,6 +538,22 @@ fn bodies(model: &Model, mode: &Mode) -> Vec<Body> {
     out
 }
 
+/// A box of half sizes `half` (in x units; its height in y units) centred at `c`,
+/// turned by `th` radians as seen on a plot whose y unit is `aspect` times its x unit
+/// per pixel.
+fn rotated_box(c: (f64, f64), half: (f64, f64), th: f64, aspect: f64) -> Vec<(f64, f64)> {
+    let (hw, hh) = half;
+    [(-hw, -hh), (hw, -hh), (hw, hh), (-hw, hh)]
+        .iter()
+        .map(|&(dx, dy)| {
+            let dy_px = dy / aspect;
+            let rx = dx * th.cos() - dy_px * th.sin();
+            let ry = dx * th.sin() + dy_px * th.cos();
+            (c.0 + rx, c.1 + ry * aspect)
+        })
+        .collect()
+}
+
 /// The instantaneous value Re(A e^{i(φ + ωt)}) of a phasor at phase `wt`.
 fn at(z: Option<(f64, f64)>, wt: f64) -> f64 {
     z.map(|(a, p)| a * (p + wt).cos()).unwrap_or(0.0)
@@ -619,6 +635,14 @@ pub fn mode_figure(title: &str, note: &str, model: &Model, mode: &Mode) -> Figur
         .filter(|b| b.lateral.is_some() || b.yaw.is_some())
         .collect();
     let roll_bodies: Vec<&Body> = bs.iter().filter(|b| b.roll.is_some()).collect();
+    // Boxes turn in pixel space, so that a turned box keeps its shape: the panels'
+    // plotting areas are about 672 × 497 pixels (see the figure's size below).
+    let (plot_w, plot_h) = (672.0, 497.0);
+    let (y_lo, y_hi) = (-5.3, 1.2);
+    let n_plan = plan_bodies.len().max(1) as f64;
+    let n_roll = roll_bodies.len() as f64 * 1.2;
+    let plan_aspect = ((y_hi - y_lo) / plot_h) / ((n_plan + 1.0) / plot_w);
+    let rear_aspect = ((y_hi - y_lo) / plot_h) / ((n_roll + 1.0) / plot_w);
     for (row, deg) in steps.iter().enumerate() {
         let wt = deg.to_radians();
         let y0 = -(row as f64) * 1.5;
@@ -637,15 +661,7 @@ pub fn mode_figure(title: &str, note: &str, model: &Model, mode: &Mode) -> Figur
             let cy = y0 + 0.4 * at(b.lateral, wt) / lat_max;
             let th = 0.35 * at(b.yaw, wt) / yaw_max;
             let (hw, hh) = (0.38, 0.18);
-            let pts: Vec<(f64, f64)> = [(-hw, -hh), (hw, -hh), (hw, hh), (-hw, hh)]
-                .iter()
-                .map(|(dx, dy)| {
-                    (
-                        cx + dx * th.cos() - dy * th.sin(),
-                        cy + dx * th.sin() + dy * th.cos(),
-                    )
-                })
-                .collect();
+            let pts = rotated_box((cx, cy), (hw, hh), th, plan_aspect);
             plan.push(Series {
                 name: None,
                 points: pts,
@@ -678,15 +694,7 @@ pub fn mode_figure(title: &str, note: &str, model: &Model, mode: &Mode) -> Figur
             let dx0 = 0.3 * at(b.lateral, wt) / lat_max;
             let th = 0.35 * at(b.roll, wt) / roll_max;
             let (hw, hh) = (0.45, 0.2);
-            let pts: Vec<(f64, f64)> = [(-hw, -hh), (hw, -hh), (hw, hh), (-hw, hh)]
-                .iter()
-                .map(|(dx, dy)| {
-                    (
-                        cx + dx0 + dx * th.cos() - dy * th.sin(),
-                        cy + dx * th.sin() + dy * th.cos(),
-                    )
-                })
-                .collect();
+            let pts = rotated_box((cx + dx0, cy), (hw, hh), th, rear_aspect);
             rear.push(Series {
                 name: None,
                 points: pts,
@@ -702,11 +710,10 @@ pub fn mode_figure(title: &str, note: &str, model: &Model, mode: &Mode) -> Figur
             }
         }
     }
-    let n_plan = plan_bodies.len().max(1) as f64;
     charts.push(Chart {
         title: "plan view, quarter-cycle steps (lateral up, exaggerated)".into(),
         x: Axis::new("bodies in coordinate order").range(-1.0, n_plan),
-        y: Axis::new("time step").range(-5.3, 1.2),
+        y: Axis::new("quarter-cycle steps").range(y_lo, y_hi),
         series: plan,
         bands: vec![],
         labels: plan_labels,
@@ -715,9 +722,8 @@ pub fn mode_figure(title: &str, note: &str, model: &Model, mode: &Mode) -> Figur
     if !roll_bodies.is_empty() {
         charts.push(Chart {
             title: "rear view: bodies with roll, quarter-cycle steps".into(),
-            x: Axis::new("bodies with a roll coordinate")
-                .range(-1.0, roll_bodies.len() as f64 * 1.2),
-            y: Axis::new("time step").range(-5.3, 1.2),
+            x: Axis::new("bodies with a roll coordinate").range(-1.0, n_roll),
+            y: Axis::new("quarter-cycle steps").range(y_lo, y_hi),
             series: rear,
             bands: vec![],
             labels: rear_labels,

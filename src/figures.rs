@@ -1,5 +1,5 @@
-//! The report's figure set for `railstab reproduce --figures DIR`: Figures 3.3-3.6,
-//! 4.10 and Table 4.2's mode shapes, each as SVG, PNG and CSV, and an index.html
+//! The report's figure set for `railstab reproduce --figures DIR`: Figures 3.3-3.8,
+//! 4.10, Chapter 3's and Table 4.2's mode shapes, each as SVG, PNG and CSV, and an index.html
 //! that shows each figure with the report's numbers (the `reproduce` cases that
 //! cite it) beside it. Which model, set and values reproduce which figure is
 //! `reproduce`'s knowledge (its constants); this module only draws them.
@@ -14,8 +14,9 @@ use crate::model;
 use crate::params::{self, Override};
 use crate::plot::{Mark, Series};
 use crate::reproduce::{
-    self, FIGURE_3_5_RATIOS, FIGURE_3_5_SPEEDS_MPH, RIGID_WHEELSET, TABLE_4_2, TRUCK_MAX_MPH,
-    TRUCK_MODEL, WHEELSET, WHEELSET_SET, WHEELSET_SPEEDS_MPH,
+    self, FIGURE_3_5_RATIOS, FIGURE_3_5_SPEEDS_MPH, FIGURE_3_7_CONICITIES, FIGURE_3_8_YAW_RATIOS,
+    RIGID_WHEELSET, SPIN_COORDINATE, TABLE_4_2, TRUCK_MAX_MPH, TRUCK_MODEL, WHEELSET, WHEELSET_SET,
+    WHEELSET_SPEEDS_MPH,
 };
 use crate::speed::{fps_to_mph, mph_to_fps};
 use crate::sweep::{self, Family, Vary};
@@ -27,8 +28,9 @@ pub struct Written {
     pub files: Vec<String>,
     /// Words under the figure in index.html: what was computed and how.
     pub about: String,
-    /// The report's references this figure reproduces (matched against the cases).
-    pub references: Vec<&'static str>,
+    /// The cases this figure shows: a case's id, a part of its reference, or the end
+    /// of its quantity (`k_AX/k_AX0 = 0.07`).
+    pub references: Vec<String>,
 }
 
 /// The k_ax sweep of Figures 3.3, 3.4 and 3.6: k_AX/k_AX0 from 0.001 to 10, logarithmic.
@@ -78,11 +80,7 @@ fn fig_3_3_4(dir: &Path, id: &str, number: &str, mph: f64) -> Result<Written, Er
         about: format!(
             "k_AX/k_AX0 from 0.001 to 10 (81 points, logarithmic) at {mph} mph; Table 3.1 otherwise."
         ),
-        references: vec![if number == "3.3" {
-            "Figure 3.3"
-        } else {
-            "Figure 3.4"
-        }],
+        references: vec![format!("Figure {number}")],
     })
 }
 
@@ -128,7 +126,7 @@ fn fig_3_5(dir: &Path) -> Result<Written, Error> {
             "Speeds {lo} to {hi} mph (111 points) for k_AX/k_AX0 = {}.",
             FIGURE_3_5_RATIOS.map(|r| r.to_string()).join(", ")
         ),
-        references: vec!["Figure 3.5"],
+        references: vec!["Figure 3.5".into()],
     })
 }
 
@@ -151,6 +149,7 @@ fn fig_3_6(dir: &Path) -> Result<Written, Error> {
         "fig_3_6",
     )?
     .remove(0);
+    let curves = vec![(format!("{WHEELSET}: crossing speeds"), curve)];
     let rigid_m = model::find(RIGID_WHEELSET)?;
     let rigid_v = params::resolve(rigid_m, Some(WHEELSET_SET), &[])?;
     let rigid = analysis::stability(rigid_m, &rigid_v, mph_to_fps(lo), mph_to_fps(hi))?;
@@ -167,7 +166,6 @@ fn fig_3_6(dir: &Path) -> Result<Written, Error> {
         about_rigid =
             format!(" The dashed line is the rigid wheelset's critical speed, {r:.2} mph.");
     }
-    let curves = vec![(format!("{WHEELSET}: crossing speeds"), curve)];
     let title = format!(
         "Figure 3.6: stability boundary of the wheelset against axle torsional stiffness ({WHEELSET}, {WHEELSET_SET})"
     );
@@ -195,7 +193,70 @@ fn fig_3_6(dir: &Path) -> Result<Written, Error> {
         about: format!(
             "{FIGURE_3_6_POINTS} values of k_AX/k_AX0 from 0.001 to 10 (logarithmic), each a full crossing search over {lo}..{hi} mph as `railstab critical` does it.{about_rigid}"
         ),
-        references: vec!["Figure 3.6", "p. 60"],
+        references: vec!["Figure 3.6".into(), "p. 60".into()],
+    })
+}
+
+/// Figures 3.7 and 3.8: Figure 3.6's boundary for several values of one parameter.
+fn kax_family(
+    dir: &Path,
+    id: &str,
+    number: &str,
+    what: &str,
+    fam: Family,
+    references: Vec<String>,
+) -> Result<Written, Error> {
+    let m = model::find(WHEELSET)?;
+    let v = params::resolve(m, Some(WHEELSET_SET), &[])?;
+    let vary = kax_sweep();
+    let xs = vary.points(FIGURE_3_6_POINTS);
+    let (lo, hi) = WHEELSET_SPEEDS_MPH;
+    let res = sweep::boundary(
+        m,
+        &v,
+        &vary,
+        &xs,
+        Some(&fam),
+        (mph_to_fps(lo), mph_to_fps(hi)),
+        id,
+    )?;
+    let curves: Vec<(String, sweep::BoundaryCurve)> = res
+        .into_iter()
+        .map(|c| (fam.describe(c.family_value.unwrap_or(f64::NAN)), c))
+        .collect();
+    let title = format!(
+        "Figure {number}: stability boundary against axle torsional stiffness for several {what} ({WHEELSET}, {WHEELSET_SET})"
+    );
+    let fig = figure::boundary_figure(
+        &title,
+        &format!(
+            "Speeds where an eigenvalue's real part changes sign, {lo}..{hi} mph; shaded: unstable (one shade per curve)."
+        ),
+        KAX_LABEL,
+        true,
+        &curves,
+        vec![],
+    );
+    let unit = m.parameters[m.parameter_index("k_ax").expect("k_ax")].unit;
+    let files = figure::write_figure(
+        dir,
+        id,
+        &fig,
+        &figure::boundary_csv("k_ax/k_ax0", unit, &curves),
+    )?;
+    Ok(Written {
+        id: id.into(),
+        title,
+        files,
+        about: format!(
+            "As Figure 3.6, for {}.",
+            fam.values
+                .iter()
+                .map(|x| fam.describe(*x))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        references,
     })
 }
 
@@ -236,14 +297,14 @@ fn fig_4_10(dir: &Path) -> Result<Written, Error> {
         title,
         files,
         about: "1 to 100 mph, 100 points; sets mft, rbt, pbt, pt.".into(),
-        references: vec!["Figure 4.10", "Table 4.2"],
+        references: vec!["Figure 4.10".into()],
     })
 }
 
 fn table_4_2(dir: &Path) -> Result<Vec<Written>, Error> {
     let m = model::find(TRUCK_MODEL)?;
     let mut out = Vec::new();
-    for (_, set, name, vc, fc) in TABLE_4_2 {
+    for (case, set, name, vc, fc) in TABLE_4_2 {
         let v = params::resolve(m, Some(set), &[])?;
         let st = analysis::stability(m, &v, mph_to_fps(1.0), mph_to_fps(TRUCK_MAX_MPH))?;
         let Some(c) = st.critical() else {
@@ -272,7 +333,90 @@ fn table_4_2(dir: &Path) -> Result<Vec<Written>, Error> {
             about: format!(
                 "Critical speed from a crossing search over 1..{TRUCK_MAX_MPH} mph; the mode of the crossing."
             ),
-            references: vec!["Table 4.2", "p. 99"],
+            references: if set == "rbt" {
+                vec![case.to_string(), "4.rbt-mode-shape".into()]
+            } else {
+                vec![case.to_string()]
+            },
+        });
+    }
+    Ok(out)
+}
+
+/// Chapter 3's mode shapes (p. 57: "yaw and torsional displacements … lead the
+/// lateral motion by about ninety degrees"): the hunting mode of the nominal
+/// wheelset at its critical speed, and the spin mode (most kinetic energy in axle
+/// torsion) at 100 mph for each k_AX/k_AX0 of Figure 3.5.
+fn chapter3_modes(dir: &Path) -> Result<Vec<Written>, Error> {
+    let m = model::find(WHEELSET)?;
+    let mut out = Vec::new();
+    let v = params::resolve(m, Some(WHEELSET_SET), &[])?;
+    let (lo, hi) = WHEELSET_SPEEDS_MPH;
+    let st = analysis::stability(m, &v, mph_to_fps(lo), mph_to_fps(hi))?;
+    if let Some(c) = st.critical() {
+        let title = format!(
+            "Chapter 3: wheelset hunting mode at the critical speed {:.2} mph, {:.3} Hz ({WHEELSET}, {WHEELSET_SET})",
+            fps_to_mph(c.speed_fps),
+            c.frequency_hz
+        );
+        let fig = figure::mode_figure(
+            &title,
+            &format!("Phases relative to {}.", c.mode.reference),
+            m,
+            &c.mode,
+        );
+        let files =
+            figure::write_figure(dir, "ch3_hunting_mode", &fig, &figure::mode_csv(m, &c.mode))?;
+        out.push(Written {
+            id: "ch3_hunting_mode".into(),
+            title,
+            files,
+            about: "The crossing mode of `railstab critical` at nominal k_AX.".into(),
+            references: vec!["3.hunting-frequency".into()],
+        });
+    }
+    let speed = 100.0;
+    for r in FIGURE_3_5_RATIOS {
+        let v = params::resolve(m, Some(WHEELSET_SET), &[kax_override(r)])?;
+        let fps = mph_to_fps(speed);
+        let modes = analysis::modes(m, &v, fps)?;
+        let spin = modes
+            .iter()
+            .filter(|md| md.kind == analysis::ModeKind::Oscillatory)
+            .map(|md| {
+                let share = analysis::energy_shares(m, &v, fps, md)
+                    .iter()
+                    .find(|s| s.0 == SPIN_COORDINATE)
+                    .map(|s| s.1)
+                    .unwrap_or(0.0);
+                (share, md)
+            })
+            .max_by(|a, b| a.0.total_cmp(&b.0));
+        let Some((share, md)) = spin else {
+            continue;
+        };
+        let id = format!("ch3_spin_mode_{}", r.to_string().replace('.', "_"));
+        let title = format!(
+            "Chapter 3: spin mode at {speed} mph, k_AX/k_AX0 = {r}: {:.3} Hz, ζ = {:.4} ({:.0} % of its kinetic energy in {SPIN_COORDINATE})",
+            md.frequency_hz.unwrap_or(0.0),
+            md.damping_ratio.unwrap_or(0.0),
+            100.0 * share
+        );
+        let fig = figure::mode_figure(
+            &title,
+            &format!("Phases relative to {}.", md.reference),
+            m,
+            md,
+        );
+        let files = figure::write_figure(dir, &id, &fig, &figure::mode_csv(m, md))?;
+        out.push(Written {
+            id: id.clone(),
+            title,
+            files,
+            about: format!(
+                "The oscillatory mode with the largest share of kinetic energy in {SPIN_COORDINATE} at {speed} mph."
+            ),
+            references: vec![format!("k_AX/k_AX0 = {r}")],
         });
     }
     Ok(out)
@@ -310,7 +454,13 @@ fn index_html(written: &[Written], cases: &[reproduce::Case]) -> String {
         let _ = writeln!(o, "<p>{}</p>", links.join(" · "));
         let rel: Vec<&reproduce::Case> = cases
             .iter()
-            .filter(|c| w.references.iter().any(|r| c.reference.contains(r)))
+            .filter(|c| {
+                w.references.iter().any(|r| {
+                    c.id == r
+                        || c.reference.contains(r.as_str())
+                        || c.quantity.ends_with(r.as_str())
+                })
+            })
             .collect();
         if !rel.is_empty() {
             o.push_str(
@@ -345,8 +495,33 @@ pub fn write_all(dir: &Path) -> Result<String, Error> {
         fig_3_3_4(dir, "fig_3_4", "3.4", 300.0)?,
         fig_3_5(dir)?,
         fig_3_6(dir)?,
+        kax_family(
+            dir,
+            "fig_3_7",
+            "3.7",
+            "wheel conicities",
+            Family {
+                name: "lambda1".into(),
+                ratio: false,
+                values: FIGURE_3_7_CONICITIES.to_vec(),
+            },
+            vec!["Figure 3.7".into()],
+        )?,
+        kax_family(
+            dir,
+            "fig_3_8",
+            "3.8",
+            "primary yaw stiffnesses",
+            Family {
+                name: "k_psi".into(),
+                ratio: true,
+                values: FIGURE_3_8_YAW_RATIOS.to_vec(),
+            },
+            vec!["Figure 3.8".into()],
+        )?,
         fig_4_10(dir)?,
     ];
+    written.extend(chapter3_modes(dir)?);
     written.extend(table_4_2(dir)?);
     let cases = reproduce::all_cases()?;
     crate::plot::write_atomic(

@@ -186,7 +186,19 @@ fn tick_text(v: f64) -> String {
     }
     let a = v.abs();
     if !(1e-3..1e5).contains(&a) {
-        return format!("{v:.0e}");
+        // Three significant figures, trailing zeros dropped: 1.2e6, 2e-4.
+        let t = format!("{v:.2e}");
+        return match t.split_once('e') {
+            Some((m, e)) => {
+                let m = if m.contains('.') {
+                    m.trim_end_matches('0').trim_end_matches('.')
+                } else {
+                    m
+                };
+                format!("{m}e{e}")
+            }
+            None => t,
+        };
     }
     let s = format!("{v:.4}");
     let s = s.trim_end_matches('0').trim_end_matches('.');
@@ -395,11 +407,16 @@ where
     let title_h = if f.title.is_empty() { 0 } else { 34 };
     let note_h = if f.note.is_empty() { 0 } else { 26 };
     let (top, rest) = root.split_vertically(title_h);
+    // A long title or note shrinks to fit the width (about 0.55 em per character).
+    let fit = |text: &str, size: f64| {
+        let n = text.chars().count().max(1) as f64;
+        size.min((w as f64 - 24.0) / (0.56 * n)).max(8.0)
+    };
     if title_h > 0 {
         top.draw(&Text::new(
             f.title.clone(),
             (12, 8),
-            (FONT, 19).into_font().color(&BLACK),
+            (FONT, fit(&f.title, 19.0)).into_font().color(&BLACK),
         ))
         .map_err(draw_err)?;
     }
@@ -409,11 +426,12 @@ where
             .draw(&Text::new(
                 f.note.clone(),
                 (12, 4),
-                (FONT, 12).into_font().color(&RGBColor(80, 80, 80)),
+                (FONT, fit(&f.note, 12.0))
+                    .into_font()
+                    .color(&RGBColor(80, 80, 80)),
             ))
             .map_err(draw_err)?;
     }
-    let _ = w;
     let panels = body.split_evenly((f.grid.0.max(1), f.grid.1.max(1)));
     for (area, c) in panels.iter().zip(&f.charts) {
         draw_one(area, c)?;
@@ -531,6 +549,15 @@ mod tests {
         let p = png(&f).unwrap();
         assert_eq!(&p[1..4], b"PNG");
         assert_eq!(p, png(&f).unwrap());
+    }
+
+    #[test]
+    fn tick_texts() {
+        assert_eq!(tick_text(1.2e6), "1.2e6");
+        assert_eq!(tick_text(2e6), "2e6");
+        assert_eq!(tick_text(2.5e-4), "2.5e-4");
+        assert_eq!(tick_text(0.25), "0.25");
+        assert_eq!(tick_text(100.0), "100");
     }
 
     #[test]

@@ -70,9 +70,17 @@ pub const RIGID_WHEELSET: &str = "wheelset_2dof";
 pub const WHEELSET_SET: &str = "table_3_1";
 /// The speed range (mph) of Chapter 3's critical-speed searches.
 pub const WHEELSET_SPEEDS_MPH: (f64, f64) = (1.0, 600.0);
+/// The wheelset's axle torsion coordinate: a mode with most of its kinetic energy
+/// there is the spin mode.
+pub const SPIN_COORDINATE: &str = "beta";
 /// Figure 3.5: the k_AX/k_AX0 values of its loci and its speed range (loci start at 25 mph).
 pub const FIGURE_3_5_RATIOS: [f64; 5] = [0.0015, 0.070, 0.088, 0.15, 1.0];
 pub const FIGURE_3_5_SPEEDS_MPH: (f64, f64) = (25.0, 300.0);
+
+/// Figures 3.7 and 3.8: the stability boundary against k_AX/k_AX0 for wheel
+/// conicities λ1 (p. 65) and for primary yaw stiffness k_ψ as a ratio to nominal (p. 68).
+pub const FIGURE_3_7_CONICITIES: [f64; 4] = [0.0, 0.033, 0.05, 0.1];
+pub const FIGURE_3_8_YAW_RATIOS: [f64; 3] = [0.5, 1.0, 2.0];
 
 /// Chapter 4's model, and Table 4.2's truck types: (case id, set, name, V_c mph, f_c Hz).
 pub const TRUCK_MODEL: &str = "half_car_11dof";
@@ -145,7 +153,7 @@ fn is_spin_crossing(
     let shares = analysis::energy_shares(m, &v, c.speed_fps, &c.mode);
     Ok(shares
         .iter()
-        .find(|s| s.0 == "beta")
+        .find(|s| s.0 == SPIN_COORDINATE)
         .is_some_and(|s| s.1 > 0.5))
 }
 
