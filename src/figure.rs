@@ -488,7 +488,7 @@ fn body_key(name: &str) -> &str {
 /// A body's name from its coordinate's description: the words before the motion
 /// (`front wheelset lateral displacement, …` → `front wheelset`).
 fn body_name(description: &str) -> Option<String> {
-    let d = description.to_lowercase();
+    let d = description.to_ascii_lowercase();
     ["lateral", "yaw", "roll"]
         .iter()
         .filter_map(|w| d.find(w))
@@ -675,8 +675,9 @@ pub fn mode_figure(title: &str, note: &str, model: &Model, mode: &Mode) -> Figur
                 color: 7,
             });
             if row == 0 {
+                // Staggered, so that neighbours' names do not overlap.
                 plan_labels.push(Label {
-                    at: (cx - 0.3, 0.9),
+                    at: (cx - 0.4, if j % 2 == 0 { 0.98 } else { 0.74 }),
                     text: b.name.clone().unwrap_or_else(|| {
                         if b.key.is_empty() {
                             model.name.to_string()
@@ -703,7 +704,7 @@ pub fn mode_figure(title: &str, note: &str, model: &Model, mode: &Mode) -> Figur
             });
             if row == 0 {
                 rear_labels.push(Label {
-                    at: (cx - 0.3, 0.9),
+                    at: (cx - 0.4, if j % 2 == 0 { 0.98 } else { 0.74 }),
                     text: b.name.clone().unwrap_or_else(|| b.key.clone()),
                     color: j,
                 });

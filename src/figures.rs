@@ -15,8 +15,9 @@ use crate::params::{self, Override};
 use crate::plot::{Mark, Series};
 use crate::reproduce::{
     self, FIGURE_3_5_RATIOS, FIGURE_3_5_SPEEDS_MPH, FIGURE_3_7_CONICITIES, FIGURE_3_8_YAW_RATIOS,
-    RIGID_WHEELSET, SPIN_COORDINATE, TABLE_4_2, TRUCK_MAX_MPH, TRUCK_MODEL, WHEELSET, WHEELSET_SET,
-    WHEELSET_SPEEDS_MPH,
+    FIGURE_5_MODES, INTERCONNECTED_K_XL, INTERCONNECTED_MAX_MPH, INTERCONNECTED_SET,
+    RIGID_WHEELSET, SPIN_COORDINATE, TABLE_4_2, TRUCK_MAX_MPH, TRUCK_MODEL, VEHICLE_MAX_MPH,
+    WHEELSET, WHEELSET_SET, WHEELSET_SPEEDS_MPH,
 };
 use crate::speed::{fps_to_mph, mph_to_fps};
 use crate::sweep::{self, Family, Vary};
@@ -422,6 +423,102 @@ fn chapter3_modes(dir: &Path) -> Result<Vec<Written>, Error> {
     Ok(out)
 }
 
+/// A mode figure of the crossing mode at a critical speed.
+#[allow(clippy::too_many_arguments)]
+fn critical_mode(
+    dir: &Path,
+    id: &str,
+    label: &str,
+    model_name: &str,
+    set: &str,
+    overrides: &[Override],
+    hi_mph: f64,
+    references: Vec<String>,
+) -> Result<Option<Written>, Error> {
+    let m = model::find(model_name)?;
+    let v = params::resolve(m, Some(set), overrides)?;
+    let st = analysis::stability(m, &v, mph_to_fps(1.0), mph_to_fps(hi_mph))?;
+    let Some(c) = st.critical() else {
+        return Ok(None);
+    };
+    let ov = if overrides.is_empty() {
+        String::new()
+    } else {
+        format!(
+            ", {}",
+            overrides
+                .iter()
+                .map(|o| o.describe())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    };
+    let title = format!(
+        "{label}: least-damped mode at the critical speed {:.2} mph, {:.3} Hz ({model_name}, {set}{ov})",
+        fps_to_mph(c.speed_fps),
+        c.frequency_hz
+    );
+    let fig = figure::mode_figure(
+        &title,
+        &format!(
+            "Phases relative to {}. Bodies grouped by coordinate name; coordinates as the model defines them (some relative to another body).",
+            c.mode.reference
+        ),
+        m,
+        &c.mode,
+    );
+    let files = figure::write_figure(dir, id, &fig, &figure::mode_csv(m, &c.mode))?;
+    Ok(Some(Written {
+        id: id.into(),
+        title,
+        files,
+        about: format!(
+            "The crossing mode of a critical-speed search over 1..{hi_mph} mph, as `railstab critical` gives it."
+        ),
+        references,
+    }))
+}
+
+/// Figure 4.14 and Figures 5.5, 5.6, 5.8: least-damped modes at critical speeds.
+fn later_modes(dir: &Path) -> Result<Vec<Written>, Error> {
+    let mut out = Vec::new();
+    let ov = vec![
+        Override::Set("k_xl".into(), INTERCONNECTED_K_XL),
+        Override::Set("k_theta_l".into(), 0.0),
+    ];
+    out.extend(critical_mode(
+        dir,
+        "fig_4_14",
+        "Figure 4.14",
+        TRUCK_MODEL,
+        INTERCONNECTED_SET,
+        &ov,
+        INTERCONNECTED_MAX_MPH,
+        vec![
+            "4.interconnected-0".into(),
+            "4.figure-4.14-mode-shape".into(),
+        ],
+    )?);
+    for (number, model_name, set) in FIGURE_5_MODES {
+        let id = format!(
+            "fig_{}_{}_{set}",
+            number.replace('.', "_"),
+            model_name.replace('/', "_")
+        );
+        out.extend(critical_mode(
+            dir,
+            &id,
+            &format!("Figure {number}"),
+            model_name,
+            set,
+            &[],
+            VEHICLE_MAX_MPH,
+            vec![format!("Figure {number}")],
+        )?);
+    }
+    Ok(out)
+}
+
 fn html_escape(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
@@ -523,6 +620,7 @@ pub fn write_all(dir: &Path) -> Result<String, Error> {
     ];
     written.extend(chapter3_modes(dir)?);
     written.extend(table_4_2(dir)?);
+    written.extend(later_modes(dir)?);
     let cases = reproduce::all_cases()?;
     crate::plot::write_atomic(
         &dir.join("index.html"),

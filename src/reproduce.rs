@@ -110,6 +110,25 @@ pub const TABLE_4_2: [(&str, &str, &str, f64, f64); 4] = [
 ];
 /// The upper end (mph) of Chapter 4's critical-speed searches, from 1 mph.
 pub const TRUCK_MAX_MPH: f64 = 200.0;
+/// The interconnected-wheelset cases (p. 108): set, shear stiffness k_XL (lb/ft) and
+/// search range; Figure 4.14 sketches the least-damped mode with k_θL = 0.
+pub const INTERCONNECTED_SET: &str = "interconnected";
+pub const INTERCONNECTED_K_XL: f64 = 1e10;
+pub const INTERCONNECTED_MAX_MPH: f64 = 300.0;
+
+/// Chapter 5's searches run from 1 mph to this; Figures 5.5, 5.6 and 5.8 show the
+/// least-damped modes of these (figure, model, set).
+pub const VEHICLE_MAX_MPH: f64 = 200.0;
+pub const FIGURE_5_MODES: [(&str, &str, &str); 8] = [
+    ("5.5", "vehicle_23dof", "hopper_empty_new"),
+    ("5.5", "vehicle_23dof", "hopper_loaded_new"),
+    ("5.5", "vehicle_23dof", "hopper_empty_heumann"),
+    ("5.5", "vehicle_23dof", "hopper_loaded_heumann"),
+    ("5.6", "vehicle_9dof", "hopper_empty_new"),
+    ("5.6", "vehicle_9dof", "hopper_loaded_new"),
+    ("5.8", "vehicle_9dof", "hopper_empty_heumann"),
+    ("5.8", "vehicle_9dof", "hopper_loaded_heumann"),
+];
 
 fn stability(
     model_name: &str,
@@ -617,10 +636,11 @@ pub fn chapter4() -> Result<Vec<Case>, Error> {
         ("4.interconnected-1.67e6", 1.67e6, 80.0),
         ("4.interconnected-3.34e6", 3.34e6, 61.0),
     ] {
-        let ov = set_overrides(&[("k_xl", 1e10), ("k_theta_l", ktl)]);
-        let ours = critical_of("half_car_11dof", "interconnected", &ov, 300.0)?;
-        let cons = critical_of("half_car_11dof/consistent", "interconnected", &ov, 300.0)?;
-        let c21 = critical_of("half_car_11dof/c21_delta1", "interconnected", &ov, 300.0)?;
+        let ov = set_overrides(&[("k_xl", INTERCONNECTED_K_XL), ("k_theta_l", ktl)]);
+        let (set, hi) = (INTERCONNECTED_SET, INTERCONNECTED_MAX_MPH);
+        let ours = critical_of("half_car_11dof", set, &ov, hi)?;
+        let cons = critical_of("half_car_11dof/consistent", set, &ov, hi)?;
+        let c21 = critical_of("half_car_11dof/c21_delta1", set, &ov, hi)?;
         inter.push((id, ktl, rv, ours, cons, c21));
     }
     let v0 = inter[0].3.as_ref().map(|c| c.0).unwrap_or(f64::NAN);
@@ -655,6 +675,52 @@ pub fn chapter4() -> Result<Vec<Case>, Error> {
             ),
         });
     }
+    // Figure 4.14 (p. 109): the least-damped mode with k_θL = 0 and stiff shear,
+    // phases relative to truck lateral.
+    let ov = set_overrides(&[("k_xl", INTERCONNECTED_K_XL), ("k_theta_l", 0.0)]);
+    if let Some((_, _, Some(mode))) = critical_of(
+        "half_car_11dof",
+        INTERCONNECTED_SET,
+        &ov,
+        INTERCONNECTED_MAX_MPH,
+    )? {
+        let xt = phase_of(&mode, "x_t");
+        let rel = |c: &str| wrap_deg(phase_of(&mode, c) - xt);
+        let expect = [
+            ("x_c", -60.0),
+            ("x_w1", 130.0),
+            ("x_w2", 130.0),
+            ("psi_t", 120.0),
+            ("phi_c", 60.0),
+            ("psi_w1", -90.0),
+        ];
+        let ours: Vec<String> = expect
+            .iter()
+            .map(|(c, _)| format!("{c} {:+.0}°", rel(c)))
+            .collect();
+        let worst = expect
+            .iter()
+            .map(|(c, e)| wrap_deg(rel(c) - e).abs())
+            .fold(0.0, f64::max);
+        cases.push(Case {
+            chapter: 4,
+            id: "4.figure-4.14-mode-shape",
+            reference: "Figure 4.14, p. 109",
+            quantity: "least-damped mode, interconnected wheelsets (k_XL = 1e10 lb/ft, k_θL = 0): phases relative to truck lateral".into(),
+            report: "car body lateral lags by about 60°; wheelset lateral (relative) leads by about 130°; truck yaw and car roll lead by about 120° and 60°; front wheelset yaw lags by about 90°".into(),
+            ours: ours.join(", "),
+            difference: format!("at most {worst:.0}° off"),
+            tolerance: "±30° ('about')",
+            verdict: if worst <= 30.0 {
+                Verdict::Reproduced
+            } else {
+                Verdict::NotReproduced
+            },
+            hypotheses: vec![],
+            note: String::new(),
+        });
+    }
+
     let ov = set_overrides(&[("k_xl", 1e8)]);
     let full = critical_of("half_car_11dof", "interconnected", &ov, 300.0)?;
     let mut half_ov = ov.clone();
@@ -861,7 +927,7 @@ fn relative_case(
 /// speeds are not legible in this copy).
 pub fn chapter5() -> Result<Vec<Case>, Error> {
     let mut cases = Vec::new();
-    let hi = 200.0;
+    let hi = VEHICLE_MAX_MPH;
     let stiff = |r: f64| scale_overrides(&[("k_flex", r), ("k_tor", r)]);
     let rigid_axle = scale_overrides(&[("k_ax", RIGID_AXLE)]);
     let v = |m: &str, set: &str, ov: &[Override]| -> Result<f64, Error> {

@@ -120,6 +120,7 @@ fn reproduce_snapshot() {
             "4.rbt-mode-shape",
             "4.rigid-truck",
             "4.rigid-truck-centre-plate",
+            "4.figure-4.14-mode-shape",
             "4.figure-4.11-axle",
             "5.figure-5.4-light",
             "5.figure-5.9-light-flat",

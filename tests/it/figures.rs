@@ -92,6 +92,10 @@ fn reproduce_figures_writes_the_set_and_an_index() {
         "table_4_2_pbt",
         "table_4_2_pt",
         "table_4_2_mft",
+        "fig_4_14",
+        "fig_5_5_vehicle_23dof_hopper_loaded_new",
+        "fig_5_6_vehicle_9dof_hopper_empty_new",
+        "fig_5_8_vehicle_9dof_hopper_loaded_heumann",
     ] {
         for ext in ["svg", "png", "csv"] {
             let f = format!("{stem}.{ext}");
