@@ -121,7 +121,8 @@ pub fn locus_figure(
         .collect();
     let span = pts.iter().map(|p| p.0.abs()).fold(0.0, f64::max).max(1e-9);
     let right = pts.iter().map(|p| p.0).fold(0.0, f64::max);
-    let (zx0, zx1) = (-0.1 * span, right + 0.03 * span);
+    let zx0 = -0.1 * span;
+    let zx1 = right + 0.08 * (right - zx0);
     let near: Vec<f64> = pts
         .iter()
         .filter(|p| (zx0..=zx1).contains(&p.0))

@@ -162,8 +162,12 @@ enum Command {
         model: String,
         #[command(flatten)]
         p: ParamArgs,
+        /// The speed of the mode (or --critical).
         #[arg(long, allow_hyphen_values = true)]
-        speed: String,
+        speed: Option<String>,
+        /// Instead of --speed: the crossing mode at the critical speed in LO..HI.
+        #[arg(long, value_name = "LO..HI", allow_hyphen_values = true)]
+        critical: Option<String>,
         /// Which mode, in `eig`'s order (1 = least stable).
         #[arg(long, default_value = "1", allow_hyphen_values = true)]
         mode: String,
@@ -477,14 +481,41 @@ fn cmd_speed_sweep(
 fn cmd_mode_shape(
     m: &Model,
     p: &ParamArgs,
-    sp: &str,
+    sp: &Option<String>,
+    critical: &Option<String>,
     which: &str,
     o: &OutArgs,
 ) -> Result<String, Error> {
     check_out(o)?;
     let v = values(m, p)?;
-    let fps = speed::parse(sp)?;
-    let ms = analysis::modes(m, &v, fps)?;
+    let (fps, ms) = match (sp, critical) {
+        (Some(sp), None) => {
+            let fps = speed::parse(sp)?;
+            (fps, analysis::modes(m, &v, fps)?)
+        }
+        (None, Some(range)) => {
+            if which.trim() != "1" {
+                return Err(Error::new(format!(
+                    "--mode `{which}` does not go with --critical (the crossing mode is drawn)"
+                )));
+            }
+            let (lo, hi) = speed::parse_range(range)?;
+            let st = analysis::stability(m, &v, lo, hi)?;
+            let c = st.critical().ok_or_else(|| {
+                Error::new(format!(
+                    "{} with {} has no crossing to instability in `{range}` (stable, or unstable at its lower end)",
+                    m.name,
+                    describe_values(&v)
+                ))
+            })?;
+            (c.speed_fps, vec![c.mode.clone()])
+        }
+        _ => {
+            return Err(Error::new(
+                "mode-shape needs one of --speed V and --critical LO..HI",
+            ));
+        }
+    };
     let k = which
         .trim()
         .parse::<usize>()
@@ -999,9 +1030,10 @@ fn run(cli: Cli) -> Result<String, Error> {
             model,
             p,
             speed,
+            critical,
             mode,
             o,
-        } => cmd_mode_shape(model::find(&model)?, &p, &speed, &mode, &o),
+        } => cmd_mode_shape(model::find(&model)?, &p, &speed, &critical, &mode, &o),
     }
 }
 

@@ -342,6 +342,39 @@ fn boundary_family_and_speed_sweep_and_mode_shape_write_their_files() {
     assert_eq!(code, 0, "{err}");
     let rows = csv(&std::fs::read_to_string(dir.join("m.csv")).expect("csv"));
     assert_eq!(rows.len(), 11);
+    // At the critical speed: the crossing mode `critical` reports.
+    let (code, out, err) = run(&[
+        "mode-shape",
+        "half_car_11dof",
+        "--params",
+        "rbt",
+        "--critical",
+        "1..150",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let (_, crit, _) = run(&[
+        "critical",
+        "half_car_11dof",
+        "--params",
+        "rbt",
+        "--speeds",
+        "1..150",
+        "--json",
+    ]);
+    let crit: serde_json::Value = serde_json::from_str(&crit).expect("json");
+    let x_t = csv(&out)
+        .into_iter()
+        .find(|r| r["coordinate"] == "x_t")
+        .expect("x_t");
+    let want = crit["crossings"][0]["mode"]["mode"]
+        .as_array()
+        .expect("shape")
+        .iter()
+        .find(|e| e["coordinate"] == "x_t")
+        .expect("x_t")["amplitude"]
+        .as_f64()
+        .expect("amplitude");
+    assert_eq!(x_t["amplitude"].parse::<f64>().expect("number"), want);
     let leftovers: Vec<_> = std::fs::read_dir(&dir)
         .expect("dir")
         .map(|e| e.expect("e").file_name().to_string_lossy().into_owned())
@@ -406,6 +439,11 @@ fn bad_sweep_arguments_are_one_line_naming_the_value() {
         (
             &["mode-shape", WHEELSET, "--speed", "100", "--mode", "9"],
             "9",
+        ),
+        (&["mode-shape", WHEELSET], "--critical"),
+        (
+            &["mode-shape", WHEELSET, "--critical", "1..2mph"],
+            "1..2mph",
         ),
     ];
     for (args, needle) in cases {
