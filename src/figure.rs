@@ -539,6 +539,24 @@ fn bodies(model: &Model, mode: &Mode) -> Vec<Body> {
     out
 }
 
+/// Moves labels down, in order, until none is within `dy` (vertically) of an
+/// earlier one that is within `dx` horizontally, so that close phasor tips keep
+/// legible labels.
+fn separate_labels(labels: &mut [Label], dy: f64, dx: f64) {
+    for i in 1..labels.len() {
+        for _ in 0..labels.len() {
+            let (x, y) = labels[i].at;
+            let clash = labels[..i]
+                .iter()
+                .any(|l| (l.at.0 - x).abs() < dx && (l.at.1 - y).abs() < dy);
+            if !clash {
+                break;
+            }
+            labels[i].at.1 -= dy;
+        }
+    }
+}
+
 /// A box of half sizes `half` (in x units; its height in y units) centred at `c`,
 /// turned by `th` radians as seen on a plot whose y unit is `aspect` times its x unit
 /// per pixel.
@@ -601,6 +619,7 @@ pub fn mode_figure(title: &str, note: &str, model: &Model, mode: &Mode) -> Figur
                 small.push(format!("{} {:.3}∠{:+.0}°", s.coordinate, a, s.phase_deg));
             }
         }
+        separate_labels(&mut labels, 0.09, 0.6);
         for (j, t) in small.chunks(3).enumerate() {
             labels.push(Label {
                 at: (-1.25, -1.0 - 0.1 * j as f64),
@@ -836,4 +855,43 @@ pub fn csv_to_json(csv: &str) -> serde_json::Value {
         })
         .collect();
     serde_json::json!({ "columns": cols, "rows": rows })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn close_labels_move_apart() {
+        let l = |x: f64, y: f64| Label {
+            at: (x, y),
+            text: String::new(),
+            color: 0,
+        };
+        let mut ls = vec![l(0.5, 0.5), l(0.55, 0.52), l(0.52, 0.49), l(-0.5, 0.5)];
+        separate_labels(&mut ls, 0.09, 0.6);
+        for i in 0..3 {
+            for j in 0..i {
+                assert!((ls[i].at.1 - ls[j].at.1).abs() >= 0.09 - 1e-12, "{i} {j}");
+            }
+        }
+        assert_eq!(ls[3].at, (-0.5, 0.5), "far enough to the side: stays");
+    }
+
+    #[test]
+    fn bodies_from_descriptions() {
+        assert_eq!(
+            body_name("front wheelset lateral displacement, relative to the truck").as_deref(),
+            Some("front wheelset")
+        );
+        assert_eq!(
+            body_name("rear truck, front wheelset yaw").as_deref(),
+            Some("rear truck, front wheelset")
+        );
+        assert_eq!(body_name("truck warp"), None);
+        assert_eq!(body_key("psi_w1"), "w1");
+        assert_eq!(body_key("beta"), "");
+        assert_eq!(role("rad", "truck warp"), None);
+        assert_eq!(role("ft", "car body lateral"), Some(Role::Lateral));
+    }
 }
