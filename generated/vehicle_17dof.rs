@@ -278,6 +278,30 @@ pub const PARAMETERS: &[crate::model::Parameter] = &[
         description: "centre-plate yaw damping",
     },
     crate::model::Parameter {
+        name: "k_xl",
+        symbol: "k_XL",
+        unit: "lb/ft",
+        dim: [1i32, -1i32, 0i32],
+        rad: 0i32,
+        description: "wheelset interconnection shear stiffness",
+    },
+    crate::model::Parameter {
+        name: "k_theta_l",
+        symbol: "k_θL",
+        unit: "lb*ft/rad",
+        dim: [1i32, 1i32, 0i32],
+        rad: -1i32,
+        description: "wheelset interconnection bending stiffness",
+    },
+    crate::model::Parameter {
+        name: "d_theta_l",
+        symbol: "D_θL",
+        unit: "lb*ft*s/rad",
+        dim: [1i32, 1i32, 1i32],
+        rad: -1i32,
+        description: "wheelset interconnection bending damping",
+    },
+    crate::model::Parameter {
         name: "m_c",
         symbol: "m_C",
         unit: "slug",
@@ -502,6 +526,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
             },
             crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
+            },
+            crate::model::SetValue {
                 value: 1102.0,
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
             },
@@ -683,6 +719,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
             crate::model::SetValue {
                 value: 13733.0,
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
             },
             crate::model::SetValue {
                 value: 6282.0,
@@ -868,6 +916,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
             },
             crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
+            },
+            crate::model::SetValue {
                 value: 6282.0,
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
             },
@@ -1049,6 +1109,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
             crate::model::SetValue {
                 value: 2409.0,
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
             },
             crate::model::SetValue {
                 value: 1102.0,
@@ -1234,6 +1306,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
             },
             crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
+            },
+            crate::model::SetValue {
                 value: 6282.0,
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
             },
@@ -1415,6 +1499,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
             crate::model::SetValue {
                 value: 3756.0,
                 source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
             },
             crate::model::SetValue {
                 value: 1718.0,
@@ -1600,6 +1696,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
                 source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
             },
             crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
+            },
+            crate::model::SetValue {
                 value: 6358.0,
                 source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
             },
@@ -1783,6 +1891,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
                 source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
             },
             crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
+            },
+            crate::model::SetValue {
                 value: 6358.0,
                 source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
             },
@@ -1964,6 +2084,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
             crate::model::SetValue {
                 value: 13898.0,
                 source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
             },
             crate::model::SetValue {
                 value: 6358.0,
@@ -2391,7 +2523,13 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 1usize,
             col: 1usize,
-            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP",
+            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP + D_θL",
+        },
+        crate::model::Element {
+            matrix: 'C',
+            row: 1usize,
+            col: 3usize,
+            text: "-D_θL",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2444,6 +2582,12 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         crate::model::Element {
             matrix: 'C',
             row: 3usize,
+            col: 1usize,
+            text: "-D_θL",
+        },
+        crate::model::Element {
+            matrix: 'C',
+            row: 3usize,
             col: 2usize,
             text: "-2 f12/V + V a1 I_W1/(a r0)",
         },
@@ -2451,7 +2595,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 3usize,
             col: 3usize,
-            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP",
+            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP + D_θL",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2475,19 +2619,19 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 4usize,
             col: 0usize,
-            text: "a1 D_X h_SP/a - 2 D_XP",
+            text: "-2 D_XP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 4usize,
             col: 2usize,
-            text: "a1 D_X h_SP/a - 2 D_XP",
+            text: "-2 D_XP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 4usize,
             col: 4usize,
-            text: "2 a1 D_X h_SP/a + 2 D_X",
+            text: "2 D_X",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2505,7 +2649,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 4usize,
             col: 16usize,
-            text: "-2 D_X h",
+            text: "-2 D_X h - 2 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2619,7 +2763,13 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 8usize,
             col: 8usize,
-            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP",
+            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP + D_θL",
+        },
+        crate::model::Element {
+            matrix: 'C',
+            row: 8usize,
+            col: 10usize,
+            text: "-D_θL",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2672,6 +2822,12 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         crate::model::Element {
             matrix: 'C',
             row: 10usize,
+            col: 8usize,
+            text: "-D_θL",
+        },
+        crate::model::Element {
+            matrix: 'C',
+            row: 10usize,
             col: 9usize,
             text: "-2 f12/V + V a1 I_W1/(a r0)",
         },
@@ -2679,7 +2835,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 10usize,
             col: 10usize,
-            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP",
+            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP + D_θL",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2703,19 +2859,19 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 11usize,
             col: 7usize,
-            text: "a1 D_X h_SP/a - 2 D_XP",
+            text: "-2 D_XP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 11usize,
             col: 9usize,
-            text: "a1 D_X h_SP/a - 2 D_XP",
+            text: "-2 D_XP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 11usize,
             col: 11usize,
-            text: "2 a1 D_X h_SP/a + 2 D_X",
+            text: "2 D_X",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2733,7 +2889,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 11usize,
             col: 16usize,
-            text: "-2 D_X h",
+            text: "-2 D_X h - 2 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2810,38 +2966,14 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         crate::model::Element {
             matrix: 'C',
             row: 14usize,
-            col: 0usize,
-            text: "-a1 D_X h_SP/a",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 14usize,
-            col: 2usize,
-            text: "-a1 D_X h_SP/a",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 14usize,
             col: 4usize,
-            text: "-2 a1 D_X h_SP/a - 2 D_X",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 14usize,
-            col: 7usize,
-            text: "-a1 D_X h_SP/a",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 14usize,
-            col: 9usize,
-            text: "-a1 D_X h_SP/a",
+            text: "-2 D_X",
         },
         crate::model::Element {
             matrix: 'C',
             row: 14usize,
             col: 11usize,
-            text: "-2 a1 D_X h_SP/a - 2 D_X",
+            text: "-2 D_X",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2853,25 +2985,13 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 14usize,
             col: 16usize,
-            text: "4 D_X h",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 15usize,
-            col: 0usize,
-            text: "-a1 b0 D_X h_SP/a - a1 D_X h_SP L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 15usize,
-            col: 2usize,
-            text: "-a1 b0 D_X h_SP/a - a1 D_X h_SP L/(2 a)",
+            text: "4 D_X h + 4 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 15usize,
             col: 4usize,
-            text: "-2 a1 b0 D_X h_SP/a - a1 D_X h_SP L/a - 2 b0 D_X - D_X L",
+            text: "-2 b0 D_X - D_X L",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2888,20 +3008,8 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         crate::model::Element {
             matrix: 'C',
             row: 15usize,
-            col: 7usize,
-            text: "a1 b0 D_X h_SP/a + a1 D_X h_SP L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 15usize,
-            col: 9usize,
-            text: "a1 b0 D_X h_SP/a + a1 D_X h_SP L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 15usize,
             col: 11usize,
-            text: "2 a1 b0 D_X h_SP/a + a1 D_X h_SP L/a + 2 b0 D_X + D_X L",
+            text: "2 b0 D_X + D_X L",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2925,61 +3033,73 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 16usize,
             col: 0usize,
-            text: "-a1 d^2 D_Y/a - a1 D_SP/a - a1 D_X h h_SP/a",
+            text: "-a1 d^2 D_Y/a - a1 D_SP/a",
         },
         crate::model::Element {
             matrix: 'C',
             row: 16usize,
             col: 2usize,
-            text: "-a1 d^2 D_Y/a - a1 D_SP/a - a1 D_X h h_SP/a",
+            text: "-a1 d^2 D_Y/a - a1 D_SP/a",
         },
         crate::model::Element {
             matrix: 'C',
             row: 16usize,
             col: 4usize,
-            text: "-2 a1 d^2 D_Y/a - 2 a1 D_SP/a - 2 a1 D_X h h_SP/a - 2 D_X h",
+            text: "-2 a1 d^2 D_Y/a - 2 a1 D_SP/a - 2 D_X h - 2 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 16usize,
             col: 7usize,
-            text: "-a1 d^2 D_Y/a - a1 D_SP/a - a1 D_X h h_SP/a",
+            text: "-a1 d^2 D_Y/a - a1 D_SP/a",
         },
         crate::model::Element {
             matrix: 'C',
             row: 16usize,
             col: 9usize,
-            text: "-a1 d^2 D_Y/a - a1 D_SP/a - a1 D_X h h_SP/a",
+            text: "-a1 d^2 D_Y/a - a1 D_SP/a",
         },
         crate::model::Element {
             matrix: 'C',
             row: 16usize,
             col: 11usize,
-            text: "-2 a1 d^2 D_Y/a - 2 a1 D_SP/a - 2 a1 D_X h h_SP/a - 2 D_X h",
+            text: "-2 a1 d^2 D_Y/a - 2 a1 D_SP/a - 2 D_X h - 2 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 16usize,
             col: 14usize,
-            text: "4 D_X h",
+            text: "4 D_X h + 4 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 16usize,
             col: 16usize,
-            text: "4 d^2 D_Y + 4 D_SP + 4 D_X h^2",
+            text: "4 d^2 D_Y + 4 D_SP + 8 D_X h h_SP + 4 D_X h^2 + 4 D_X h_SP^2",
         },
         crate::model::Element {
             matrix: 'K',
             row: 0usize,
             col: 0usize,
-            text: "a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + 2 k_XP",
+            text: "a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + k_XL + 2 k_XP",
         },
         crate::model::Element {
             matrix: 'K',
             row: 0usize,
             col: 1usize,
-            text: "-2 f11",
+            text: "-2 f11 - k_XL ℓ",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 0usize,
+            col: 2usize,
+            text: "-k_XL",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 0usize,
+            col: 3usize,
+            text: "-k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
@@ -2997,19 +3117,31 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 0usize,
             col: 6usize,
-            text: "-2 f11",
+            text: "-2 f11 - 2 k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 1usize,
             col: 0usize,
-            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0",
+            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0 - k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 1usize,
             col: 1usize,
-            text: "2 d^2 k_ZP + 2 f12",
+            text: "2 d^2 k_ZP + 2 f12 + k_θL + k_XL ℓ^2",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 1usize,
+            col: 2usize,
+            text: "k_XL ℓ",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 1usize,
+            col: 3usize,
+            text: "-k_θL + k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3027,19 +3159,31 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 1usize,
             col: 6usize,
-            text: "2 f12",
+            text: "2 f12 + 2 k_XL ℓ^2",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 2usize,
+            col: 0usize,
+            text: "-k_XL",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 2usize,
+            col: 1usize,
+            text: "k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 2usize,
             col: 2usize,
-            text: "a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + 2 k_XP",
+            text: "a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + k_XL + 2 k_XP",
         },
         crate::model::Element {
             matrix: 'K',
             row: 2usize,
             col: 3usize,
-            text: "-2 f11",
+            text: "-2 f11 + k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3057,19 +3201,31 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 2usize,
             col: 6usize,
-            text: "-2 f11",
+            text: "-2 f11 + 2 k_XL ℓ",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 3usize,
+            col: 0usize,
+            text: "-k_XL ℓ",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 3usize,
+            col: 1usize,
+            text: "-k_θL + k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
             row: 3usize,
             col: 2usize,
-            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0",
+            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0 + k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 3usize,
             col: 3usize,
-            text: "2 d^2 k_ZP + 2 f12",
+            text: "2 d^2 k_ZP + 2 f12 + k_θL + k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3087,25 +3243,25 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 3usize,
             col: 6usize,
-            text: "2 f12",
+            text: "2 f12 + 2 k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
             row: 4usize,
             col: 0usize,
-            text: "a1 h_SP k_X/a - 2 k_XP",
+            text: "-2 k_XP",
         },
         crate::model::Element {
             matrix: 'K',
             row: 4usize,
             col: 2usize,
-            text: "a1 h_SP k_X/a - 2 k_XP",
+            text: "-2 k_XP",
         },
         crate::model::Element {
             matrix: 'K',
             row: 4usize,
             col: 4usize,
-            text: "2 a1 h_SP k_X/a + 2 k_X",
+            text: "2 k_X",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3123,7 +3279,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 4usize,
             col: 16usize,
-            text: "-2 h k_X",
+            text: "-2 h k_X - 2 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3201,13 +3357,25 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 7usize,
             col: 7usize,
-            text: "a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + 2 k_XP",
+            text: "a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + k_XL + 2 k_XP",
         },
         crate::model::Element {
             matrix: 'K',
             row: 7usize,
             col: 8usize,
-            text: "-2 f11",
+            text: "-2 f11 - k_XL ℓ",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 7usize,
+            col: 9usize,
+            text: "-k_XL",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 7usize,
+            col: 10usize,
+            text: "-k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3225,19 +3393,31 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 7usize,
             col: 13usize,
-            text: "-2 f11",
+            text: "-2 f11 - 2 k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 8usize,
             col: 7usize,
-            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0",
+            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0 - k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 8usize,
             col: 8usize,
-            text: "2 d^2 k_ZP + 2 f12",
+            text: "2 d^2 k_ZP + 2 f12 + k_θL + k_XL ℓ^2",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 8usize,
+            col: 9usize,
+            text: "k_XL ℓ",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 8usize,
+            col: 10usize,
+            text: "-k_θL + k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3255,19 +3435,31 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 8usize,
             col: 13usize,
-            text: "2 f12",
+            text: "2 f12 + 2 k_XL ℓ^2",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 9usize,
+            col: 7usize,
+            text: "-k_XL",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 9usize,
+            col: 8usize,
+            text: "k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 9usize,
             col: 9usize,
-            text: "a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + 2 k_XP",
+            text: "a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + k_XL + 2 k_XP",
         },
         crate::model::Element {
             matrix: 'K',
             row: 9usize,
             col: 10usize,
-            text: "-2 f11",
+            text: "-2 f11 + k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3285,19 +3477,31 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 9usize,
             col: 13usize,
-            text: "-2 f11",
+            text: "-2 f11 + 2 k_XL ℓ",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 10usize,
+            col: 7usize,
+            text: "-k_XL ℓ",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 10usize,
+            col: 8usize,
+            text: "-k_θL + k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
             row: 10usize,
             col: 9usize,
-            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0",
+            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0 + k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 10usize,
             col: 10usize,
-            text: "2 d^2 k_ZP + 2 f12",
+            text: "2 d^2 k_ZP + 2 f12 + k_θL + k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3315,25 +3519,25 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 10usize,
             col: 13usize,
-            text: "2 f12",
+            text: "2 f12 + 2 k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
             row: 11usize,
             col: 7usize,
-            text: "a1 h_SP k_X/a - 2 k_XP",
+            text: "-2 k_XP",
         },
         crate::model::Element {
             matrix: 'K',
             row: 11usize,
             col: 9usize,
-            text: "a1 h_SP k_X/a - 2 k_XP",
+            text: "-2 k_XP",
         },
         crate::model::Element {
             matrix: 'K',
             row: 11usize,
             col: 11usize,
-            text: "2 a1 h_SP k_X/a + 2 k_X",
+            text: "2 k_X",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3351,7 +3555,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 11usize,
             col: 16usize,
-            text: "-2 h k_X",
+            text: "-2 h k_X - 2 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3428,38 +3632,14 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         crate::model::Element {
             matrix: 'K',
             row: 14usize,
-            col: 0usize,
-            text: "-a1 h_SP k_X/a",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 14usize,
-            col: 2usize,
-            text: "-a1 h_SP k_X/a",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 14usize,
             col: 4usize,
-            text: "-2 a1 h_SP k_X/a - 2 k_X",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 14usize,
-            col: 7usize,
-            text: "-a1 h_SP k_X/a",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 14usize,
-            col: 9usize,
-            text: "-a1 h_SP k_X/a",
+            text: "-2 k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 14usize,
             col: 11usize,
-            text: "-2 a1 h_SP k_X/a - 2 k_X",
+            text: "-2 k_X",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3471,25 +3651,13 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 14usize,
             col: 16usize,
-            text: "4 h k_X",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 15usize,
-            col: 0usize,
-            text: "-a1 b0 h_SP k_X/a - a1 h_SP k_X L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 15usize,
-            col: 2usize,
-            text: "-a1 b0 h_SP k_X/a - a1 h_SP k_X L/(2 a)",
+            text: "4 h k_X + 4 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 15usize,
             col: 4usize,
-            text: "-2 a1 b0 h_SP k_X/a - a1 h_SP k_X L/a - 2 b0 k_X - k_X L",
+            text: "-2 b0 k_X - k_X L",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3506,20 +3674,8 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         crate::model::Element {
             matrix: 'K',
             row: 15usize,
-            col: 7usize,
-            text: "a1 b0 h_SP k_X/a + a1 h_SP k_X L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 15usize,
-            col: 9usize,
-            text: "a1 b0 h_SP k_X/a + a1 h_SP k_X L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 15usize,
             col: 11usize,
-            text: "2 a1 b0 h_SP k_X/a + a1 h_SP k_X L/a + 2 b0 k_X + k_X L",
+            text: "2 b0 k_X + k_X L",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3543,49 +3699,49 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 16usize,
             col: 0usize,
-            text: "-a1 d^2 k_Y/a - a1 h h_SP k_X/a - a1 k_SP/a",
+            text: "-a1 d^2 k_Y/a - a1 k_SP/a",
         },
         crate::model::Element {
             matrix: 'K',
             row: 16usize,
             col: 2usize,
-            text: "-a1 d^2 k_Y/a - a1 h h_SP k_X/a - a1 k_SP/a",
+            text: "-a1 d^2 k_Y/a - a1 k_SP/a",
         },
         crate::model::Element {
             matrix: 'K',
             row: 16usize,
             col: 4usize,
-            text: "-2 a1 d^2 k_Y/a - 2 a1 h h_SP k_X/a - 2 a1 k_SP/a - 2 h k_X",
+            text: "-2 a1 d^2 k_Y/a - 2 a1 k_SP/a - 2 h k_X - 2 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 16usize,
             col: 7usize,
-            text: "-a1 d^2 k_Y/a - a1 h h_SP k_X/a - a1 k_SP/a",
+            text: "-a1 d^2 k_Y/a - a1 k_SP/a",
         },
         crate::model::Element {
             matrix: 'K',
             row: 16usize,
             col: 9usize,
-            text: "-a1 d^2 k_Y/a - a1 h h_SP k_X/a - a1 k_SP/a",
+            text: "-a1 d^2 k_Y/a - a1 k_SP/a",
         },
         crate::model::Element {
             matrix: 'K',
             row: 16usize,
             col: 11usize,
-            text: "-2 a1 d^2 k_Y/a - 2 a1 h h_SP k_X/a - 2 a1 k_SP/a - 2 h k_X",
+            text: "-2 a1 d^2 k_Y/a - 2 a1 k_SP/a - 2 h k_X - 2 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 16usize,
             col: 14usize,
-            text: "4 h k_X",
+            text: "4 h k_X + 4 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 16usize,
             col: 16usize,
-            text: "4 d^2 k_Y - g h_CG m_C + 4 h^2 k_X + 4 k_SP",
+            text: "4 d^2 k_Y - g h_CG m_C + 8 h h_SP k_X + 4 h^2 k_X + 4 h_SP^2 k_X + 4 k_SP",
         },
     ],
     listing: LISTING,
@@ -3605,7 +3761,7 @@ fn check_0(params: &[f64]) -> f64 {
     let m_s = params[16usize];
     let m_b = params[18usize];
     let g = params[23usize];
-    let m_c = params[34usize];
+    let m_c = params[37usize];
     (1.0 / 2.0) * g * m_b + (1.0 / 4.0) * g * m_c + g * m_s + g * m_w
 }
 /// Fills M, C and K (row-major, n × n, every element written) for the
@@ -3618,7 +3774,7 @@ pub fn assemble(
     k_out: &mut [f64],
 ) {
     assert!(
-        params.len() == 44usize && m_out.len() == 17usize * 17usize && c_out.len() ==
+        params.len() == 47usize && m_out.len() == 17usize * 17usize && c_out.len() ==
         17usize * 17usize && k_out.len() == 17usize * 17usize,
         "assemble: wrong buffer sizes"
     );
@@ -3656,16 +3812,19 @@ pub fn assemble(
     let d_theta_w = params[31usize];
     let k_psi_cp = params[32usize];
     let d_psi_cp = params[33usize];
-    let m_c = params[34usize];
-    let i_c2 = params[35usize];
-    let i_c3 = params[36usize];
-    let h = params[37usize];
-    let h_cg = params[38usize];
-    let h_sp = params[39usize];
-    let b0 = params[40usize];
-    let l_car = params[41usize];
-    let k_sp = params[42usize];
-    let d_sp = params[43usize];
+    let k_xl = params[34usize];
+    let k_theta_l = params[35usize];
+    let d_theta_l = params[36usize];
+    let m_c = params[37usize];
+    let i_c2 = params[38usize];
+    let i_c3 = params[39usize];
+    let h = params[40usize];
+    let h_cg = params[41usize];
+    let h_sp = params[42usize];
+    let b0 = params[43usize];
+    let l_car = params[44usize];
+    let k_sp = params[45usize];
+    let d_sp = params[46usize];
     m_out.fill(0.0);
     c_out.fill(0.0);
     k_out.fill(0.0);
@@ -3717,7 +3876,9 @@ pub fn assemble(
         - speed * delta0 * i_w1 / (a * r0);
     c_out[6usize] = 2.0 * f12 / speed - speed * delta0 * i_w1 / (a * r0);
     c_out[17usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
-    c_out[18usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp;
+    c_out[18usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp
+        + d_theta_l;
+    c_out[20usize] = -d_theta_l;
     c_out[21usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
     c_out[22usize] = 2.0 * a * a * f33 / speed - 2.0 * f12 * l / speed
         + 2.0 * f22 / speed + speed * a1 * i_w1 * l / (a * r0);
@@ -3728,18 +3889,20 @@ pub fn assemble(
     c_out[39usize] = -2.0 * f11 * l / speed + 2.0 * f12 / speed
         - speed * delta0 * i_w1 / (a * r0);
     c_out[40usize] = 2.0 * f12 / speed - speed * delta0 * i_w1 / (a * r0);
+    c_out[52usize] = -d_theta_l;
     c_out[53usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
-    c_out[54usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp;
+    c_out[54usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp
+        + d_theta_l;
     c_out[55usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
     c_out[56usize] = 2.0 * a * a * f33 / speed + 2.0 * f12 * l / speed
         + 2.0 * f22 / speed - speed * a1 * i_w1 * l / (a * r0);
     c_out[57usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed;
-    c_out[68usize] = a1 * d_x * h_sp / a - 2.0 * d_xp;
-    c_out[70usize] = a1 * d_x * h_sp / a - 2.0 * d_xp;
-    c_out[72usize] = 2.0 * a1 * d_x * h_sp / a + 2.0 * d_x;
+    c_out[68usize] = -2.0 * d_xp;
+    c_out[70usize] = -2.0 * d_xp;
+    c_out[72usize] = 2.0 * d_x;
     c_out[82usize] = -2.0 * d_x;
     c_out[83usize] = -2.0 * b0 * d_x - d_x * l_car;
-    c_out[84usize] = -2.0 * d_x * h;
+    c_out[84usize] = -2.0 * d_x * h - 2.0 * d_x * h_sp;
     c_out[85usize] = -2.0 * d_xp * l;
     c_out[86usize] = -2.0 * d * d * d_zp;
     c_out[87usize] = 2.0 * d_xp * l;
@@ -3759,7 +3922,9 @@ pub fn assemble(
         - speed * delta0 * i_w1 / (a * r0);
     c_out[132usize] = 2.0 * f12 / speed - speed * delta0 * i_w1 / (a * r0);
     c_out[143usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
-    c_out[144usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp;
+    c_out[144usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp
+        + d_theta_l;
+    c_out[146usize] = -d_theta_l;
     c_out[147usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
     c_out[148usize] = 2.0 * a * a * f33 / speed - 2.0 * f12 * l / speed
         + 2.0 * f22 / speed + speed * a1 * i_w1 * l / (a * r0);
@@ -3770,18 +3935,20 @@ pub fn assemble(
     c_out[165usize] = -2.0 * f11 * l / speed + 2.0 * f12 / speed
         - speed * delta0 * i_w1 / (a * r0);
     c_out[166usize] = 2.0 * f12 / speed - speed * delta0 * i_w1 / (a * r0);
+    c_out[178usize] = -d_theta_l;
     c_out[179usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
-    c_out[180usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp;
+    c_out[180usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp
+        + d_theta_l;
     c_out[181usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
     c_out[182usize] = 2.0 * a * a * f33 / speed + 2.0 * f12 * l / speed
         + 2.0 * f22 / speed - speed * a1 * i_w1 * l / (a * r0);
     c_out[183usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed;
-    c_out[194usize] = a1 * d_x * h_sp / a - 2.0 * d_xp;
-    c_out[196usize] = a1 * d_x * h_sp / a - 2.0 * d_xp;
-    c_out[198usize] = 2.0 * a1 * d_x * h_sp / a + 2.0 * d_x;
+    c_out[194usize] = -2.0 * d_xp;
+    c_out[196usize] = -2.0 * d_xp;
+    c_out[198usize] = 2.0 * d_x;
     c_out[201usize] = -2.0 * d_x;
     c_out[202usize] = 2.0 * b0 * d_x + d_x * l_car;
-    c_out[203usize] = -2.0 * d_x * h;
+    c_out[203usize] = -2.0 * d_x * h - 2.0 * d_x * h_sp;
     c_out[211usize] = -2.0 * d_xp * l;
     c_out[212usize] = -2.0 * d * d * d_zp;
     c_out[213usize] = 2.0 * d_xp * l;
@@ -3794,74 +3961,71 @@ pub fn assemble(
     c_out[233usize] = d_psi_cp;
     c_out[234usize] = d_psi_cp + d_theta_w;
     c_out[236usize] = -d_psi_cp;
-    c_out[238usize] = -a1 * d_x * h_sp / a;
-    c_out[240usize] = -a1 * d_x * h_sp / a;
-    c_out[242usize] = -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x;
-    c_out[245usize] = -a1 * d_x * h_sp / a;
-    c_out[247usize] = -a1 * d_x * h_sp / a;
-    c_out[249usize] = -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x;
+    c_out[242usize] = -2.0 * d_x;
+    c_out[249usize] = -2.0 * d_x;
     c_out[252usize] = 4.0 * d_x;
-    c_out[254usize] = 4.0 * d_x * h;
-    c_out[255usize] = -a1 * b0 * d_x * h_sp / a
-        - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a;
-    c_out[257usize] = -a1 * b0 * d_x * h_sp / a
-        - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a;
-    c_out[259usize] = -2.0 * a1 * b0 * d_x * h_sp / a - a1 * d_x * h_sp * l_car / a
-        - 2.0 * b0 * d_x - d_x * l_car;
+    c_out[254usize] = 4.0 * d_x * h + 4.0 * d_x * h_sp;
+    c_out[259usize] = -2.0 * b0 * d_x - d_x * l_car;
     c_out[260usize] = -d_psi_cp;
     c_out[261usize] = -d_psi_cp;
-    c_out[262usize] = a1 * b0 * d_x * h_sp / a
-        + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a;
-    c_out[264usize] = a1 * b0 * d_x * h_sp / a
-        + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a;
-    c_out[266usize] = 2.0 * a1 * b0 * d_x * h_sp / a + a1 * d_x * h_sp * l_car / a
-        + 2.0 * b0 * d_x + d_x * l_car;
+    c_out[266usize] = 2.0 * b0 * d_x + d_x * l_car;
     c_out[267usize] = -d_psi_cp;
     c_out[268usize] = -d_psi_cp;
     c_out[270usize] = 4.0 * b0 * d_x * l_car + 4.0 * b0 * b0 * d_x + 2.0 * d_psi_cp
         + d_x * l_car * l_car;
-    c_out[272usize] = -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a;
-    c_out[274usize] = -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a;
-    c_out[276usize] = -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a
-        - 2.0 * a1 * d_x * h * h_sp / a - 2.0 * d_x * h;
-    c_out[279usize] = -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a;
-    c_out[281usize] = -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a;
-    c_out[283usize] = -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a
-        - 2.0 * a1 * d_x * h * h_sp / a - 2.0 * d_x * h;
-    c_out[286usize] = 4.0 * d_x * h;
-    c_out[288usize] = 4.0 * d * d * d_y + 4.0 * d_sp + 4.0 * d_x * h * h;
+    c_out[272usize] = -a1 * d * d * d_y / a - a1 * d_sp / a;
+    c_out[274usize] = -a1 * d * d * d_y / a - a1 * d_sp / a;
+    c_out[276usize] = -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * d_x * h
+        - 2.0 * d_x * h_sp;
+    c_out[279usize] = -a1 * d * d * d_y / a - a1 * d_sp / a;
+    c_out[281usize] = -a1 * d * d * d_y / a - a1 * d_sp / a;
+    c_out[283usize] = -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * d_x * h
+        - 2.0 * d_x * h_sp;
+    c_out[286usize] = 4.0 * d_x * h + 4.0 * d_x * h_sp;
+    c_out[288usize] = 4.0 * d * d * d_y + 4.0 * d_sp + 8.0 * d_x * h * h_sp
+        + 4.0 * d_x * h * h + 4.0 * d_x * h_sp * h_sp;
     k_out[0usize] = a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a
-        + 2.0 * k_xp;
-    k_out[1usize] = -2.0 * f11;
+        + k_xl + 2.0 * k_xp;
+    k_out[1usize] = -2.0 * f11 - k_xl * l;
+    k_out[2usize] = -k_xl;
+    k_out[3usize] = -k_xl * l;
     k_out[4usize] = a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a;
     k_out[5usize] = a1 * l * w_app / a - 2.0 * delta1 * f12 * l / (a * r0)
         + delta1 * l * w_app / a - 2.0 * f11;
-    k_out[6usize] = -2.0 * f11;
-    k_out[17usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
-    k_out[18usize] = 2.0 * d * d * k_zp + 2.0 * f12;
+    k_out[6usize] = -2.0 * f11 - 2.0 * k_xl * l;
+    k_out[17usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0
+        - k_xl * l;
+    k_out[18usize] = 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l;
+    k_out[19usize] = k_xl * l;
+    k_out[20usize] = -k_theta_l + k_xl * l * l;
     k_out[21usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
     k_out[22usize] = -2.0 * delta1 * f22 * l / (a * r0)
         + 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12;
-    k_out[23usize] = 2.0 * f12;
+    k_out[23usize] = 2.0 * f12 + 2.0 * k_xl * l * l;
+    k_out[34usize] = -k_xl;
+    k_out[35usize] = k_xl * l;
     k_out[36usize] = a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a
-        + 2.0 * k_xp;
-    k_out[37usize] = -2.0 * f11;
+        + k_xl + 2.0 * k_xp;
+    k_out[37usize] = -2.0 * f11 + k_xl * l;
     k_out[38usize] = a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a;
     k_out[39usize] = -a1 * l * w_app / a + 2.0 * delta1 * f12 * l / (a * r0)
         - delta1 * l * w_app / a - 2.0 * f11;
-    k_out[40usize] = -2.0 * f11;
-    k_out[53usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
-    k_out[54usize] = 2.0 * d * d * k_zp + 2.0 * f12;
+    k_out[40usize] = -2.0 * f11 + 2.0 * k_xl * l;
+    k_out[51usize] = -k_xl * l;
+    k_out[52usize] = -k_theta_l + k_xl * l * l;
+    k_out[53usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0
+        + k_xl * l;
+    k_out[54usize] = 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l;
     k_out[55usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
     k_out[56usize] = 2.0 * delta1 * f22 * l / (a * r0) - 2.0 * a * f33 * l * lambda1 / r0
         + 2.0 * f12;
-    k_out[57usize] = 2.0 * f12;
-    k_out[68usize] = a1 * h_sp * k_x / a - 2.0 * k_xp;
-    k_out[70usize] = a1 * h_sp * k_x / a - 2.0 * k_xp;
-    k_out[72usize] = 2.0 * a1 * h_sp * k_x / a + 2.0 * k_x;
+    k_out[57usize] = 2.0 * f12 + 2.0 * k_xl * l * l;
+    k_out[68usize] = -2.0 * k_xp;
+    k_out[70usize] = -2.0 * k_xp;
+    k_out[72usize] = 2.0 * k_x;
     k_out[82usize] = -2.0 * k_x;
     k_out[83usize] = -2.0 * b0 * k_x - k_x * l_car;
-    k_out[84usize] = -2.0 * h * k_x;
+    k_out[84usize] = -2.0 * h * k_x - 2.0 * h_sp * k_x;
     k_out[85usize] = -2.0 * k_xp * l;
     k_out[86usize] = -2.0 * d * d * k_zp;
     k_out[87usize] = 2.0 * k_xp * l;
@@ -3875,39 +4039,49 @@ pub fn assemble(
     k_out[108usize] = k_psi_cp + k_theta_w;
     k_out[117usize] = -k_psi_cp;
     k_out[126usize] = a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a
-        + 2.0 * k_xp;
-    k_out[127usize] = -2.0 * f11;
+        + k_xl + 2.0 * k_xp;
+    k_out[127usize] = -2.0 * f11 - k_xl * l;
+    k_out[128usize] = -k_xl;
+    k_out[129usize] = -k_xl * l;
     k_out[130usize] = a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0)
         + delta1 * w_app / a;
     k_out[131usize] = a1 * l * w_app / a - 2.0 * delta1 * f12 * l / (a * r0)
         + delta1 * l * w_app / a - 2.0 * f11;
-    k_out[132usize] = -2.0 * f11;
-    k_out[143usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
-    k_out[144usize] = 2.0 * d * d * k_zp + 2.0 * f12;
+    k_out[132usize] = -2.0 * f11 - 2.0 * k_xl * l;
+    k_out[143usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0
+        - k_xl * l;
+    k_out[144usize] = 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l;
+    k_out[145usize] = k_xl * l;
+    k_out[146usize] = -k_theta_l + k_xl * l * l;
     k_out[147usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
     k_out[148usize] = -2.0 * delta1 * f22 * l / (a * r0)
         + 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12;
-    k_out[149usize] = 2.0 * f12;
+    k_out[149usize] = 2.0 * f12 + 2.0 * k_xl * l * l;
+    k_out[160usize] = -k_xl;
+    k_out[161usize] = k_xl * l;
     k_out[162usize] = a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a
-        + 2.0 * k_xp;
-    k_out[163usize] = -2.0 * f11;
+        + k_xl + 2.0 * k_xp;
+    k_out[163usize] = -2.0 * f11 + k_xl * l;
     k_out[164usize] = a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0)
         + delta1 * w_app / a;
     k_out[165usize] = -a1 * l * w_app / a + 2.0 * delta1 * f12 * l / (a * r0)
         - delta1 * l * w_app / a - 2.0 * f11;
-    k_out[166usize] = -2.0 * f11;
-    k_out[179usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
-    k_out[180usize] = 2.0 * d * d * k_zp + 2.0 * f12;
+    k_out[166usize] = -2.0 * f11 + 2.0 * k_xl * l;
+    k_out[177usize] = -k_xl * l;
+    k_out[178usize] = -k_theta_l + k_xl * l * l;
+    k_out[179usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0
+        + k_xl * l;
+    k_out[180usize] = 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l;
     k_out[181usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
     k_out[182usize] = 2.0 * delta1 * f22 * l / (a * r0)
         - 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12;
-    k_out[183usize] = 2.0 * f12;
-    k_out[194usize] = a1 * h_sp * k_x / a - 2.0 * k_xp;
-    k_out[196usize] = a1 * h_sp * k_x / a - 2.0 * k_xp;
-    k_out[198usize] = 2.0 * a1 * h_sp * k_x / a + 2.0 * k_x;
+    k_out[183usize] = 2.0 * f12 + 2.0 * k_xl * l * l;
+    k_out[194usize] = -2.0 * k_xp;
+    k_out[196usize] = -2.0 * k_xp;
+    k_out[198usize] = 2.0 * k_x;
     k_out[201usize] = -2.0 * k_x;
     k_out[202usize] = 2.0 * b0 * k_x + k_x * l_car;
-    k_out[203usize] = -2.0 * h * k_x;
+    k_out[203usize] = -2.0 * h * k_x - 2.0 * h_sp * k_x;
     k_out[211usize] = -2.0 * k_xp * l;
     k_out[212usize] = -2.0 * d * d * k_zp;
     k_out[213usize] = 2.0 * k_xp * l;
@@ -3920,49 +4094,35 @@ pub fn assemble(
     k_out[233usize] = k_psi_cp;
     k_out[234usize] = k_psi_cp + k_theta_w;
     k_out[236usize] = -k_psi_cp;
-    k_out[238usize] = -a1 * h_sp * k_x / a;
-    k_out[240usize] = -a1 * h_sp * k_x / a;
-    k_out[242usize] = -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x;
-    k_out[245usize] = -a1 * h_sp * k_x / a;
-    k_out[247usize] = -a1 * h_sp * k_x / a;
-    k_out[249usize] = -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x;
+    k_out[242usize] = -2.0 * k_x;
+    k_out[249usize] = -2.0 * k_x;
     k_out[252usize] = 4.0 * k_x;
-    k_out[254usize] = 4.0 * h * k_x;
-    k_out[255usize] = -a1 * b0 * h_sp * k_x / a
-        - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a;
-    k_out[257usize] = -a1 * b0 * h_sp * k_x / a
-        - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a;
-    k_out[259usize] = -2.0 * a1 * b0 * h_sp * k_x / a - a1 * h_sp * k_x * l_car / a
-        - 2.0 * b0 * k_x - k_x * l_car;
+    k_out[254usize] = 4.0 * h * k_x + 4.0 * h_sp * k_x;
+    k_out[259usize] = -2.0 * b0 * k_x - k_x * l_car;
     k_out[260usize] = -k_psi_cp;
     k_out[261usize] = -k_psi_cp;
-    k_out[262usize] = a1 * b0 * h_sp * k_x / a
-        + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a;
-    k_out[264usize] = a1 * b0 * h_sp * k_x / a
-        + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a;
-    k_out[266usize] = 2.0 * a1 * b0 * h_sp * k_x / a + a1 * h_sp * k_x * l_car / a
-        + 2.0 * b0 * k_x + k_x * l_car;
+    k_out[266usize] = 2.0 * b0 * k_x + k_x * l_car;
     k_out[267usize] = -k_psi_cp;
     k_out[268usize] = -k_psi_cp;
     k_out[270usize] = 4.0 * b0 * k_x * l_car + 4.0 * b0 * b0 * k_x + 2.0 * k_psi_cp
         + k_x * l_car * l_car;
-    k_out[272usize] = -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a;
-    k_out[274usize] = -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a;
-    k_out[276usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a
-        - 2.0 * a1 * k_sp / a - 2.0 * h * k_x;
-    k_out[279usize] = -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a;
-    k_out[281usize] = -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a;
-    k_out[283usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a
-        - 2.0 * a1 * k_sp / a - 2.0 * h * k_x;
-    k_out[286usize] = 4.0 * h * k_x;
-    k_out[288usize] = 4.0 * d * d * k_y - g * h_cg * m_c + 4.0 * h * h * k_x
-        + 4.0 * k_sp;
+    k_out[272usize] = -a1 * d * d * k_y / a - a1 * k_sp / a;
+    k_out[274usize] = -a1 * d * d * k_y / a - a1 * k_sp / a;
+    k_out[276usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * k_sp / a - 2.0 * h * k_x
+        - 2.0 * h_sp * k_x;
+    k_out[279usize] = -a1 * d * d * k_y / a - a1 * k_sp / a;
+    k_out[281usize] = -a1 * d * d * k_y / a - a1 * k_sp / a;
+    k_out[283usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * k_sp / a - 2.0 * h * k_x
+        - 2.0 * h_sp * k_x;
+    k_out[286usize] = 4.0 * h * k_x + 4.0 * h_sp * k_x;
+    k_out[288usize] = 4.0 * d * d * k_y - g * h_cg * m_c + 8.0 * h * h_sp * k_x
+        + 4.0 * h * h * k_x + 4.0 * h_sp * h_sp * k_x + 4.0 * k_sp;
 }
 /// The matrices split by powers of the speed V (ft/s): calls
 /// `out(matrix, power, index, value)` for every non-zero part, so that
 /// M = Σ_p V^p M_p, and likewise C and K (row-major, n × n indices).
 pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)) {
-    assert!(params.len() == 44usize, "assemble_split: wrong parameter count");
+    assert!(params.len() == 47usize, "assemble_split: wrong parameter count");
     let m_w = params[0usize];
     let i_w1 = params[1usize];
     let i_w2 = params[2usize];
@@ -3997,16 +4157,19 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
     let d_theta_w = params[31usize];
     let k_psi_cp = params[32usize];
     let d_psi_cp = params[33usize];
-    let m_c = params[34usize];
-    let i_c2 = params[35usize];
-    let i_c3 = params[36usize];
-    let h = params[37usize];
-    let h_cg = params[38usize];
-    let h_sp = params[39usize];
-    let b0 = params[40usize];
-    let l_car = params[41usize];
-    let k_sp = params[42usize];
-    let d_sp = params[43usize];
+    let k_xl = params[34usize];
+    let k_theta_l = params[35usize];
+    let d_theta_l = params[36usize];
+    let m_c = params[37usize];
+    let i_c2 = params[38usize];
+    let i_c3 = params[39usize];
+    let h = params[40usize];
+    let h_cg = params[41usize];
+    let h_sp = params[42usize];
+    let b0 = params[43usize];
+    let l_car = params[44usize];
+    let k_sp = params[45usize];
+    let d_sp = params[46usize];
     out('M', 0i32, 0usize, m_w);
     out('M', 0i32, 4usize, m_w);
     out('M', 0i32, 5usize, l * m_w);
@@ -4070,7 +4233,8 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
     out('C', -1i32, 17usize, -2.0 * f12);
     out('C', 1i32, 17usize, a1 * i_w1 / (a * r0));
     out('C', -1i32, 18usize, 2.0 * a * a * f33 + 2.0 * f22);
-    out('C', 0i32, 18usize, 2.0 * d * d * d_zp);
+    out('C', 0i32, 18usize, 2.0 * d * d * d_zp + d_theta_l);
+    out('C', 0i32, 20usize, -d_theta_l);
     out('C', -1i32, 21usize, -2.0 * f12);
     out('C', 1i32, 21usize, a1 * i_w1 / (a * r0));
     out('C', -1i32, 22usize, 2.0 * a * a * f33 - 2.0 * f12 * l + 2.0 * f22);
@@ -4085,21 +4249,22 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
     out('C', 1i32, 39usize, -delta0 * i_w1 / (a * r0));
     out('C', -1i32, 40usize, 2.0 * f12);
     out('C', 1i32, 40usize, -delta0 * i_w1 / (a * r0));
+    out('C', 0i32, 52usize, -d_theta_l);
     out('C', -1i32, 53usize, -2.0 * f12);
     out('C', 1i32, 53usize, a1 * i_w1 / (a * r0));
     out('C', -1i32, 54usize, 2.0 * a * a * f33 + 2.0 * f22);
-    out('C', 0i32, 54usize, 2.0 * d * d * d_zp);
+    out('C', 0i32, 54usize, 2.0 * d * d * d_zp + d_theta_l);
     out('C', -1i32, 55usize, -2.0 * f12);
     out('C', 1i32, 55usize, a1 * i_w1 / (a * r0));
     out('C', -1i32, 56usize, 2.0 * a * a * f33 + 2.0 * f12 * l + 2.0 * f22);
     out('C', 1i32, 56usize, -a1 * i_w1 * l / (a * r0));
     out('C', -1i32, 57usize, 2.0 * a * a * f33 + 2.0 * f22);
-    out('C', 0i32, 68usize, a1 * d_x * h_sp / a - 2.0 * d_xp);
-    out('C', 0i32, 70usize, a1 * d_x * h_sp / a - 2.0 * d_xp);
-    out('C', 0i32, 72usize, 2.0 * a1 * d_x * h_sp / a + 2.0 * d_x);
+    out('C', 0i32, 68usize, -2.0 * d_xp);
+    out('C', 0i32, 70usize, -2.0 * d_xp);
+    out('C', 0i32, 72usize, 2.0 * d_x);
     out('C', 0i32, 82usize, -2.0 * d_x);
     out('C', 0i32, 83usize, -2.0 * b0 * d_x - d_x * l_car);
-    out('C', 0i32, 84usize, -2.0 * d_x * h);
+    out('C', 0i32, 84usize, -2.0 * d_x * h - 2.0 * d_x * h_sp);
     out('C', 0i32, 85usize, -2.0 * d_xp * l);
     out('C', 0i32, 86usize, -2.0 * d * d * d_zp);
     out('C', 0i32, 87usize, 2.0 * d_xp * l);
@@ -4124,7 +4289,8 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
     out('C', -1i32, 143usize, -2.0 * f12);
     out('C', 1i32, 143usize, a1 * i_w1 / (a * r0));
     out('C', -1i32, 144usize, 2.0 * a * a * f33 + 2.0 * f22);
-    out('C', 0i32, 144usize, 2.0 * d * d * d_zp);
+    out('C', 0i32, 144usize, 2.0 * d * d * d_zp + d_theta_l);
+    out('C', 0i32, 146usize, -d_theta_l);
     out('C', -1i32, 147usize, -2.0 * f12);
     out('C', 1i32, 147usize, a1 * i_w1 / (a * r0));
     out('C', -1i32, 148usize, 2.0 * a * a * f33 - 2.0 * f12 * l + 2.0 * f22);
@@ -4139,21 +4305,22 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
     out('C', 1i32, 165usize, -delta0 * i_w1 / (a * r0));
     out('C', -1i32, 166usize, 2.0 * f12);
     out('C', 1i32, 166usize, -delta0 * i_w1 / (a * r0));
+    out('C', 0i32, 178usize, -d_theta_l);
     out('C', -1i32, 179usize, -2.0 * f12);
     out('C', 1i32, 179usize, a1 * i_w1 / (a * r0));
     out('C', -1i32, 180usize, 2.0 * a * a * f33 + 2.0 * f22);
-    out('C', 0i32, 180usize, 2.0 * d * d * d_zp);
+    out('C', 0i32, 180usize, 2.0 * d * d * d_zp + d_theta_l);
     out('C', -1i32, 181usize, -2.0 * f12);
     out('C', 1i32, 181usize, a1 * i_w1 / (a * r0));
     out('C', -1i32, 182usize, 2.0 * a * a * f33 + 2.0 * f12 * l + 2.0 * f22);
     out('C', 1i32, 182usize, -a1 * i_w1 * l / (a * r0));
     out('C', -1i32, 183usize, 2.0 * a * a * f33 + 2.0 * f22);
-    out('C', 0i32, 194usize, a1 * d_x * h_sp / a - 2.0 * d_xp);
-    out('C', 0i32, 196usize, a1 * d_x * h_sp / a - 2.0 * d_xp);
-    out('C', 0i32, 198usize, 2.0 * a1 * d_x * h_sp / a + 2.0 * d_x);
+    out('C', 0i32, 194usize, -2.0 * d_xp);
+    out('C', 0i32, 196usize, -2.0 * d_xp);
+    out('C', 0i32, 198usize, 2.0 * d_x);
     out('C', 0i32, 201usize, -2.0 * d_x);
     out('C', 0i32, 202usize, 2.0 * b0 * d_x + d_x * l_car);
-    out('C', 0i32, 203usize, -2.0 * d_x * h);
+    out('C', 0i32, 203usize, -2.0 * d_x * h - 2.0 * d_x * h_sp);
     out('C', 0i32, 211usize, -2.0 * d_xp * l);
     out('C', 0i32, 212usize, -2.0 * d * d * d_zp);
     out('C', 0i32, 213usize, 2.0 * d_xp * l);
@@ -4166,54 +4333,14 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
     out('C', 0i32, 233usize, d_psi_cp);
     out('C', 0i32, 234usize, d_psi_cp + d_theta_w);
     out('C', 0i32, 236usize, -d_psi_cp);
-    out('C', 0i32, 238usize, -a1 * d_x * h_sp / a);
-    out('C', 0i32, 240usize, -a1 * d_x * h_sp / a);
-    out('C', 0i32, 242usize, -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x);
-    out('C', 0i32, 245usize, -a1 * d_x * h_sp / a);
-    out('C', 0i32, 247usize, -a1 * d_x * h_sp / a);
-    out('C', 0i32, 249usize, -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x);
+    out('C', 0i32, 242usize, -2.0 * d_x);
+    out('C', 0i32, 249usize, -2.0 * d_x);
     out('C', 0i32, 252usize, 4.0 * d_x);
-    out('C', 0i32, 254usize, 4.0 * d_x * h);
-    out(
-        'C',
-        0i32,
-        255usize,
-        -a1 * b0 * d_x * h_sp / a - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
-    );
-    out(
-        'C',
-        0i32,
-        257usize,
-        -a1 * b0 * d_x * h_sp / a - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
-    );
-    out(
-        'C',
-        0i32,
-        259usize,
-        -2.0 * a1 * b0 * d_x * h_sp / a - a1 * d_x * h_sp * l_car / a - 2.0 * b0 * d_x
-            - d_x * l_car,
-    );
+    out('C', 0i32, 254usize, 4.0 * d_x * h + 4.0 * d_x * h_sp);
+    out('C', 0i32, 259usize, -2.0 * b0 * d_x - d_x * l_car);
     out('C', 0i32, 260usize, -d_psi_cp);
     out('C', 0i32, 261usize, -d_psi_cp);
-    out(
-        'C',
-        0i32,
-        262usize,
-        a1 * b0 * d_x * h_sp / a + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
-    );
-    out(
-        'C',
-        0i32,
-        264usize,
-        a1 * b0 * d_x * h_sp / a + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
-    );
-    out(
-        'C',
-        0i32,
-        266usize,
-        2.0 * a1 * b0 * d_x * h_sp / a + a1 * d_x * h_sp * l_car / a + 2.0 * b0 * d_x
-            + d_x * l_car,
-    );
+    out('C', 0i32, 266usize, 2.0 * b0 * d_x + d_x * l_car);
     out('C', 0i32, 267usize, -d_psi_cp);
     out('C', 0i32, 268usize, -d_psi_cp);
     out(
@@ -4223,53 +4350,42 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         4.0 * b0 * d_x * l_car + 4.0 * b0 * b0 * d_x + 2.0 * d_psi_cp
             + d_x * l_car * l_car,
     );
-    out(
-        'C',
-        0i32,
-        272usize,
-        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
-    );
-    out(
-        'C',
-        0i32,
-        274usize,
-        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
-    );
+    out('C', 0i32, 272usize, -a1 * d * d * d_y / a - a1 * d_sp / a);
+    out('C', 0i32, 274usize, -a1 * d * d * d_y / a - a1 * d_sp / a);
     out(
         'C',
         0i32,
         276usize,
-        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * a1 * d_x * h * h_sp / a
-            - 2.0 * d_x * h,
+        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * d_x * h
+            - 2.0 * d_x * h_sp,
     );
-    out(
-        'C',
-        0i32,
-        279usize,
-        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
-    );
-    out(
-        'C',
-        0i32,
-        281usize,
-        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
-    );
+    out('C', 0i32, 279usize, -a1 * d * d * d_y / a - a1 * d_sp / a);
+    out('C', 0i32, 281usize, -a1 * d * d * d_y / a - a1 * d_sp / a);
     out(
         'C',
         0i32,
         283usize,
-        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * a1 * d_x * h * h_sp / a
-            - 2.0 * d_x * h,
+        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * d_x * h
+            - 2.0 * d_x * h_sp,
     );
-    out('C', 0i32, 286usize, 4.0 * d_x * h);
-    out('C', 0i32, 288usize, 4.0 * d * d * d_y + 4.0 * d_sp + 4.0 * d_x * h * h);
+    out('C', 0i32, 286usize, 4.0 * d_x * h + 4.0 * d_x * h_sp);
+    out(
+        'C',
+        0i32,
+        288usize,
+        4.0 * d * d * d_y + 4.0 * d_sp + 8.0 * d_x * h * h_sp + 4.0 * d_x * h * h
+            + 4.0 * d_x * h_sp * h_sp,
+    );
     out(
         'K',
         0i32,
         0usize,
-        a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp,
+        a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + k_xl
+            + 2.0 * k_xp,
     );
-    out('K', 0i32, 1usize, -2.0 * f11);
+    out('K', 0i32, 1usize, -2.0 * f11 - k_xl * l);
+    out('K', 0i32, 2usize, -k_xl);
+    out('K', 0i32, 3usize, -k_xl * l);
     out(
         'K',
         0i32,
@@ -4283,14 +4399,16 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         a1 * l * w_app / a - 2.0 * delta1 * f12 * l / (a * r0) + delta1 * l * w_app / a
             - 2.0 * f11,
     );
-    out('K', 0i32, 6usize, -2.0 * f11);
+    out('K', 0i32, 6usize, -2.0 * f11 - 2.0 * k_xl * l);
     out(
         'K',
         0i32,
         17usize,
-        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0 - k_xl * l,
     );
-    out('K', 0i32, 18usize, 2.0 * d * d * k_zp + 2.0 * f12);
+    out('K', 0i32, 18usize, 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l);
+    out('K', 0i32, 19usize, k_xl * l);
+    out('K', 0i32, 20usize, -k_theta_l + k_xl * l * l);
     out(
         'K',
         0i32,
@@ -4303,14 +4421,17 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         22usize,
         -2.0 * delta1 * f22 * l / (a * r0) + 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12,
     );
-    out('K', 0i32, 23usize, 2.0 * f12);
+    out('K', 0i32, 23usize, 2.0 * f12 + 2.0 * k_xl * l * l);
+    out('K', 0i32, 34usize, -k_xl);
+    out('K', 0i32, 35usize, k_xl * l);
     out(
         'K',
         0i32,
         36usize,
-        a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp,
+        a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + k_xl
+            + 2.0 * k_xp,
     );
-    out('K', 0i32, 37usize, -2.0 * f11);
+    out('K', 0i32, 37usize, -2.0 * f11 + k_xl * l);
     out(
         'K',
         0i32,
@@ -4324,14 +4445,16 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         -a1 * l * w_app / a + 2.0 * delta1 * f12 * l / (a * r0) - delta1 * l * w_app / a
             - 2.0 * f11,
     );
-    out('K', 0i32, 40usize, -2.0 * f11);
+    out('K', 0i32, 40usize, -2.0 * f11 + 2.0 * k_xl * l);
+    out('K', 0i32, 51usize, -k_xl * l);
+    out('K', 0i32, 52usize, -k_theta_l + k_xl * l * l);
     out(
         'K',
         0i32,
         53usize,
-        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0 + k_xl * l,
     );
-    out('K', 0i32, 54usize, 2.0 * d * d * k_zp + 2.0 * f12);
+    out('K', 0i32, 54usize, 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l);
     out(
         'K',
         0i32,
@@ -4344,13 +4467,13 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         56usize,
         2.0 * delta1 * f22 * l / (a * r0) - 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12,
     );
-    out('K', 0i32, 57usize, 2.0 * f12);
-    out('K', 0i32, 68usize, a1 * h_sp * k_x / a - 2.0 * k_xp);
-    out('K', 0i32, 70usize, a1 * h_sp * k_x / a - 2.0 * k_xp);
-    out('K', 0i32, 72usize, 2.0 * a1 * h_sp * k_x / a + 2.0 * k_x);
+    out('K', 0i32, 57usize, 2.0 * f12 + 2.0 * k_xl * l * l);
+    out('K', 0i32, 68usize, -2.0 * k_xp);
+    out('K', 0i32, 70usize, -2.0 * k_xp);
+    out('K', 0i32, 72usize, 2.0 * k_x);
     out('K', 0i32, 82usize, -2.0 * k_x);
     out('K', 0i32, 83usize, -2.0 * b0 * k_x - k_x * l_car);
-    out('K', 0i32, 84usize, -2.0 * h * k_x);
+    out('K', 0i32, 84usize, -2.0 * h * k_x - 2.0 * h_sp * k_x);
     out('K', 0i32, 85usize, -2.0 * k_xp * l);
     out('K', 0i32, 86usize, -2.0 * d * d * k_zp);
     out('K', 0i32, 87usize, 2.0 * k_xp * l);
@@ -4367,9 +4490,12 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         'K',
         0i32,
         126usize,
-        a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp,
+        a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + k_xl
+            + 2.0 * k_xp,
     );
-    out('K', 0i32, 127usize, -2.0 * f11);
+    out('K', 0i32, 127usize, -2.0 * f11 - k_xl * l);
+    out('K', 0i32, 128usize, -k_xl);
+    out('K', 0i32, 129usize, -k_xl * l);
     out(
         'K',
         0i32,
@@ -4383,14 +4509,16 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         a1 * l * w_app / a - 2.0 * delta1 * f12 * l / (a * r0) + delta1 * l * w_app / a
             - 2.0 * f11,
     );
-    out('K', 0i32, 132usize, -2.0 * f11);
+    out('K', 0i32, 132usize, -2.0 * f11 - 2.0 * k_xl * l);
     out(
         'K',
         0i32,
         143usize,
-        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0 - k_xl * l,
     );
-    out('K', 0i32, 144usize, 2.0 * d * d * k_zp + 2.0 * f12);
+    out('K', 0i32, 144usize, 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l);
+    out('K', 0i32, 145usize, k_xl * l);
+    out('K', 0i32, 146usize, -k_theta_l + k_xl * l * l);
     out(
         'K',
         0i32,
@@ -4403,14 +4531,17 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         148usize,
         -2.0 * delta1 * f22 * l / (a * r0) + 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12,
     );
-    out('K', 0i32, 149usize, 2.0 * f12);
+    out('K', 0i32, 149usize, 2.0 * f12 + 2.0 * k_xl * l * l);
+    out('K', 0i32, 160usize, -k_xl);
+    out('K', 0i32, 161usize, k_xl * l);
     out(
         'K',
         0i32,
         162usize,
-        a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp,
+        a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + k_xl
+            + 2.0 * k_xp,
     );
-    out('K', 0i32, 163usize, -2.0 * f11);
+    out('K', 0i32, 163usize, -2.0 * f11 + k_xl * l);
     out(
         'K',
         0i32,
@@ -4424,14 +4555,16 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         -a1 * l * w_app / a + 2.0 * delta1 * f12 * l / (a * r0) - delta1 * l * w_app / a
             - 2.0 * f11,
     );
-    out('K', 0i32, 166usize, -2.0 * f11);
+    out('K', 0i32, 166usize, -2.0 * f11 + 2.0 * k_xl * l);
+    out('K', 0i32, 177usize, -k_xl * l);
+    out('K', 0i32, 178usize, -k_theta_l + k_xl * l * l);
     out(
         'K',
         0i32,
         179usize,
-        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0 + k_xl * l,
     );
-    out('K', 0i32, 180usize, 2.0 * d * d * k_zp + 2.0 * f12);
+    out('K', 0i32, 180usize, 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l);
     out(
         'K',
         0i32,
@@ -4444,13 +4577,13 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         182usize,
         2.0 * delta1 * f22 * l / (a * r0) - 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12,
     );
-    out('K', 0i32, 183usize, 2.0 * f12);
-    out('K', 0i32, 194usize, a1 * h_sp * k_x / a - 2.0 * k_xp);
-    out('K', 0i32, 196usize, a1 * h_sp * k_x / a - 2.0 * k_xp);
-    out('K', 0i32, 198usize, 2.0 * a1 * h_sp * k_x / a + 2.0 * k_x);
+    out('K', 0i32, 183usize, 2.0 * f12 + 2.0 * k_xl * l * l);
+    out('K', 0i32, 194usize, -2.0 * k_xp);
+    out('K', 0i32, 196usize, -2.0 * k_xp);
+    out('K', 0i32, 198usize, 2.0 * k_x);
     out('K', 0i32, 201usize, -2.0 * k_x);
     out('K', 0i32, 202usize, 2.0 * b0 * k_x + k_x * l_car);
-    out('K', 0i32, 203usize, -2.0 * h * k_x);
+    out('K', 0i32, 203usize, -2.0 * h * k_x - 2.0 * h_sp * k_x);
     out('K', 0i32, 211usize, -2.0 * k_xp * l);
     out('K', 0i32, 212usize, -2.0 * d * d * k_zp);
     out('K', 0i32, 213usize, 2.0 * k_xp * l);
@@ -4463,54 +4596,14 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
     out('K', 0i32, 233usize, k_psi_cp);
     out('K', 0i32, 234usize, k_psi_cp + k_theta_w);
     out('K', 0i32, 236usize, -k_psi_cp);
-    out('K', 0i32, 238usize, -a1 * h_sp * k_x / a);
-    out('K', 0i32, 240usize, -a1 * h_sp * k_x / a);
-    out('K', 0i32, 242usize, -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x);
-    out('K', 0i32, 245usize, -a1 * h_sp * k_x / a);
-    out('K', 0i32, 247usize, -a1 * h_sp * k_x / a);
-    out('K', 0i32, 249usize, -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x);
+    out('K', 0i32, 242usize, -2.0 * k_x);
+    out('K', 0i32, 249usize, -2.0 * k_x);
     out('K', 0i32, 252usize, 4.0 * k_x);
-    out('K', 0i32, 254usize, 4.0 * h * k_x);
-    out(
-        'K',
-        0i32,
-        255usize,
-        -a1 * b0 * h_sp * k_x / a - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
-    );
-    out(
-        'K',
-        0i32,
-        257usize,
-        -a1 * b0 * h_sp * k_x / a - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
-    );
-    out(
-        'K',
-        0i32,
-        259usize,
-        -2.0 * a1 * b0 * h_sp * k_x / a - a1 * h_sp * k_x * l_car / a - 2.0 * b0 * k_x
-            - k_x * l_car,
-    );
+    out('K', 0i32, 254usize, 4.0 * h * k_x + 4.0 * h_sp * k_x);
+    out('K', 0i32, 259usize, -2.0 * b0 * k_x - k_x * l_car);
     out('K', 0i32, 260usize, -k_psi_cp);
     out('K', 0i32, 261usize, -k_psi_cp);
-    out(
-        'K',
-        0i32,
-        262usize,
-        a1 * b0 * h_sp * k_x / a + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
-    );
-    out(
-        'K',
-        0i32,
-        264usize,
-        a1 * b0 * h_sp * k_x / a + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
-    );
-    out(
-        'K',
-        0i32,
-        266usize,
-        2.0 * a1 * b0 * h_sp * k_x / a + a1 * h_sp * k_x * l_car / a + 2.0 * b0 * k_x
-            + k_x * l_car,
-    );
+    out('K', 0i32, 266usize, 2.0 * b0 * k_x + k_x * l_car);
     out('K', 0i32, 267usize, -k_psi_cp);
     out('K', 0i32, 268usize, -k_psi_cp);
     out(
@@ -4520,49 +4613,30 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         4.0 * b0 * k_x * l_car + 4.0 * b0 * b0 * k_x + 2.0 * k_psi_cp
             + k_x * l_car * l_car,
     );
-    out(
-        'K',
-        0i32,
-        272usize,
-        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
-    );
-    out(
-        'K',
-        0i32,
-        274usize,
-        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
-    );
+    out('K', 0i32, 272usize, -a1 * d * d * k_y / a - a1 * k_sp / a);
+    out('K', 0i32, 274usize, -a1 * d * d * k_y / a - a1 * k_sp / a);
     out(
         'K',
         0i32,
         276usize,
-        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a - 2.0 * a1 * k_sp / a
-            - 2.0 * h * k_x,
+        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * k_sp / a - 2.0 * h * k_x
+            - 2.0 * h_sp * k_x,
     );
-    out(
-        'K',
-        0i32,
-        279usize,
-        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
-    );
-    out(
-        'K',
-        0i32,
-        281usize,
-        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
-    );
+    out('K', 0i32, 279usize, -a1 * d * d * k_y / a - a1 * k_sp / a);
+    out('K', 0i32, 281usize, -a1 * d * d * k_y / a - a1 * k_sp / a);
     out(
         'K',
         0i32,
         283usize,
-        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a - 2.0 * a1 * k_sp / a
-            - 2.0 * h * k_x,
+        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * k_sp / a - 2.0 * h * k_x
+            - 2.0 * h_sp * k_x,
     );
-    out('K', 0i32, 286usize, 4.0 * h * k_x);
+    out('K', 0i32, 286usize, 4.0 * h * k_x + 4.0 * h_sp * k_x);
     out(
         'K',
         0i32,
         288usize,
-        4.0 * d * d * k_y - g * h_cg * m_c + 4.0 * h * h * k_x + 4.0 * k_sp,
+        4.0 * d * d * k_y - g * h_cg * m_c + 8.0 * h * h_sp * k_x + 4.0 * h * h * k_x
+            + 4.0 * h_sp * h_sp * k_x + 4.0 * k_sp,
     );
 }

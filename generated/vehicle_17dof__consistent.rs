@@ -270,6 +270,30 @@ pub const PARAMETERS: &[crate::model::Parameter] = &[
         description: "centre-plate yaw damping",
     },
     crate::model::Parameter {
+        name: "k_xl",
+        symbol: "k_XL",
+        unit: "lb/ft",
+        dim: [1i32, -1i32, 0i32],
+        rad: 0i32,
+        description: "wheelset interconnection shear stiffness",
+    },
+    crate::model::Parameter {
+        name: "k_theta_l",
+        symbol: "k_θL",
+        unit: "lb*ft/rad",
+        dim: [1i32, 1i32, 0i32],
+        rad: -1i32,
+        description: "wheelset interconnection bending stiffness",
+    },
+    crate::model::Parameter {
+        name: "d_theta_l",
+        symbol: "D_θL",
+        unit: "lb*ft*s/rad",
+        dim: [1i32, 1i32, 1i32],
+        rad: -1i32,
+        description: "wheelset interconnection bending damping",
+    },
+    crate::model::Parameter {
         name: "m_c",
         symbol: "m_C",
         unit: "slug",
@@ -490,6 +514,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
             },
             crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
+            },
+            crate::model::SetValue {
                 value: 1102.0,
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
             },
@@ -667,6 +703,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
             crate::model::SetValue {
                 value: 13733.0,
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
             },
             crate::model::SetValue {
                 value: 6282.0,
@@ -848,6 +896,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
             },
             crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
+            },
+            crate::model::SetValue {
                 value: 6282.0,
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
             },
@@ -1025,6 +1085,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
             crate::model::SetValue {
                 value: 2409.0,
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
             },
             crate::model::SetValue {
                 value: 1102.0,
@@ -1206,6 +1278,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
             },
             crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
+            },
+            crate::model::SetValue {
                 value: 6282.0,
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
             },
@@ -1383,6 +1467,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
             crate::model::SetValue {
                 value: 3756.0,
                 source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
             },
             crate::model::SetValue {
                 value: 1718.0,
@@ -1564,6 +1660,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
                 source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
             },
             crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
+            },
+            crate::model::SetValue {
                 value: 6358.0,
                 source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
             },
@@ -1743,6 +1851,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
                 source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
             },
             crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
+            },
+            crate::model::SetValue {
                 value: 6358.0,
                 source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
             },
@@ -1920,6 +2040,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
             crate::model::SetValue {
                 value: 13898.0,
                 source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
             },
             crate::model::SetValue {
                 value: 6358.0,
@@ -2434,7 +2566,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 0usize,
             col: 0usize,
-            text: "2 f11/V + a1^2 d^2 D_Y/(2 a^2) + a1^2 D_SP/(2 a^2) + a1^2 D_X h_SP^2/(2 a^2) + 2 D_XP",
+            text: "2 f11/V + a1^2 d^2 D_Y/(2 a^2) + a1^2 D_SP/(2 a^2) + 2 D_XP",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2446,13 +2578,13 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 0usize,
             col: 2usize,
-            text: "a1^2 d^2 D_Y/(2 a^2) + a1^2 D_SP/(2 a^2) + a1^2 D_X h_SP^2/(2 a^2)",
+            text: "a1^2 d^2 D_Y/(2 a^2) + a1^2 D_SP/(2 a^2)",
         },
         crate::model::Element {
             matrix: 'C',
             row: 0usize,
             col: 4usize,
-            text: "2 f11/V + a1^2 d^2 D_Y/a^2 + a1^2 D_SP/a^2 + a1^2 D_X h_SP^2/a^2 + a1 D_X h_SP/a",
+            text: "2 f11/V + a1^2 d^2 D_Y/a^2 + a1^2 D_SP/a^2",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2469,20 +2601,8 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         crate::model::Element {
             matrix: 'C',
             row: 0usize,
-            col: 14usize,
-            text: "-a1 D_X h_SP/a",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 0usize,
-            col: 15usize,
-            text: "-a1 b0 D_X h_SP/a - a1 D_X h_SP L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 0usize,
             col: 16usize,
-            text: "-a1 d^2 D_Y/a - a1 D_SP/a - a1 D_X h h_SP/a",
+            text: "-a1 d^2 D_Y/a - a1 D_SP/a",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2494,7 +2614,13 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 1usize,
             col: 1usize,
-            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP",
+            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP + D_θL",
+        },
+        crate::model::Element {
+            matrix: 'C',
+            row: 1usize,
+            col: 3usize,
+            text: "-D_θL",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2518,13 +2644,13 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 2usize,
             col: 0usize,
-            text: "a1^2 d^2 D_Y/(2 a^2) + a1^2 D_SP/(2 a^2) + a1^2 D_X h_SP^2/(2 a^2)",
+            text: "a1^2 d^2 D_Y/(2 a^2) + a1^2 D_SP/(2 a^2)",
         },
         crate::model::Element {
             matrix: 'C',
             row: 2usize,
             col: 2usize,
-            text: "2 f11/V + a1^2 d^2 D_Y/(2 a^2) + a1^2 D_SP/(2 a^2) + a1^2 D_X h_SP^2/(2 a^2) + 2 D_XP",
+            text: "2 f11/V + a1^2 d^2 D_Y/(2 a^2) + a1^2 D_SP/(2 a^2) + 2 D_XP",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2536,7 +2662,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 2usize,
             col: 4usize,
-            text: "2 f11/V + a1^2 d^2 D_Y/a^2 + a1^2 D_SP/a^2 + a1^2 D_X h_SP^2/a^2 + a1 D_X h_SP/a",
+            text: "2 f11/V + a1^2 d^2 D_Y/a^2 + a1^2 D_SP/a^2",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2553,20 +2679,14 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         crate::model::Element {
             matrix: 'C',
             row: 2usize,
-            col: 14usize,
-            text: "-a1 D_X h_SP/a",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 2usize,
-            col: 15usize,
-            text: "-a1 b0 D_X h_SP/a - a1 D_X h_SP L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 2usize,
             col: 16usize,
-            text: "-a1 d^2 D_Y/a - a1 D_SP/a - a1 D_X h h_SP/a",
+            text: "-a1 d^2 D_Y/a - a1 D_SP/a",
+        },
+        crate::model::Element {
+            matrix: 'C',
+            row: 3usize,
+            col: 1usize,
+            text: "-D_θL",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2578,7 +2698,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 3usize,
             col: 3usize,
-            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP",
+            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP + D_θL",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2602,7 +2722,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 4usize,
             col: 0usize,
-            text: "2 f11/V + a1^2 d^2 D_Y/a^2 + a1^2 D_SP/a^2 + a1^2 D_X h_SP^2/a^2 + a1 D_X h_SP/a",
+            text: "2 f11/V + a1^2 d^2 D_Y/a^2 + a1^2 D_SP/a^2",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2614,7 +2734,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 4usize,
             col: 2usize,
-            text: "2 f11/V + a1^2 d^2 D_Y/a^2 + a1^2 D_SP/a^2 + a1^2 D_X h_SP^2/a^2 + a1 D_X h_SP/a",
+            text: "2 f11/V + a1^2 d^2 D_Y/a^2 + a1^2 D_SP/a^2",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2626,7 +2746,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 4usize,
             col: 4usize,
-            text: "4 f11/V + 2 a1^2 d^2 D_Y/a^2 + 2 a1^2 D_SP/a^2 + 2 a1^2 D_X h_SP^2/a^2 + 4 a1 D_X h_SP/a + 2 D_X",
+            text: "4 f11/V + 2 a1^2 d^2 D_Y/a^2 + 2 a1^2 D_SP/a^2 + 2 D_X",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2644,19 +2764,19 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 4usize,
             col: 14usize,
-            text: "-2 a1 D_X h_SP/a - 2 D_X",
+            text: "-2 D_X",
         },
         crate::model::Element {
             matrix: 'C',
             row: 4usize,
             col: 15usize,
-            text: "-2 a1 b0 D_X h_SP/a - a1 D_X h_SP L/a - 2 b0 D_X - D_X L",
+            text: "-2 b0 D_X - D_X L",
         },
         crate::model::Element {
             matrix: 'C',
             row: 4usize,
             col: 16usize,
-            text: "-2 a1 d^2 D_Y/a - 2 a1 D_SP/a - 2 a1 D_X h h_SP/a - 2 D_X h",
+            text: "-2 a1 d^2 D_Y/a - 2 a1 D_SP/a - 2 D_X h - 2 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2758,7 +2878,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 7usize,
             col: 7usize,
-            text: "2 f11/V + a1^2 d^2 D_Y/(2 a^2) + a1^2 D_SP/(2 a^2) + a1^2 D_X h_SP^2/(2 a^2) + 2 D_XP",
+            text: "2 f11/V + a1^2 d^2 D_Y/(2 a^2) + a1^2 D_SP/(2 a^2) + 2 D_XP",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2770,13 +2890,13 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 7usize,
             col: 9usize,
-            text: "a1^2 d^2 D_Y/(2 a^2) + a1^2 D_SP/(2 a^2) + a1^2 D_X h_SP^2/(2 a^2)",
+            text: "a1^2 d^2 D_Y/(2 a^2) + a1^2 D_SP/(2 a^2)",
         },
         crate::model::Element {
             matrix: 'C',
             row: 7usize,
             col: 11usize,
-            text: "2 f11/V + a1^2 d^2 D_Y/a^2 + a1^2 D_SP/a^2 + a1^2 D_X h_SP^2/a^2 + a1 D_X h_SP/a",
+            text: "2 f11/V + a1^2 d^2 D_Y/a^2 + a1^2 D_SP/a^2",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2793,20 +2913,8 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         crate::model::Element {
             matrix: 'C',
             row: 7usize,
-            col: 14usize,
-            text: "-a1 D_X h_SP/a",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 7usize,
-            col: 15usize,
-            text: "a1 b0 D_X h_SP/a + a1 D_X h_SP L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 7usize,
             col: 16usize,
-            text: "-a1 d^2 D_Y/a - a1 D_SP/a - a1 D_X h h_SP/a",
+            text: "-a1 d^2 D_Y/a - a1 D_SP/a",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2818,7 +2926,13 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 8usize,
             col: 8usize,
-            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP",
+            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP + D_θL",
+        },
+        crate::model::Element {
+            matrix: 'C',
+            row: 8usize,
+            col: 10usize,
+            text: "-D_θL",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2842,13 +2956,13 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 9usize,
             col: 7usize,
-            text: "a1^2 d^2 D_Y/(2 a^2) + a1^2 D_SP/(2 a^2) + a1^2 D_X h_SP^2/(2 a^2)",
+            text: "a1^2 d^2 D_Y/(2 a^2) + a1^2 D_SP/(2 a^2)",
         },
         crate::model::Element {
             matrix: 'C',
             row: 9usize,
             col: 9usize,
-            text: "2 f11/V + a1^2 d^2 D_Y/(2 a^2) + a1^2 D_SP/(2 a^2) + a1^2 D_X h_SP^2/(2 a^2) + 2 D_XP",
+            text: "2 f11/V + a1^2 d^2 D_Y/(2 a^2) + a1^2 D_SP/(2 a^2) + 2 D_XP",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2860,7 +2974,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 9usize,
             col: 11usize,
-            text: "2 f11/V + a1^2 d^2 D_Y/a^2 + a1^2 D_SP/a^2 + a1^2 D_X h_SP^2/a^2 + a1 D_X h_SP/a",
+            text: "2 f11/V + a1^2 d^2 D_Y/a^2 + a1^2 D_SP/a^2",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2877,20 +2991,14 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         crate::model::Element {
             matrix: 'C',
             row: 9usize,
-            col: 14usize,
-            text: "-a1 D_X h_SP/a",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 9usize,
-            col: 15usize,
-            text: "a1 b0 D_X h_SP/a + a1 D_X h_SP L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 9usize,
             col: 16usize,
-            text: "-a1 d^2 D_Y/a - a1 D_SP/a - a1 D_X h h_SP/a",
+            text: "-a1 d^2 D_Y/a - a1 D_SP/a",
+        },
+        crate::model::Element {
+            matrix: 'C',
+            row: 10usize,
+            col: 8usize,
+            text: "-D_θL",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2902,7 +3010,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 10usize,
             col: 10usize,
-            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP",
+            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP + D_θL",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2926,7 +3034,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 11usize,
             col: 7usize,
-            text: "2 f11/V + a1^2 d^2 D_Y/a^2 + a1^2 D_SP/a^2 + a1^2 D_X h_SP^2/a^2 + a1 D_X h_SP/a",
+            text: "2 f11/V + a1^2 d^2 D_Y/a^2 + a1^2 D_SP/a^2",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2938,7 +3046,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 11usize,
             col: 9usize,
-            text: "2 f11/V + a1^2 d^2 D_Y/a^2 + a1^2 D_SP/a^2 + a1^2 D_X h_SP^2/a^2 + a1 D_X h_SP/a",
+            text: "2 f11/V + a1^2 d^2 D_Y/a^2 + a1^2 D_SP/a^2",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2950,7 +3058,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 11usize,
             col: 11usize,
-            text: "4 f11/V + 2 a1^2 d^2 D_Y/a^2 + 2 a1^2 D_SP/a^2 + 2 a1^2 D_X h_SP^2/a^2 + 4 a1 D_X h_SP/a + 2 D_X",
+            text: "4 f11/V + 2 a1^2 d^2 D_Y/a^2 + 2 a1^2 D_SP/a^2 + 2 D_X",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2968,19 +3076,19 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 11usize,
             col: 14usize,
-            text: "-2 a1 D_X h_SP/a - 2 D_X",
+            text: "-2 D_X",
         },
         crate::model::Element {
             matrix: 'C',
             row: 11usize,
             col: 15usize,
-            text: "2 a1 b0 D_X h_SP/a + a1 D_X h_SP L/a + 2 b0 D_X + D_X L",
+            text: "2 b0 D_X + D_X L",
         },
         crate::model::Element {
             matrix: 'C',
             row: 11usize,
             col: 16usize,
-            text: "-2 a1 d^2 D_Y/a - 2 a1 D_SP/a - 2 a1 D_X h h_SP/a - 2 D_X h",
+            text: "-2 a1 d^2 D_Y/a - 2 a1 D_SP/a - 2 D_X h - 2 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3081,38 +3189,14 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         crate::model::Element {
             matrix: 'C',
             row: 14usize,
-            col: 0usize,
-            text: "-a1 D_X h_SP/a",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 14usize,
-            col: 2usize,
-            text: "-a1 D_X h_SP/a",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 14usize,
             col: 4usize,
-            text: "-2 a1 D_X h_SP/a - 2 D_X",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 14usize,
-            col: 7usize,
-            text: "-a1 D_X h_SP/a",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 14usize,
-            col: 9usize,
-            text: "-a1 D_X h_SP/a",
+            text: "-2 D_X",
         },
         crate::model::Element {
             matrix: 'C',
             row: 14usize,
             col: 11usize,
-            text: "-2 a1 D_X h_SP/a - 2 D_X",
+            text: "-2 D_X",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3124,25 +3208,13 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 14usize,
             col: 16usize,
-            text: "4 D_X h",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 15usize,
-            col: 0usize,
-            text: "-a1 b0 D_X h_SP/a - a1 D_X h_SP L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 15usize,
-            col: 2usize,
-            text: "-a1 b0 D_X h_SP/a - a1 D_X h_SP L/(2 a)",
+            text: "4 D_X h + 4 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 15usize,
             col: 4usize,
-            text: "-2 a1 b0 D_X h_SP/a - a1 D_X h_SP L/a - 2 b0 D_X - D_X L",
+            text: "-2 b0 D_X - D_X L",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3159,20 +3231,8 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         crate::model::Element {
             matrix: 'C',
             row: 15usize,
-            col: 7usize,
-            text: "a1 b0 D_X h_SP/a + a1 D_X h_SP L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 15usize,
-            col: 9usize,
-            text: "a1 b0 D_X h_SP/a + a1 D_X h_SP L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 15usize,
             col: 11usize,
-            text: "2 a1 b0 D_X h_SP/a + a1 D_X h_SP L/a + 2 b0 D_X + D_X L",
+            text: "2 b0 D_X + D_X L",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3196,73 +3256,79 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 16usize,
             col: 0usize,
-            text: "-a1 d^2 D_Y/a - a1 D_SP/a - a1 D_X h h_SP/a",
+            text: "-a1 d^2 D_Y/a - a1 D_SP/a",
         },
         crate::model::Element {
             matrix: 'C',
             row: 16usize,
             col: 2usize,
-            text: "-a1 d^2 D_Y/a - a1 D_SP/a - a1 D_X h h_SP/a",
+            text: "-a1 d^2 D_Y/a - a1 D_SP/a",
         },
         crate::model::Element {
             matrix: 'C',
             row: 16usize,
             col: 4usize,
-            text: "-2 a1 d^2 D_Y/a - 2 a1 D_SP/a - 2 a1 D_X h h_SP/a - 2 D_X h",
+            text: "-2 a1 d^2 D_Y/a - 2 a1 D_SP/a - 2 D_X h - 2 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 16usize,
             col: 7usize,
-            text: "-a1 d^2 D_Y/a - a1 D_SP/a - a1 D_X h h_SP/a",
+            text: "-a1 d^2 D_Y/a - a1 D_SP/a",
         },
         crate::model::Element {
             matrix: 'C',
             row: 16usize,
             col: 9usize,
-            text: "-a1 d^2 D_Y/a - a1 D_SP/a - a1 D_X h h_SP/a",
+            text: "-a1 d^2 D_Y/a - a1 D_SP/a",
         },
         crate::model::Element {
             matrix: 'C',
             row: 16usize,
             col: 11usize,
-            text: "-2 a1 d^2 D_Y/a - 2 a1 D_SP/a - 2 a1 D_X h h_SP/a - 2 D_X h",
+            text: "-2 a1 d^2 D_Y/a - 2 a1 D_SP/a - 2 D_X h - 2 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 16usize,
             col: 14usize,
-            text: "4 D_X h",
+            text: "4 D_X h + 4 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 16usize,
             col: 16usize,
-            text: "4 d^2 D_Y + 4 D_SP + 4 D_X h^2",
+            text: "4 d^2 D_Y + 4 D_SP + 8 D_X h h_SP + 4 D_X h^2 + 4 D_X h_SP^2",
         },
         crate::model::Element {
             matrix: 'K',
             row: 0usize,
             col: 0usize,
-            text: "a1^2 d^2 k_Y/(2 a^2) + a1^2 h_SP^2 k_X/(2 a^2) + a1^2 k_SP/(2 a^2) + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + 2 k_XP",
+            text: "a1^2 d^2 k_Y/(2 a^2) + a1^2 k_SP/(2 a^2) + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + k_XL + 2 k_XP",
         },
         crate::model::Element {
             matrix: 'K',
             row: 0usize,
             col: 1usize,
-            text: "-2 f11",
+            text: "-2 f11 - k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 0usize,
             col: 2usize,
-            text: "a1^2 d^2 k_Y/(2 a^2) + a1^2 h_SP^2 k_X/(2 a^2) + a1^2 k_SP/(2 a^2)",
+            text: "a1^2 d^2 k_Y/(2 a^2) + a1^2 k_SP/(2 a^2) - k_XL",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 0usize,
+            col: 3usize,
+            text: "-k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 0usize,
             col: 4usize,
-            text: "a1^2 d^2 k_Y/a^2 + a1^2 h_SP^2 k_X/a^2 + a1^2 k_SP/a^2 + a1 h_SP k_X/a + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a",
+            text: "a1^2 d^2 k_Y/a^2 + a1^2 k_SP/a^2 + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3274,37 +3340,37 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 0usize,
             col: 6usize,
-            text: "-2 f11",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 0usize,
-            col: 14usize,
-            text: "-a1 h_SP k_X/a",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 0usize,
-            col: 15usize,
-            text: "-a1 b0 h_SP k_X/a - a1 h_SP k_X L/(2 a)",
+            text: "-2 f11 - 2 k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 0usize,
             col: 16usize,
-            text: "-a1 d^2 k_Y/a - a1 h h_SP k_X/a - a1 k_SP/a",
+            text: "-a1 d^2 k_Y/a - a1 k_SP/a",
         },
         crate::model::Element {
             matrix: 'K',
             row: 1usize,
             col: 0usize,
-            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0",
+            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0 - k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 1usize,
             col: 1usize,
-            text: "2 d^2 k_ZP + 2 f12",
+            text: "2 d^2 k_ZP + 2 f12 + k_θL + k_XL ℓ^2",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 1usize,
+            col: 2usize,
+            text: "k_XL ℓ",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 1usize,
+            col: 3usize,
+            text: "-k_θL + k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3322,31 +3388,37 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 1usize,
             col: 6usize,
-            text: "2 f12",
+            text: "2 f12 + 2 k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
             row: 2usize,
             col: 0usize,
-            text: "a1^2 d^2 k_Y/(2 a^2) + a1^2 h_SP^2 k_X/(2 a^2) + a1^2 k_SP/(2 a^2)",
+            text: "a1^2 d^2 k_Y/(2 a^2) + a1^2 k_SP/(2 a^2) - k_XL",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 2usize,
+            col: 1usize,
+            text: "k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 2usize,
             col: 2usize,
-            text: "a1^2 d^2 k_Y/(2 a^2) + a1^2 h_SP^2 k_X/(2 a^2) + a1^2 k_SP/(2 a^2) + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + 2 k_XP",
+            text: "a1^2 d^2 k_Y/(2 a^2) + a1^2 k_SP/(2 a^2) + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + k_XL + 2 k_XP",
         },
         crate::model::Element {
             matrix: 'K',
             row: 2usize,
             col: 3usize,
-            text: "-2 f11",
+            text: "-2 f11 + k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 2usize,
             col: 4usize,
-            text: "a1^2 d^2 k_Y/a^2 + a1^2 h_SP^2 k_X/a^2 + a1^2 k_SP/a^2 + a1 h_SP k_X/a + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a",
+            text: "a1^2 d^2 k_Y/a^2 + a1^2 k_SP/a^2 + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3358,37 +3430,37 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 2usize,
             col: 6usize,
-            text: "-2 f11",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 2usize,
-            col: 14usize,
-            text: "-a1 h_SP k_X/a",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 2usize,
-            col: 15usize,
-            text: "-a1 b0 h_SP k_X/a - a1 h_SP k_X L/(2 a)",
+            text: "-2 f11 + 2 k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 2usize,
             col: 16usize,
-            text: "-a1 d^2 k_Y/a - a1 h h_SP k_X/a - a1 k_SP/a",
+            text: "-a1 d^2 k_Y/a - a1 k_SP/a",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 3usize,
+            col: 0usize,
+            text: "-k_XL ℓ",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 3usize,
+            col: 1usize,
+            text: "-k_θL + k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
             row: 3usize,
             col: 2usize,
-            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0",
+            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0 + k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 3usize,
             col: 3usize,
-            text: "2 d^2 k_ZP + 2 f12",
+            text: "2 d^2 k_ZP + 2 f12 + k_θL + k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3406,13 +3478,13 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 3usize,
             col: 6usize,
-            text: "2 f12",
+            text: "2 f12 + 2 k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
             row: 4usize,
             col: 0usize,
-            text: "a1^2 d^2 k_Y/a^2 + a1^2 h_SP^2 k_X/a^2 + a1^2 k_SP/a^2 + a1 h_SP k_X/a + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a",
+            text: "a1^2 d^2 k_Y/a^2 + a1^2 k_SP/a^2 + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3424,7 +3496,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 4usize,
             col: 2usize,
-            text: "a1^2 d^2 k_Y/a^2 + a1^2 h_SP^2 k_X/a^2 + a1^2 k_SP/a^2 + a1 h_SP k_X/a + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a",
+            text: "a1^2 d^2 k_Y/a^2 + a1^2 k_SP/a^2 + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3436,7 +3508,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 4usize,
             col: 4usize,
-            text: "2 a1^2 d^2 k_Y/a^2 + 2 a1^2 h_SP^2 k_X/a^2 + 2 a1^2 k_SP/a^2 + 4 a1 h_SP k_X/a + 2 a1 W_APP/a - 4 Δ1 f12/(a r0) + 2 Δ1 W_APP/a + 2 k_X",
+            text: "2 a1^2 d^2 k_Y/a^2 + 2 a1^2 k_SP/a^2 + 2 a1 W_APP/a - 4 Δ1 f12/(a r0) + 2 Δ1 W_APP/a + 2 k_X",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3454,19 +3526,19 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 4usize,
             col: 14usize,
-            text: "-2 a1 h_SP k_X/a - 2 k_X",
+            text: "-2 k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 4usize,
             col: 15usize,
-            text: "-2 a1 b0 h_SP k_X/a - a1 h_SP k_X L/a - 2 b0 k_X - k_X L",
+            text: "-2 b0 k_X - k_X L",
         },
         crate::model::Element {
             matrix: 'K',
             row: 4usize,
             col: 16usize,
-            text: "-2 a1 d^2 k_Y/a - 2 a1 h h_SP k_X/a - 2 a1 k_SP/a - 2 h k_X",
+            text: "-2 a1 d^2 k_Y/a - 2 a1 k_SP/a - 2 h k_X - 2 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3520,25 +3592,25 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 6usize,
             col: 0usize,
-            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0",
+            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0 - 2 k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 6usize,
             col: 1usize,
-            text: "2 f12",
+            text: "2 f12 + 2 k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
             row: 6usize,
             col: 2usize,
-            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0",
+            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0 + 2 k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 6usize,
             col: 3usize,
-            text: "2 f12",
+            text: "2 f12 + 2 k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3556,7 +3628,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 6usize,
             col: 6usize,
-            text: "4 f12 + k_ψCP + k_θW",
+            text: "4 f12 + k_ψCP + k_θW + 4 k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3568,25 +3640,31 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 7usize,
             col: 7usize,
-            text: "a1^2 d^2 k_Y/(2 a^2) + a1^2 h_SP^2 k_X/(2 a^2) + a1^2 k_SP/(2 a^2) + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + 2 k_XP",
+            text: "a1^2 d^2 k_Y/(2 a^2) + a1^2 k_SP/(2 a^2) + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + k_XL + 2 k_XP",
         },
         crate::model::Element {
             matrix: 'K',
             row: 7usize,
             col: 8usize,
-            text: "-2 f11",
+            text: "-2 f11 - k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 7usize,
             col: 9usize,
-            text: "a1^2 d^2 k_Y/(2 a^2) + a1^2 h_SP^2 k_X/(2 a^2) + a1^2 k_SP/(2 a^2)",
+            text: "a1^2 d^2 k_Y/(2 a^2) + a1^2 k_SP/(2 a^2) - k_XL",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 7usize,
+            col: 10usize,
+            text: "-k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 7usize,
             col: 11usize,
-            text: "a1^2 d^2 k_Y/a^2 + a1^2 h_SP^2 k_X/a^2 + a1^2 k_SP/a^2 + a1 h_SP k_X/a + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a",
+            text: "a1^2 d^2 k_Y/a^2 + a1^2 k_SP/a^2 + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3598,37 +3676,37 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 7usize,
             col: 13usize,
-            text: "-2 f11",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 7usize,
-            col: 14usize,
-            text: "-a1 h_SP k_X/a",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 7usize,
-            col: 15usize,
-            text: "a1 b0 h_SP k_X/a + a1 h_SP k_X L/(2 a)",
+            text: "-2 f11 - 2 k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 7usize,
             col: 16usize,
-            text: "-a1 d^2 k_Y/a - a1 h h_SP k_X/a - a1 k_SP/a",
+            text: "-a1 d^2 k_Y/a - a1 k_SP/a",
         },
         crate::model::Element {
             matrix: 'K',
             row: 8usize,
             col: 7usize,
-            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0",
+            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0 - k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 8usize,
             col: 8usize,
-            text: "2 d^2 k_ZP + 2 f12",
+            text: "2 d^2 k_ZP + 2 f12 + k_θL + k_XL ℓ^2",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 8usize,
+            col: 9usize,
+            text: "k_XL ℓ",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 8usize,
+            col: 10usize,
+            text: "-k_θL + k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3646,31 +3724,37 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 8usize,
             col: 13usize,
-            text: "2 f12",
+            text: "2 f12 + 2 k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
             row: 9usize,
             col: 7usize,
-            text: "a1^2 d^2 k_Y/(2 a^2) + a1^2 h_SP^2 k_X/(2 a^2) + a1^2 k_SP/(2 a^2)",
+            text: "a1^2 d^2 k_Y/(2 a^2) + a1^2 k_SP/(2 a^2) - k_XL",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 9usize,
+            col: 8usize,
+            text: "k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 9usize,
             col: 9usize,
-            text: "a1^2 d^2 k_Y/(2 a^2) + a1^2 h_SP^2 k_X/(2 a^2) + a1^2 k_SP/(2 a^2) + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + 2 k_XP",
+            text: "a1^2 d^2 k_Y/(2 a^2) + a1^2 k_SP/(2 a^2) + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + k_XL + 2 k_XP",
         },
         crate::model::Element {
             matrix: 'K',
             row: 9usize,
             col: 10usize,
-            text: "-2 f11",
+            text: "-2 f11 + k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 9usize,
             col: 11usize,
-            text: "a1^2 d^2 k_Y/a^2 + a1^2 h_SP^2 k_X/a^2 + a1^2 k_SP/a^2 + a1 h_SP k_X/a + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a",
+            text: "a1^2 d^2 k_Y/a^2 + a1^2 k_SP/a^2 + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3682,37 +3766,37 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 9usize,
             col: 13usize,
-            text: "-2 f11",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 9usize,
-            col: 14usize,
-            text: "-a1 h_SP k_X/a",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 9usize,
-            col: 15usize,
-            text: "a1 b0 h_SP k_X/a + a1 h_SP k_X L/(2 a)",
+            text: "-2 f11 + 2 k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 9usize,
             col: 16usize,
-            text: "-a1 d^2 k_Y/a - a1 h h_SP k_X/a - a1 k_SP/a",
+            text: "-a1 d^2 k_Y/a - a1 k_SP/a",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 10usize,
+            col: 7usize,
+            text: "-k_XL ℓ",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 10usize,
+            col: 8usize,
+            text: "-k_θL + k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
             row: 10usize,
             col: 9usize,
-            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0",
+            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0 + k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 10usize,
             col: 10usize,
-            text: "2 d^2 k_ZP + 2 f12",
+            text: "2 d^2 k_ZP + 2 f12 + k_θL + k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3730,13 +3814,13 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 10usize,
             col: 13usize,
-            text: "2 f12",
+            text: "2 f12 + 2 k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
             row: 11usize,
             col: 7usize,
-            text: "a1^2 d^2 k_Y/a^2 + a1^2 h_SP^2 k_X/a^2 + a1^2 k_SP/a^2 + a1 h_SP k_X/a + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a",
+            text: "a1^2 d^2 k_Y/a^2 + a1^2 k_SP/a^2 + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3748,7 +3832,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 11usize,
             col: 9usize,
-            text: "a1^2 d^2 k_Y/a^2 + a1^2 h_SP^2 k_X/a^2 + a1^2 k_SP/a^2 + a1 h_SP k_X/a + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a",
+            text: "a1^2 d^2 k_Y/a^2 + a1^2 k_SP/a^2 + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3760,7 +3844,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 11usize,
             col: 11usize,
-            text: "2 a1^2 d^2 k_Y/a^2 + 2 a1^2 h_SP^2 k_X/a^2 + 2 a1^2 k_SP/a^2 + 4 a1 h_SP k_X/a + 2 a1 W_APP/a - 4 Δ1 f12/(a r0) + 2 Δ1 W_APP/a + 2 k_X",
+            text: "2 a1^2 d^2 k_Y/a^2 + 2 a1^2 k_SP/a^2 + 2 a1 W_APP/a - 4 Δ1 f12/(a r0) + 2 Δ1 W_APP/a + 2 k_X",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3778,19 +3862,19 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 11usize,
             col: 14usize,
-            text: "-2 a1 h_SP k_X/a - 2 k_X",
+            text: "-2 k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 11usize,
             col: 15usize,
-            text: "2 a1 b0 h_SP k_X/a + a1 h_SP k_X L/a + 2 b0 k_X + k_X L",
+            text: "2 b0 k_X + k_X L",
         },
         crate::model::Element {
             matrix: 'K',
             row: 11usize,
             col: 16usize,
-            text: "-2 a1 d^2 k_Y/a - 2 a1 h h_SP k_X/a - 2 a1 k_SP/a - 2 h k_X",
+            text: "-2 a1 d^2 k_Y/a - 2 a1 k_SP/a - 2 h k_X - 2 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3844,25 +3928,25 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 13usize,
             col: 7usize,
-            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0",
+            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0 - 2 k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 13usize,
             col: 8usize,
-            text: "2 f12",
+            text: "2 f12 + 2 k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
             row: 13usize,
             col: 9usize,
-            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0",
+            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0 + 2 k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 13usize,
             col: 10usize,
-            text: "2 f12",
+            text: "2 f12 + 2 k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3880,7 +3964,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 13usize,
             col: 13usize,
-            text: "4 f12 + k_ψCP + k_θW",
+            text: "4 f12 + k_ψCP + k_θW + 4 k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3891,38 +3975,14 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         crate::model::Element {
             matrix: 'K',
             row: 14usize,
-            col: 0usize,
-            text: "-a1 h_SP k_X/a",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 14usize,
-            col: 2usize,
-            text: "-a1 h_SP k_X/a",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 14usize,
             col: 4usize,
-            text: "-2 a1 h_SP k_X/a - 2 k_X",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 14usize,
-            col: 7usize,
-            text: "-a1 h_SP k_X/a",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 14usize,
-            col: 9usize,
-            text: "-a1 h_SP k_X/a",
+            text: "-2 k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 14usize,
             col: 11usize,
-            text: "-2 a1 h_SP k_X/a - 2 k_X",
+            text: "-2 k_X",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3934,25 +3994,13 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 14usize,
             col: 16usize,
-            text: "4 h k_X",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 15usize,
-            col: 0usize,
-            text: "-a1 b0 h_SP k_X/a - a1 h_SP k_X L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 15usize,
-            col: 2usize,
-            text: "-a1 b0 h_SP k_X/a - a1 h_SP k_X L/(2 a)",
+            text: "4 h k_X + 4 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 15usize,
             col: 4usize,
-            text: "-2 a1 b0 h_SP k_X/a - a1 h_SP k_X L/a - 2 b0 k_X - k_X L",
+            text: "-2 b0 k_X - k_X L",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3969,20 +4017,8 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         crate::model::Element {
             matrix: 'K',
             row: 15usize,
-            col: 7usize,
-            text: "a1 b0 h_SP k_X/a + a1 h_SP k_X L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 15usize,
-            col: 9usize,
-            text: "a1 b0 h_SP k_X/a + a1 h_SP k_X L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 15usize,
             col: 11usize,
-            text: "2 a1 b0 h_SP k_X/a + a1 h_SP k_X L/a + 2 b0 k_X + k_X L",
+            text: "2 b0 k_X + k_X L",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4006,49 +4042,49 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 16usize,
             col: 0usize,
-            text: "-a1 d^2 k_Y/a - a1 h h_SP k_X/a - a1 k_SP/a",
+            text: "-a1 d^2 k_Y/a - a1 k_SP/a",
         },
         crate::model::Element {
             matrix: 'K',
             row: 16usize,
             col: 2usize,
-            text: "-a1 d^2 k_Y/a - a1 h h_SP k_X/a - a1 k_SP/a",
+            text: "-a1 d^2 k_Y/a - a1 k_SP/a",
         },
         crate::model::Element {
             matrix: 'K',
             row: 16usize,
             col: 4usize,
-            text: "-2 a1 d^2 k_Y/a - 2 a1 h h_SP k_X/a - 2 a1 k_SP/a - 2 h k_X",
+            text: "-2 a1 d^2 k_Y/a - 2 a1 k_SP/a - 2 h k_X - 2 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 16usize,
             col: 7usize,
-            text: "-a1 d^2 k_Y/a - a1 h h_SP k_X/a - a1 k_SP/a",
+            text: "-a1 d^2 k_Y/a - a1 k_SP/a",
         },
         crate::model::Element {
             matrix: 'K',
             row: 16usize,
             col: 9usize,
-            text: "-a1 d^2 k_Y/a - a1 h h_SP k_X/a - a1 k_SP/a",
+            text: "-a1 d^2 k_Y/a - a1 k_SP/a",
         },
         crate::model::Element {
             matrix: 'K',
             row: 16usize,
             col: 11usize,
-            text: "-2 a1 d^2 k_Y/a - 2 a1 h h_SP k_X/a - 2 a1 k_SP/a - 2 h k_X",
+            text: "-2 a1 d^2 k_Y/a - 2 a1 k_SP/a - 2 h k_X - 2 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 16usize,
             col: 14usize,
-            text: "4 h k_X",
+            text: "4 h k_X + 4 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 16usize,
             col: 16usize,
-            text: "4 d^2 k_Y - g h_CG m_C + 4 h^2 k_X + 4 k_SP",
+            text: "4 d^2 k_Y - g h_CG m_C + 8 h h_SP k_X + 4 h^2 k_X + 4 h_SP^2 k_X + 4 k_SP",
         },
     ],
     listing: LISTING,
@@ -4068,7 +4104,7 @@ fn check_0(params: &[f64]) -> f64 {
     let m_s = params[15usize];
     let m_b = params[17usize];
     let g = params[22usize];
-    let m_c = params[33usize];
+    let m_c = params[36usize];
     (1.0 / 2.0) * g * m_b + (1.0 / 4.0) * g * m_c + g * m_s + g * m_w
 }
 /// Fills M, C and K (row-major, n × n, every element written) for the
@@ -4081,7 +4117,7 @@ pub fn assemble(
     k_out: &mut [f64],
 ) {
     assert!(
-        params.len() == 43usize && m_out.len() == 17usize * 17usize && c_out.len() ==
+        params.len() == 46usize && m_out.len() == 17usize * 17usize && c_out.len() ==
         17usize * 17usize && k_out.len() == 17usize * 17usize,
         "assemble: wrong buffer sizes"
     );
@@ -4118,16 +4154,19 @@ pub fn assemble(
     let d_theta_w = params[30usize];
     let k_psi_cp = params[31usize];
     let d_psi_cp = params[32usize];
-    let m_c = params[33usize];
-    let i_c2 = params[34usize];
-    let i_c3 = params[35usize];
-    let h = params[36usize];
-    let h_cg = params[37usize];
-    let h_sp = params[38usize];
-    let b0 = params[39usize];
-    let l_car = params[40usize];
-    let k_sp = params[41usize];
-    let d_sp = params[42usize];
+    let k_xl = params[33usize];
+    let k_theta_l = params[34usize];
+    let d_theta_l = params[35usize];
+    let m_c = params[36usize];
+    let i_c2 = params[37usize];
+    let i_c3 = params[38usize];
+    let h = params[39usize];
+    let h_cg = params[40usize];
+    let h_sp = params[41usize];
+    let b0 = params[42usize];
+    let l_car = params[43usize];
+    let k_sp = params[44usize];
+    let d_sp = params[45usize];
     m_out.fill(0.0);
     c_out.fill(0.0);
     k_out.fill(0.0);
@@ -4201,69 +4240,57 @@ pub fn assemble(
     m_out[288usize] = -2.0 * h * h_cg * m_c + 2.0 * h * h * m_b + h * h * m_c
         + h_cg * h_cg * m_c + 2.0 * i_b3 + i_c3;
     c_out[0usize] = 2.0 * f11 / speed + (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a) + 2.0 * d_xp;
+        + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a) + 2.0 * d_xp;
     c_out[1usize] = 2.0 * f12 / speed - speed * a1 * i_w1 / (a * r0);
     c_out[2usize] = (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a);
+        + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a);
     c_out[4usize] = 2.0 * f11 / speed + a1 * a1 * d * d * d_y / (a * a)
-        + a1 * a1 * d_sp / (a * a) + a1 * a1 * d_x * h_sp * h_sp / (a * a)
-        + a1 * d_x * h_sp / a;
+        + a1 * a1 * d_sp / (a * a);
     c_out[5usize] = 2.0 * f11 * l / speed + 2.0 * f12 / speed
         - speed * a1 * i_w1 / (a * r0);
     c_out[6usize] = 2.0 * f12 / speed - speed * a1 * i_w1 / (a * r0);
-    c_out[14usize] = -a1 * d_x * h_sp / a;
-    c_out[15usize] = -a1 * b0 * d_x * h_sp / a
-        - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a;
-    c_out[16usize] = -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a;
+    c_out[16usize] = -a1 * d * d * d_y / a - a1 * d_sp / a;
     c_out[17usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
-    c_out[18usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp;
+    c_out[18usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp
+        + d_theta_l;
+    c_out[20usize] = -d_theta_l;
     c_out[21usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
     c_out[22usize] = 2.0 * a * a * f33 / speed - 2.0 * f12 * l / speed
         + 2.0 * f22 / speed + speed * a1 * i_w1 * l / (a * r0);
     c_out[23usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed;
     c_out[34usize] = (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a);
+        + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a);
     c_out[36usize] = 2.0 * f11 / speed + (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a) + 2.0 * d_xp;
+        + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a) + 2.0 * d_xp;
     c_out[37usize] = 2.0 * f12 / speed - speed * a1 * i_w1 / (a * r0);
     c_out[38usize] = 2.0 * f11 / speed + a1 * a1 * d * d * d_y / (a * a)
-        + a1 * a1 * d_sp / (a * a) + a1 * a1 * d_x * h_sp * h_sp / (a * a)
-        + a1 * d_x * h_sp / a;
+        + a1 * a1 * d_sp / (a * a);
     c_out[39usize] = -2.0 * f11 * l / speed + 2.0 * f12 / speed
         - speed * a1 * i_w1 / (a * r0);
     c_out[40usize] = 2.0 * f12 / speed - speed * a1 * i_w1 / (a * r0);
-    c_out[48usize] = -a1 * d_x * h_sp / a;
-    c_out[49usize] = -a1 * b0 * d_x * h_sp / a
-        - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a;
-    c_out[50usize] = -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a;
+    c_out[50usize] = -a1 * d * d * d_y / a - a1 * d_sp / a;
+    c_out[52usize] = -d_theta_l;
     c_out[53usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
-    c_out[54usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp;
+    c_out[54usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp
+        + d_theta_l;
     c_out[55usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
     c_out[56usize] = 2.0 * a * a * f33 / speed + 2.0 * f12 * l / speed
         + 2.0 * f22 / speed - speed * a1 * i_w1 * l / (a * r0);
     c_out[57usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed;
     c_out[68usize] = 2.0 * f11 / speed + a1 * a1 * d * d * d_y / (a * a)
-        + a1 * a1 * d_sp / (a * a) + a1 * a1 * d_x * h_sp * h_sp / (a * a)
-        + a1 * d_x * h_sp / a;
+        + a1 * a1 * d_sp / (a * a);
     c_out[69usize] = 2.0 * f12 / speed - speed * a1 * i_w1 / (a * r0);
     c_out[70usize] = 2.0 * f11 / speed + a1 * a1 * d * d * d_y / (a * a)
-        + a1 * a1 * d_sp / (a * a) + a1 * a1 * d_x * h_sp * h_sp / (a * a)
-        + a1 * d_x * h_sp / a;
+        + a1 * a1 * d_sp / (a * a);
     c_out[71usize] = 2.0 * f12 / speed - speed * a1 * i_w1 / (a * r0);
     c_out[72usize] = 4.0 * f11 / speed + 2.0 * a1 * a1 * d * d * d_y / (a * a)
-        + 2.0 * a1 * a1 * d_sp / (a * a) + 2.0 * a1 * a1 * d_x * h_sp * h_sp / (a * a)
-        + 4.0 * a1 * d_x * h_sp / a + 2.0 * d_x;
+        + 2.0 * a1 * a1 * d_sp / (a * a) + 2.0 * d_x;
     c_out[73usize] = 4.0 * f12 / speed - 2.0 * speed * a1 * i_w1 / (a * r0);
     c_out[74usize] = 4.0 * f12 / speed - 2.0 * speed * a1 * i_w1 / (a * r0);
-    c_out[82usize] = -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x;
-    c_out[83usize] = -2.0 * a1 * b0 * d_x * h_sp / a - a1 * d_x * h_sp * l_car / a
-        - 2.0 * b0 * d_x - d_x * l_car;
-    c_out[84usize] = -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a
-        - 2.0 * a1 * d_x * h * h_sp / a - 2.0 * d_x * h;
+    c_out[82usize] = -2.0 * d_x;
+    c_out[83usize] = -2.0 * b0 * d_x - d_x * l_car;
+    c_out[84usize] = -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * d_x * h
+        - 2.0 * d_x * h_sp;
     c_out[85usize] = 2.0 * f11 * l / speed - 2.0 * f12 / speed
         + speed * a1 * i_w1 / (a * r0);
     c_out[86usize] = 2.0 * a * a * f33 / speed + 2.0 * f12 * l / speed
@@ -4287,69 +4314,57 @@ pub fn assemble(
         + d_theta_w;
     c_out[117usize] = -d_psi_cp;
     c_out[126usize] = 2.0 * f11 / speed + (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a) + 2.0 * d_xp;
+        + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a) + 2.0 * d_xp;
     c_out[127usize] = 2.0 * f12 / speed - speed * a1 * i_w1 / (a * r0);
     c_out[128usize] = (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a);
+        + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a);
     c_out[130usize] = 2.0 * f11 / speed + a1 * a1 * d * d * d_y / (a * a)
-        + a1 * a1 * d_sp / (a * a) + a1 * a1 * d_x * h_sp * h_sp / (a * a)
-        + a1 * d_x * h_sp / a;
+        + a1 * a1 * d_sp / (a * a);
     c_out[131usize] = 2.0 * f11 * l / speed + 2.0 * f12 / speed
         - speed * a1 * i_w1 / (a * r0);
     c_out[132usize] = 2.0 * f12 / speed - speed * a1 * i_w1 / (a * r0);
-    c_out[133usize] = -a1 * d_x * h_sp / a;
-    c_out[134usize] = a1 * b0 * d_x * h_sp / a
-        + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a;
-    c_out[135usize] = -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a;
+    c_out[135usize] = -a1 * d * d * d_y / a - a1 * d_sp / a;
     c_out[143usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
-    c_out[144usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp;
+    c_out[144usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp
+        + d_theta_l;
+    c_out[146usize] = -d_theta_l;
     c_out[147usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
     c_out[148usize] = 2.0 * a * a * f33 / speed - 2.0 * f12 * l / speed
         + 2.0 * f22 / speed + speed * a1 * i_w1 * l / (a * r0);
     c_out[149usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed;
     c_out[160usize] = (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a);
+        + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a);
     c_out[162usize] = 2.0 * f11 / speed + (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a) + 2.0 * d_xp;
+        + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a) + 2.0 * d_xp;
     c_out[163usize] = 2.0 * f12 / speed - speed * a1 * i_w1 / (a * r0);
     c_out[164usize] = 2.0 * f11 / speed + a1 * a1 * d * d * d_y / (a * a)
-        + a1 * a1 * d_sp / (a * a) + a1 * a1 * d_x * h_sp * h_sp / (a * a)
-        + a1 * d_x * h_sp / a;
+        + a1 * a1 * d_sp / (a * a);
     c_out[165usize] = -2.0 * f11 * l / speed + 2.0 * f12 / speed
         - speed * a1 * i_w1 / (a * r0);
     c_out[166usize] = 2.0 * f12 / speed - speed * a1 * i_w1 / (a * r0);
-    c_out[167usize] = -a1 * d_x * h_sp / a;
-    c_out[168usize] = a1 * b0 * d_x * h_sp / a
-        + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a;
-    c_out[169usize] = -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a;
+    c_out[169usize] = -a1 * d * d * d_y / a - a1 * d_sp / a;
+    c_out[178usize] = -d_theta_l;
     c_out[179usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
-    c_out[180usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp;
+    c_out[180usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp
+        + d_theta_l;
     c_out[181usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
     c_out[182usize] = 2.0 * a * a * f33 / speed + 2.0 * f12 * l / speed
         + 2.0 * f22 / speed - speed * a1 * i_w1 * l / (a * r0);
     c_out[183usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed;
     c_out[194usize] = 2.0 * f11 / speed + a1 * a1 * d * d * d_y / (a * a)
-        + a1 * a1 * d_sp / (a * a) + a1 * a1 * d_x * h_sp * h_sp / (a * a)
-        + a1 * d_x * h_sp / a;
+        + a1 * a1 * d_sp / (a * a);
     c_out[195usize] = 2.0 * f12 / speed - speed * a1 * i_w1 / (a * r0);
     c_out[196usize] = 2.0 * f11 / speed + a1 * a1 * d * d * d_y / (a * a)
-        + a1 * a1 * d_sp / (a * a) + a1 * a1 * d_x * h_sp * h_sp / (a * a)
-        + a1 * d_x * h_sp / a;
+        + a1 * a1 * d_sp / (a * a);
     c_out[197usize] = 2.0 * f12 / speed - speed * a1 * i_w1 / (a * r0);
     c_out[198usize] = 4.0 * f11 / speed + 2.0 * a1 * a1 * d * d * d_y / (a * a)
-        + 2.0 * a1 * a1 * d_sp / (a * a) + 2.0 * a1 * a1 * d_x * h_sp * h_sp / (a * a)
-        + 4.0 * a1 * d_x * h_sp / a + 2.0 * d_x;
+        + 2.0 * a1 * a1 * d_sp / (a * a) + 2.0 * d_x;
     c_out[199usize] = 4.0 * f12 / speed - 2.0 * speed * a1 * i_w1 / (a * r0);
     c_out[200usize] = 4.0 * f12 / speed - 2.0 * speed * a1 * i_w1 / (a * r0);
-    c_out[201usize] = -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x;
-    c_out[202usize] = 2.0 * a1 * b0 * d_x * h_sp / a + a1 * d_x * h_sp * l_car / a
-        + 2.0 * b0 * d_x + d_x * l_car;
-    c_out[203usize] = -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a
-        - 2.0 * a1 * d_x * h * h_sp / a - 2.0 * d_x * h;
+    c_out[201usize] = -2.0 * d_x;
+    c_out[202usize] = 2.0 * b0 * d_x + d_x * l_car;
+    c_out[203usize] = -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * d_x * h
+        - 2.0 * d_x * h_sp;
     c_out[211usize] = 2.0 * f11 * l / speed - 2.0 * f12 / speed
         + speed * a1 * i_w1 / (a * r0);
     c_out[212usize] = 2.0 * a * a * f33 / speed + 2.0 * f12 * l / speed
@@ -4372,113 +4387,88 @@ pub fn assemble(
     c_out[234usize] = 4.0 * a * a * f33 / speed + 4.0 * f22 / speed + d_psi_cp
         + d_theta_w;
     c_out[236usize] = -d_psi_cp;
-    c_out[238usize] = -a1 * d_x * h_sp / a;
-    c_out[240usize] = -a1 * d_x * h_sp / a;
-    c_out[242usize] = -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x;
-    c_out[245usize] = -a1 * d_x * h_sp / a;
-    c_out[247usize] = -a1 * d_x * h_sp / a;
-    c_out[249usize] = -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x;
+    c_out[242usize] = -2.0 * d_x;
+    c_out[249usize] = -2.0 * d_x;
     c_out[252usize] = 4.0 * d_x;
-    c_out[254usize] = 4.0 * d_x * h;
-    c_out[255usize] = -a1 * b0 * d_x * h_sp / a
-        - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a;
-    c_out[257usize] = -a1 * b0 * d_x * h_sp / a
-        - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a;
-    c_out[259usize] = -2.0 * a1 * b0 * d_x * h_sp / a - a1 * d_x * h_sp * l_car / a
-        - 2.0 * b0 * d_x - d_x * l_car;
+    c_out[254usize] = 4.0 * d_x * h + 4.0 * d_x * h_sp;
+    c_out[259usize] = -2.0 * b0 * d_x - d_x * l_car;
     c_out[260usize] = -d_psi_cp;
     c_out[261usize] = -d_psi_cp;
-    c_out[262usize] = a1 * b0 * d_x * h_sp / a
-        + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a;
-    c_out[264usize] = a1 * b0 * d_x * h_sp / a
-        + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a;
-    c_out[266usize] = 2.0 * a1 * b0 * d_x * h_sp / a + a1 * d_x * h_sp * l_car / a
-        + 2.0 * b0 * d_x + d_x * l_car;
+    c_out[266usize] = 2.0 * b0 * d_x + d_x * l_car;
     c_out[267usize] = -d_psi_cp;
     c_out[268usize] = -d_psi_cp;
     c_out[270usize] = 4.0 * b0 * d_x * l_car + 4.0 * b0 * b0 * d_x + 2.0 * d_psi_cp
         + d_x * l_car * l_car;
-    c_out[272usize] = -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a;
-    c_out[274usize] = -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a;
-    c_out[276usize] = -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a
-        - 2.0 * a1 * d_x * h * h_sp / a - 2.0 * d_x * h;
-    c_out[279usize] = -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a;
-    c_out[281usize] = -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a;
-    c_out[283usize] = -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a
-        - 2.0 * a1 * d_x * h * h_sp / a - 2.0 * d_x * h;
-    c_out[286usize] = 4.0 * d_x * h;
-    c_out[288usize] = 4.0 * d * d * d_y + 4.0 * d_sp + 4.0 * d_x * h * h;
+    c_out[272usize] = -a1 * d * d * d_y / a - a1 * d_sp / a;
+    c_out[274usize] = -a1 * d * d * d_y / a - a1 * d_sp / a;
+    c_out[276usize] = -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * d_x * h
+        - 2.0 * d_x * h_sp;
+    c_out[279usize] = -a1 * d * d * d_y / a - a1 * d_sp / a;
+    c_out[281usize] = -a1 * d * d * d_y / a - a1 * d_sp / a;
+    c_out[283usize] = -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * d_x * h
+        - 2.0 * d_x * h_sp;
+    c_out[286usize] = 4.0 * d_x * h + 4.0 * d_x * h_sp;
+    c_out[288usize] = 4.0 * d * d * d_y + 4.0 * d_sp + 8.0 * d_x * h * h_sp
+        + 4.0 * d_x * h * h + 4.0 * d_x * h_sp * h_sp;
     k_out[0usize] = (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
         + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) + a1 * w_app / a
-        - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp;
-    k_out[1usize] = -2.0 * f11;
+        - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + k_xl + 2.0 * k_xp;
+    k_out[1usize] = -2.0 * f11 - k_xl * l;
     k_out[2usize] = (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a);
-    k_out[4usize] = a1 * a1 * d * d * k_y / (a * a)
-        + a1 * a1 * h_sp * h_sp * k_x / (a * a) + a1 * a1 * k_sp / (a * a)
-        + a1 * h_sp * k_x / a + a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0)
-        + delta1 * w_app / a;
+        + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) - k_xl;
+    k_out[3usize] = -k_xl * l;
+    k_out[4usize] = a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * k_sp / (a * a)
+        + a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a;
     k_out[5usize] = a1 * l * w_app / a - 2.0 * delta1 * f12 * l / (a * r0)
         + delta1 * l * w_app / a - 2.0 * f11;
-    k_out[6usize] = -2.0 * f11;
-    k_out[14usize] = -a1 * h_sp * k_x / a;
-    k_out[15usize] = -a1 * b0 * h_sp * k_x / a
-        - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a;
-    k_out[16usize] = -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a;
-    k_out[17usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
-    k_out[18usize] = 2.0 * d * d * k_zp + 2.0 * f12;
+    k_out[6usize] = -2.0 * f11 - 2.0 * k_xl * l;
+    k_out[16usize] = -a1 * d * d * k_y / a - a1 * k_sp / a;
+    k_out[17usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0
+        - k_xl * l;
+    k_out[18usize] = 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l;
+    k_out[19usize] = k_xl * l;
+    k_out[20usize] = -k_theta_l + k_xl * l * l;
     k_out[21usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
     k_out[22usize] = -2.0 * delta1 * f22 * l / (a * r0)
         + 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12;
-    k_out[23usize] = 2.0 * f12;
+    k_out[23usize] = 2.0 * f12 + 2.0 * k_xl * l * l;
     k_out[34usize] = (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a);
+        + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) - k_xl;
+    k_out[35usize] = k_xl * l;
     k_out[36usize] = (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
         + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) + a1 * w_app / a
-        - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp;
-    k_out[37usize] = -2.0 * f11;
-    k_out[38usize] = a1 * a1 * d * d * k_y / (a * a)
-        + a1 * a1 * h_sp * h_sp * k_x / (a * a) + a1 * a1 * k_sp / (a * a)
-        + a1 * h_sp * k_x / a + a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0)
-        + delta1 * w_app / a;
+        - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + k_xl + 2.0 * k_xp;
+    k_out[37usize] = -2.0 * f11 + k_xl * l;
+    k_out[38usize] = a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * k_sp / (a * a)
+        + a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a;
     k_out[39usize] = -a1 * l * w_app / a + 2.0 * delta1 * f12 * l / (a * r0)
         - delta1 * l * w_app / a - 2.0 * f11;
-    k_out[40usize] = -2.0 * f11;
-    k_out[48usize] = -a1 * h_sp * k_x / a;
-    k_out[49usize] = -a1 * b0 * h_sp * k_x / a
-        - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a;
-    k_out[50usize] = -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a;
-    k_out[53usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
-    k_out[54usize] = 2.0 * d * d * k_zp + 2.0 * f12;
+    k_out[40usize] = -2.0 * f11 + 2.0 * k_xl * l;
+    k_out[50usize] = -a1 * d * d * k_y / a - a1 * k_sp / a;
+    k_out[51usize] = -k_xl * l;
+    k_out[52usize] = -k_theta_l + k_xl * l * l;
+    k_out[53usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0
+        + k_xl * l;
+    k_out[54usize] = 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l;
     k_out[55usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
     k_out[56usize] = 2.0 * delta1 * f22 * l / (a * r0) - 2.0 * a * f33 * l * lambda1 / r0
         + 2.0 * f12;
-    k_out[57usize] = 2.0 * f12;
-    k_out[68usize] = a1 * a1 * d * d * k_y / (a * a)
-        + a1 * a1 * h_sp * h_sp * k_x / (a * a) + a1 * a1 * k_sp / (a * a)
-        + a1 * h_sp * k_x / a + a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0)
-        + delta1 * w_app / a;
+    k_out[57usize] = 2.0 * f12 + 2.0 * k_xl * l * l;
+    k_out[68usize] = a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * k_sp / (a * a)
+        + a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a;
     k_out[69usize] = -2.0 * f11;
-    k_out[70usize] = a1 * a1 * d * d * k_y / (a * a)
-        + a1 * a1 * h_sp * h_sp * k_x / (a * a) + a1 * a1 * k_sp / (a * a)
-        + a1 * h_sp * k_x / a + a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0)
-        + delta1 * w_app / a;
+    k_out[70usize] = a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * k_sp / (a * a)
+        + a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a;
     k_out[71usize] = -2.0 * f11;
     k_out[72usize] = 2.0 * a1 * a1 * d * d * k_y / (a * a)
-        + 2.0 * a1 * a1 * h_sp * h_sp * k_x / (a * a) + 2.0 * a1 * a1 * k_sp / (a * a)
-        + 4.0 * a1 * h_sp * k_x / a + 2.0 * a1 * w_app / a
+        + 2.0 * a1 * a1 * k_sp / (a * a) + 2.0 * a1 * w_app / a
         - 4.0 * delta1 * f12 / (a * r0) + 2.0 * delta1 * w_app / a + 2.0 * k_x;
     k_out[73usize] = -4.0 * f11;
     k_out[74usize] = -4.0 * f11;
-    k_out[82usize] = -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x;
-    k_out[83usize] = -2.0 * a1 * b0 * h_sp * k_x / a - a1 * h_sp * k_x * l_car / a
-        - 2.0 * b0 * k_x - k_x * l_car;
-    k_out[84usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a
-        - 2.0 * a1 * k_sp / a - 2.0 * h * k_x;
+    k_out[82usize] = -2.0 * k_x;
+    k_out[83usize] = -2.0 * b0 * k_x - k_x * l_car;
+    k_out[84usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * k_sp / a - 2.0 * h * k_x
+        - 2.0 * h_sp * k_x;
     k_out[85usize] = a1 * l * w_app / a - 2.0 * delta1 * f12 * l / (a * r0)
         - 2.0 * delta1 * f22 / (a * r0) + delta1 * l * w_app / a
         + 2.0 * a * f33 * lambda1 / r0;
@@ -4492,85 +4482,75 @@ pub fn assemble(
         + 2.0 * delta1 * l * l * w_app / a + 4.0 * f12 + k_psi_cp;
     k_out[91usize] = 4.0 * f12 + k_psi_cp;
     k_out[100usize] = -k_psi_cp;
-    k_out[102usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
-    k_out[103usize] = 2.0 * f12;
-    k_out[104usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
-    k_out[105usize] = 2.0 * f12;
+    k_out[102usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0
+        - 2.0 * k_xl * l;
+    k_out[103usize] = 2.0 * f12 + 2.0 * k_xl * l * l;
+    k_out[104usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0
+        + 2.0 * k_xl * l;
+    k_out[105usize] = 2.0 * f12 + 2.0 * k_xl * l * l;
     k_out[106usize] = -4.0 * delta1 * f22 / (a * r0) + 4.0 * a * f33 * lambda1 / r0;
     k_out[107usize] = 4.0 * f12 + k_psi_cp;
-    k_out[108usize] = 4.0 * f12 + k_psi_cp + k_theta_w;
+    k_out[108usize] = 4.0 * f12 + k_psi_cp + k_theta_w + 4.0 * k_xl * l * l;
     k_out[117usize] = -k_psi_cp;
     k_out[126usize] = (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
         + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) + a1 * w_app / a
-        - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp;
-    k_out[127usize] = -2.0 * f11;
+        - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + k_xl + 2.0 * k_xp;
+    k_out[127usize] = -2.0 * f11 - k_xl * l;
     k_out[128usize] = (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a);
-    k_out[130usize] = a1 * a1 * d * d * k_y / (a * a)
-        + a1 * a1 * h_sp * h_sp * k_x / (a * a) + a1 * a1 * k_sp / (a * a)
-        + a1 * h_sp * k_x / a + a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0)
-        + delta1 * w_app / a;
+        + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) - k_xl;
+    k_out[129usize] = -k_xl * l;
+    k_out[130usize] = a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * k_sp / (a * a)
+        + a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a;
     k_out[131usize] = a1 * l * w_app / a - 2.0 * delta1 * f12 * l / (a * r0)
         + delta1 * l * w_app / a - 2.0 * f11;
-    k_out[132usize] = -2.0 * f11;
-    k_out[133usize] = -a1 * h_sp * k_x / a;
-    k_out[134usize] = a1 * b0 * h_sp * k_x / a
-        + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a;
-    k_out[135usize] = -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a;
-    k_out[143usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
-    k_out[144usize] = 2.0 * d * d * k_zp + 2.0 * f12;
+    k_out[132usize] = -2.0 * f11 - 2.0 * k_xl * l;
+    k_out[135usize] = -a1 * d * d * k_y / a - a1 * k_sp / a;
+    k_out[143usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0
+        - k_xl * l;
+    k_out[144usize] = 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l;
+    k_out[145usize] = k_xl * l;
+    k_out[146usize] = -k_theta_l + k_xl * l * l;
     k_out[147usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
     k_out[148usize] = -2.0 * delta1 * f22 * l / (a * r0)
         + 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12;
-    k_out[149usize] = 2.0 * f12;
+    k_out[149usize] = 2.0 * f12 + 2.0 * k_xl * l * l;
     k_out[160usize] = (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a);
+        + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) - k_xl;
+    k_out[161usize] = k_xl * l;
     k_out[162usize] = (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
         + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) + a1 * w_app / a
-        - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp;
-    k_out[163usize] = -2.0 * f11;
-    k_out[164usize] = a1 * a1 * d * d * k_y / (a * a)
-        + a1 * a1 * h_sp * h_sp * k_x / (a * a) + a1 * a1 * k_sp / (a * a)
-        + a1 * h_sp * k_x / a + a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0)
-        + delta1 * w_app / a;
+        - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + k_xl + 2.0 * k_xp;
+    k_out[163usize] = -2.0 * f11 + k_xl * l;
+    k_out[164usize] = a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * k_sp / (a * a)
+        + a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a;
     k_out[165usize] = -a1 * l * w_app / a + 2.0 * delta1 * f12 * l / (a * r0)
         - delta1 * l * w_app / a - 2.0 * f11;
-    k_out[166usize] = -2.0 * f11;
-    k_out[167usize] = -a1 * h_sp * k_x / a;
-    k_out[168usize] = a1 * b0 * h_sp * k_x / a
-        + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a;
-    k_out[169usize] = -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a;
-    k_out[179usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
-    k_out[180usize] = 2.0 * d * d * k_zp + 2.0 * f12;
+    k_out[166usize] = -2.0 * f11 + 2.0 * k_xl * l;
+    k_out[169usize] = -a1 * d * d * k_y / a - a1 * k_sp / a;
+    k_out[177usize] = -k_xl * l;
+    k_out[178usize] = -k_theta_l + k_xl * l * l;
+    k_out[179usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0
+        + k_xl * l;
+    k_out[180usize] = 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l;
     k_out[181usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
     k_out[182usize] = 2.0 * delta1 * f22 * l / (a * r0)
         - 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12;
-    k_out[183usize] = 2.0 * f12;
-    k_out[194usize] = a1 * a1 * d * d * k_y / (a * a)
-        + a1 * a1 * h_sp * h_sp * k_x / (a * a) + a1 * a1 * k_sp / (a * a)
-        + a1 * h_sp * k_x / a + a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0)
-        + delta1 * w_app / a;
+    k_out[183usize] = 2.0 * f12 + 2.0 * k_xl * l * l;
+    k_out[194usize] = a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * k_sp / (a * a)
+        + a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a;
     k_out[195usize] = -2.0 * f11;
-    k_out[196usize] = a1 * a1 * d * d * k_y / (a * a)
-        + a1 * a1 * h_sp * h_sp * k_x / (a * a) + a1 * a1 * k_sp / (a * a)
-        + a1 * h_sp * k_x / a + a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0)
-        + delta1 * w_app / a;
+    k_out[196usize] = a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * k_sp / (a * a)
+        + a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a;
     k_out[197usize] = -2.0 * f11;
     k_out[198usize] = 2.0 * a1 * a1 * d * d * k_y / (a * a)
-        + 2.0 * a1 * a1 * h_sp * h_sp * k_x / (a * a) + 2.0 * a1 * a1 * k_sp / (a * a)
-        + 4.0 * a1 * h_sp * k_x / a + 2.0 * a1 * w_app / a
+        + 2.0 * a1 * a1 * k_sp / (a * a) + 2.0 * a1 * w_app / a
         - 4.0 * delta1 * f12 / (a * r0) + 2.0 * delta1 * w_app / a + 2.0 * k_x;
     k_out[199usize] = -4.0 * f11;
     k_out[200usize] = -4.0 * f11;
-    k_out[201usize] = -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x;
-    k_out[202usize] = 2.0 * a1 * b0 * h_sp * k_x / a + a1 * h_sp * k_x * l_car / a
-        + 2.0 * b0 * k_x + k_x * l_car;
-    k_out[203usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a
-        - 2.0 * a1 * k_sp / a - 2.0 * h * k_x;
+    k_out[201usize] = -2.0 * k_x;
+    k_out[202usize] = 2.0 * b0 * k_x + k_x * l_car;
+    k_out[203usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * k_sp / a - 2.0 * h * k_x
+        - 2.0 * h_sp * k_x;
     k_out[211usize] = a1 * l * w_app / a - 2.0 * delta1 * f12 * l / (a * r0)
         - 2.0 * delta1 * f22 / (a * r0) + delta1 * l * w_app / a
         + 2.0 * a * f33 * lambda1 / r0;
@@ -4585,57 +4565,45 @@ pub fn assemble(
         + 4.0 * f12 + k_psi_cp;
     k_out[217usize] = 4.0 * f12 + k_psi_cp;
     k_out[219usize] = -k_psi_cp;
-    k_out[228usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
-    k_out[229usize] = 2.0 * f12;
-    k_out[230usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
-    k_out[231usize] = 2.0 * f12;
+    k_out[228usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0
+        - 2.0 * k_xl * l;
+    k_out[229usize] = 2.0 * f12 + 2.0 * k_xl * l * l;
+    k_out[230usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0
+        + 2.0 * k_xl * l;
+    k_out[231usize] = 2.0 * f12 + 2.0 * k_xl * l * l;
     k_out[232usize] = -4.0 * delta1 * f22 / (a * r0) + 4.0 * a * f33 * lambda1 / r0;
     k_out[233usize] = 4.0 * f12 + k_psi_cp;
-    k_out[234usize] = 4.0 * f12 + k_psi_cp + k_theta_w;
+    k_out[234usize] = 4.0 * f12 + k_psi_cp + k_theta_w + 4.0 * k_xl * l * l;
     k_out[236usize] = -k_psi_cp;
-    k_out[238usize] = -a1 * h_sp * k_x / a;
-    k_out[240usize] = -a1 * h_sp * k_x / a;
-    k_out[242usize] = -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x;
-    k_out[245usize] = -a1 * h_sp * k_x / a;
-    k_out[247usize] = -a1 * h_sp * k_x / a;
-    k_out[249usize] = -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x;
+    k_out[242usize] = -2.0 * k_x;
+    k_out[249usize] = -2.0 * k_x;
     k_out[252usize] = 4.0 * k_x;
-    k_out[254usize] = 4.0 * h * k_x;
-    k_out[255usize] = -a1 * b0 * h_sp * k_x / a
-        - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a;
-    k_out[257usize] = -a1 * b0 * h_sp * k_x / a
-        - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a;
-    k_out[259usize] = -2.0 * a1 * b0 * h_sp * k_x / a - a1 * h_sp * k_x * l_car / a
-        - 2.0 * b0 * k_x - k_x * l_car;
+    k_out[254usize] = 4.0 * h * k_x + 4.0 * h_sp * k_x;
+    k_out[259usize] = -2.0 * b0 * k_x - k_x * l_car;
     k_out[260usize] = -k_psi_cp;
     k_out[261usize] = -k_psi_cp;
-    k_out[262usize] = a1 * b0 * h_sp * k_x / a
-        + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a;
-    k_out[264usize] = a1 * b0 * h_sp * k_x / a
-        + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a;
-    k_out[266usize] = 2.0 * a1 * b0 * h_sp * k_x / a + a1 * h_sp * k_x * l_car / a
-        + 2.0 * b0 * k_x + k_x * l_car;
+    k_out[266usize] = 2.0 * b0 * k_x + k_x * l_car;
     k_out[267usize] = -k_psi_cp;
     k_out[268usize] = -k_psi_cp;
     k_out[270usize] = 4.0 * b0 * k_x * l_car + 4.0 * b0 * b0 * k_x + 2.0 * k_psi_cp
         + k_x * l_car * l_car;
-    k_out[272usize] = -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a;
-    k_out[274usize] = -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a;
-    k_out[276usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a
-        - 2.0 * a1 * k_sp / a - 2.0 * h * k_x;
-    k_out[279usize] = -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a;
-    k_out[281usize] = -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a;
-    k_out[283usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a
-        - 2.0 * a1 * k_sp / a - 2.0 * h * k_x;
-    k_out[286usize] = 4.0 * h * k_x;
-    k_out[288usize] = 4.0 * d * d * k_y - g * h_cg * m_c + 4.0 * h * h * k_x
-        + 4.0 * k_sp;
+    k_out[272usize] = -a1 * d * d * k_y / a - a1 * k_sp / a;
+    k_out[274usize] = -a1 * d * d * k_y / a - a1 * k_sp / a;
+    k_out[276usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * k_sp / a - 2.0 * h * k_x
+        - 2.0 * h_sp * k_x;
+    k_out[279usize] = -a1 * d * d * k_y / a - a1 * k_sp / a;
+    k_out[281usize] = -a1 * d * d * k_y / a - a1 * k_sp / a;
+    k_out[283usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * k_sp / a - 2.0 * h * k_x
+        - 2.0 * h_sp * k_x;
+    k_out[286usize] = 4.0 * h * k_x + 4.0 * h_sp * k_x;
+    k_out[288usize] = 4.0 * d * d * k_y - g * h_cg * m_c + 8.0 * h * h_sp * k_x
+        + 4.0 * h * h * k_x + 4.0 * h_sp * h_sp * k_x + 4.0 * k_sp;
 }
 /// The matrices split by powers of the speed V (ft/s): calls
 /// `out(matrix, power, index, value)` for every non-zero part, so that
 /// M = Σ_p V^p M_p, and likewise C and K (row-major, n × n indices).
 pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)) {
-    assert!(params.len() == 43usize, "assemble_split: wrong parameter count");
+    assert!(params.len() == 46usize, "assemble_split: wrong parameter count");
     let m_w = params[0usize];
     let i_w1 = params[1usize];
     let i_w2 = params[2usize];
@@ -4669,16 +4637,19 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
     let d_theta_w = params[30usize];
     let k_psi_cp = params[31usize];
     let d_psi_cp = params[32usize];
-    let m_c = params[33usize];
-    let i_c2 = params[34usize];
-    let i_c3 = params[35usize];
-    let h = params[36usize];
-    let h_cg = params[37usize];
-    let h_sp = params[38usize];
-    let b0 = params[39usize];
-    let l_car = params[40usize];
-    let k_sp = params[41usize];
-    let d_sp = params[42usize];
+    let k_xl = params[33usize];
+    let k_theta_l = params[34usize];
+    let d_theta_l = params[35usize];
+    let m_c = params[36usize];
+    let i_c2 = params[37usize];
+    let i_c3 = params[38usize];
+    let h = params[39usize];
+    let h_cg = params[40usize];
+    let h_sp = params[41usize];
+    let b0 = params[42usize];
+    let l_car = params[43usize];
+    let k_sp = params[44usize];
+    let d_sp = params[45usize];
     out(
         'M',
         0i32,
@@ -4840,8 +4811,7 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         0i32,
         0usize,
         (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a) + 2.0 * d_xp,
+            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a) + 2.0 * d_xp,
     );
     out('C', -1i32, 1usize, 2.0 * f12);
     out('C', 1i32, 1usize, -a1 * i_w1 / (a * r0));
@@ -4850,38 +4820,20 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         0i32,
         2usize,
         (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a),
+            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a),
     );
     out('C', -1i32, 4usize, 2.0 * f11);
-    out(
-        'C',
-        0i32,
-        4usize,
-        a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a)
-            + a1 * a1 * d_x * h_sp * h_sp / (a * a) + a1 * d_x * h_sp / a,
-    );
+    out('C', 0i32, 4usize, a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a));
     out('C', -1i32, 5usize, 2.0 * f11 * l + 2.0 * f12);
     out('C', 1i32, 5usize, -a1 * i_w1 / (a * r0));
     out('C', -1i32, 6usize, 2.0 * f12);
     out('C', 1i32, 6usize, -a1 * i_w1 / (a * r0));
-    out('C', 0i32, 14usize, -a1 * d_x * h_sp / a);
-    out(
-        'C',
-        0i32,
-        15usize,
-        -a1 * b0 * d_x * h_sp / a - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
-    );
-    out(
-        'C',
-        0i32,
-        16usize,
-        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
-    );
+    out('C', 0i32, 16usize, -a1 * d * d * d_y / a - a1 * d_sp / a);
     out('C', -1i32, 17usize, -2.0 * f12);
     out('C', 1i32, 17usize, a1 * i_w1 / (a * r0));
     out('C', -1i32, 18usize, 2.0 * a * a * f33 + 2.0 * f22);
-    out('C', 0i32, 18usize, 2.0 * d * d * d_zp);
+    out('C', 0i32, 18usize, 2.0 * d * d * d_zp + d_theta_l);
+    out('C', 0i32, 20usize, -d_theta_l);
     out('C', -1i32, 21usize, -2.0 * f12);
     out('C', 1i32, 21usize, a1 * i_w1 / (a * r0));
     out('C', -1i32, 22usize, 2.0 * a * a * f33 - 2.0 * f12 * l + 2.0 * f22);
@@ -4892,8 +4844,7 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         0i32,
         34usize,
         (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a),
+            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a),
     );
     out('C', -1i32, 36usize, 2.0 * f11);
     out(
@@ -4901,63 +4852,33 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         0i32,
         36usize,
         (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a) + 2.0 * d_xp,
+            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a) + 2.0 * d_xp,
     );
     out('C', -1i32, 37usize, 2.0 * f12);
     out('C', 1i32, 37usize, -a1 * i_w1 / (a * r0));
     out('C', -1i32, 38usize, 2.0 * f11);
-    out(
-        'C',
-        0i32,
-        38usize,
-        a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a)
-            + a1 * a1 * d_x * h_sp * h_sp / (a * a) + a1 * d_x * h_sp / a,
-    );
+    out('C', 0i32, 38usize, a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a));
     out('C', -1i32, 39usize, -2.0 * f11 * l + 2.0 * f12);
     out('C', 1i32, 39usize, -a1 * i_w1 / (a * r0));
     out('C', -1i32, 40usize, 2.0 * f12);
     out('C', 1i32, 40usize, -a1 * i_w1 / (a * r0));
-    out('C', 0i32, 48usize, -a1 * d_x * h_sp / a);
-    out(
-        'C',
-        0i32,
-        49usize,
-        -a1 * b0 * d_x * h_sp / a - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
-    );
-    out(
-        'C',
-        0i32,
-        50usize,
-        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
-    );
+    out('C', 0i32, 50usize, -a1 * d * d * d_y / a - a1 * d_sp / a);
+    out('C', 0i32, 52usize, -d_theta_l);
     out('C', -1i32, 53usize, -2.0 * f12);
     out('C', 1i32, 53usize, a1 * i_w1 / (a * r0));
     out('C', -1i32, 54usize, 2.0 * a * a * f33 + 2.0 * f22);
-    out('C', 0i32, 54usize, 2.0 * d * d * d_zp);
+    out('C', 0i32, 54usize, 2.0 * d * d * d_zp + d_theta_l);
     out('C', -1i32, 55usize, -2.0 * f12);
     out('C', 1i32, 55usize, a1 * i_w1 / (a * r0));
     out('C', -1i32, 56usize, 2.0 * a * a * f33 + 2.0 * f12 * l + 2.0 * f22);
     out('C', 1i32, 56usize, -a1 * i_w1 * l / (a * r0));
     out('C', -1i32, 57usize, 2.0 * a * a * f33 + 2.0 * f22);
     out('C', -1i32, 68usize, 2.0 * f11);
-    out(
-        'C',
-        0i32,
-        68usize,
-        a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a)
-            + a1 * a1 * d_x * h_sp * h_sp / (a * a) + a1 * d_x * h_sp / a,
-    );
+    out('C', 0i32, 68usize, a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a));
     out('C', -1i32, 69usize, 2.0 * f12);
     out('C', 1i32, 69usize, -a1 * i_w1 / (a * r0));
     out('C', -1i32, 70usize, 2.0 * f11);
-    out(
-        'C',
-        0i32,
-        70usize,
-        a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a)
-            + a1 * a1 * d_x * h_sp * h_sp / (a * a) + a1 * d_x * h_sp / a,
-    );
+    out('C', 0i32, 70usize, a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a));
     out('C', -1i32, 71usize, 2.0 * f12);
     out('C', 1i32, 71usize, -a1 * i_w1 / (a * r0));
     out('C', -1i32, 72usize, 4.0 * f11);
@@ -4966,27 +4887,20 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         0i32,
         72usize,
         2.0 * a1 * a1 * d * d * d_y / (a * a) + 2.0 * a1 * a1 * d_sp / (a * a)
-            + 2.0 * a1 * a1 * d_x * h_sp * h_sp / (a * a) + 4.0 * a1 * d_x * h_sp / a
             + 2.0 * d_x,
     );
     out('C', -1i32, 73usize, 4.0 * f12);
     out('C', 1i32, 73usize, -2.0 * a1 * i_w1 / (a * r0));
     out('C', -1i32, 74usize, 4.0 * f12);
     out('C', 1i32, 74usize, -2.0 * a1 * i_w1 / (a * r0));
-    out('C', 0i32, 82usize, -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x);
-    out(
-        'C',
-        0i32,
-        83usize,
-        -2.0 * a1 * b0 * d_x * h_sp / a - a1 * d_x * h_sp * l_car / a - 2.0 * b0 * d_x
-            - d_x * l_car,
-    );
+    out('C', 0i32, 82usize, -2.0 * d_x);
+    out('C', 0i32, 83usize, -2.0 * b0 * d_x - d_x * l_car);
     out(
         'C',
         0i32,
         84usize,
-        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * a1 * d_x * h * h_sp / a
-            - 2.0 * d_x * h,
+        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * d_x * h
+            - 2.0 * d_x * h_sp,
     );
     out('C', -1i32, 85usize, 2.0 * f11 * l - 2.0 * f12);
     out('C', 1i32, 85usize, a1 * i_w1 / (a * r0));
@@ -5022,8 +4936,7 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         0i32,
         126usize,
         (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a) + 2.0 * d_xp,
+            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a) + 2.0 * d_xp,
     );
     out('C', -1i32, 127usize, 2.0 * f12);
     out('C', 1i32, 127usize, -a1 * i_w1 / (a * r0));
@@ -5032,38 +4945,20 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         0i32,
         128usize,
         (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a),
+            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a),
     );
     out('C', -1i32, 130usize, 2.0 * f11);
-    out(
-        'C',
-        0i32,
-        130usize,
-        a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a)
-            + a1 * a1 * d_x * h_sp * h_sp / (a * a) + a1 * d_x * h_sp / a,
-    );
+    out('C', 0i32, 130usize, a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a));
     out('C', -1i32, 131usize, 2.0 * f11 * l + 2.0 * f12);
     out('C', 1i32, 131usize, -a1 * i_w1 / (a * r0));
     out('C', -1i32, 132usize, 2.0 * f12);
     out('C', 1i32, 132usize, -a1 * i_w1 / (a * r0));
-    out('C', 0i32, 133usize, -a1 * d_x * h_sp / a);
-    out(
-        'C',
-        0i32,
-        134usize,
-        a1 * b0 * d_x * h_sp / a + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
-    );
-    out(
-        'C',
-        0i32,
-        135usize,
-        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
-    );
+    out('C', 0i32, 135usize, -a1 * d * d * d_y / a - a1 * d_sp / a);
     out('C', -1i32, 143usize, -2.0 * f12);
     out('C', 1i32, 143usize, a1 * i_w1 / (a * r0));
     out('C', -1i32, 144usize, 2.0 * a * a * f33 + 2.0 * f22);
-    out('C', 0i32, 144usize, 2.0 * d * d * d_zp);
+    out('C', 0i32, 144usize, 2.0 * d * d * d_zp + d_theta_l);
+    out('C', 0i32, 146usize, -d_theta_l);
     out('C', -1i32, 147usize, -2.0 * f12);
     out('C', 1i32, 147usize, a1 * i_w1 / (a * r0));
     out('C', -1i32, 148usize, 2.0 * a * a * f33 - 2.0 * f12 * l + 2.0 * f22);
@@ -5074,8 +4969,7 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         0i32,
         160usize,
         (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a),
+            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a),
     );
     out('C', -1i32, 162usize, 2.0 * f11);
     out(
@@ -5083,63 +4977,33 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         0i32,
         162usize,
         (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a) + 2.0 * d_xp,
+            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a) + 2.0 * d_xp,
     );
     out('C', -1i32, 163usize, 2.0 * f12);
     out('C', 1i32, 163usize, -a1 * i_w1 / (a * r0));
     out('C', -1i32, 164usize, 2.0 * f11);
-    out(
-        'C',
-        0i32,
-        164usize,
-        a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a)
-            + a1 * a1 * d_x * h_sp * h_sp / (a * a) + a1 * d_x * h_sp / a,
-    );
+    out('C', 0i32, 164usize, a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a));
     out('C', -1i32, 165usize, -2.0 * f11 * l + 2.0 * f12);
     out('C', 1i32, 165usize, -a1 * i_w1 / (a * r0));
     out('C', -1i32, 166usize, 2.0 * f12);
     out('C', 1i32, 166usize, -a1 * i_w1 / (a * r0));
-    out('C', 0i32, 167usize, -a1 * d_x * h_sp / a);
-    out(
-        'C',
-        0i32,
-        168usize,
-        a1 * b0 * d_x * h_sp / a + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
-    );
-    out(
-        'C',
-        0i32,
-        169usize,
-        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
-    );
+    out('C', 0i32, 169usize, -a1 * d * d * d_y / a - a1 * d_sp / a);
+    out('C', 0i32, 178usize, -d_theta_l);
     out('C', -1i32, 179usize, -2.0 * f12);
     out('C', 1i32, 179usize, a1 * i_w1 / (a * r0));
     out('C', -1i32, 180usize, 2.0 * a * a * f33 + 2.0 * f22);
-    out('C', 0i32, 180usize, 2.0 * d * d * d_zp);
+    out('C', 0i32, 180usize, 2.0 * d * d * d_zp + d_theta_l);
     out('C', -1i32, 181usize, -2.0 * f12);
     out('C', 1i32, 181usize, a1 * i_w1 / (a * r0));
     out('C', -1i32, 182usize, 2.0 * a * a * f33 + 2.0 * f12 * l + 2.0 * f22);
     out('C', 1i32, 182usize, -a1 * i_w1 * l / (a * r0));
     out('C', -1i32, 183usize, 2.0 * a * a * f33 + 2.0 * f22);
     out('C', -1i32, 194usize, 2.0 * f11);
-    out(
-        'C',
-        0i32,
-        194usize,
-        a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a)
-            + a1 * a1 * d_x * h_sp * h_sp / (a * a) + a1 * d_x * h_sp / a,
-    );
+    out('C', 0i32, 194usize, a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a));
     out('C', -1i32, 195usize, 2.0 * f12);
     out('C', 1i32, 195usize, -a1 * i_w1 / (a * r0));
     out('C', -1i32, 196usize, 2.0 * f11);
-    out(
-        'C',
-        0i32,
-        196usize,
-        a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a)
-            + a1 * a1 * d_x * h_sp * h_sp / (a * a) + a1 * d_x * h_sp / a,
-    );
+    out('C', 0i32, 196usize, a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a));
     out('C', -1i32, 197usize, 2.0 * f12);
     out('C', 1i32, 197usize, -a1 * i_w1 / (a * r0));
     out('C', -1i32, 198usize, 4.0 * f11);
@@ -5148,27 +5012,20 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         0i32,
         198usize,
         2.0 * a1 * a1 * d * d * d_y / (a * a) + 2.0 * a1 * a1 * d_sp / (a * a)
-            + 2.0 * a1 * a1 * d_x * h_sp * h_sp / (a * a) + 4.0 * a1 * d_x * h_sp / a
             + 2.0 * d_x,
     );
     out('C', -1i32, 199usize, 4.0 * f12);
     out('C', 1i32, 199usize, -2.0 * a1 * i_w1 / (a * r0));
     out('C', -1i32, 200usize, 4.0 * f12);
     out('C', 1i32, 200usize, -2.0 * a1 * i_w1 / (a * r0));
-    out('C', 0i32, 201usize, -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x);
-    out(
-        'C',
-        0i32,
-        202usize,
-        2.0 * a1 * b0 * d_x * h_sp / a + a1 * d_x * h_sp * l_car / a + 2.0 * b0 * d_x
-            + d_x * l_car,
-    );
+    out('C', 0i32, 201usize, -2.0 * d_x);
+    out('C', 0i32, 202usize, 2.0 * b0 * d_x + d_x * l_car);
     out(
         'C',
         0i32,
         203usize,
-        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * a1 * d_x * h * h_sp / a
-            - 2.0 * d_x * h,
+        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * d_x * h
+            - 2.0 * d_x * h_sp,
     );
     out('C', -1i32, 211usize, 2.0 * f11 * l - 2.0 * f12);
     out('C', 1i32, 211usize, a1 * i_w1 / (a * r0));
@@ -5198,54 +5055,14 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
     out('C', -1i32, 234usize, 4.0 * a * a * f33 + 4.0 * f22);
     out('C', 0i32, 234usize, d_psi_cp + d_theta_w);
     out('C', 0i32, 236usize, -d_psi_cp);
-    out('C', 0i32, 238usize, -a1 * d_x * h_sp / a);
-    out('C', 0i32, 240usize, -a1 * d_x * h_sp / a);
-    out('C', 0i32, 242usize, -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x);
-    out('C', 0i32, 245usize, -a1 * d_x * h_sp / a);
-    out('C', 0i32, 247usize, -a1 * d_x * h_sp / a);
-    out('C', 0i32, 249usize, -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x);
+    out('C', 0i32, 242usize, -2.0 * d_x);
+    out('C', 0i32, 249usize, -2.0 * d_x);
     out('C', 0i32, 252usize, 4.0 * d_x);
-    out('C', 0i32, 254usize, 4.0 * d_x * h);
-    out(
-        'C',
-        0i32,
-        255usize,
-        -a1 * b0 * d_x * h_sp / a - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
-    );
-    out(
-        'C',
-        0i32,
-        257usize,
-        -a1 * b0 * d_x * h_sp / a - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
-    );
-    out(
-        'C',
-        0i32,
-        259usize,
-        -2.0 * a1 * b0 * d_x * h_sp / a - a1 * d_x * h_sp * l_car / a - 2.0 * b0 * d_x
-            - d_x * l_car,
-    );
+    out('C', 0i32, 254usize, 4.0 * d_x * h + 4.0 * d_x * h_sp);
+    out('C', 0i32, 259usize, -2.0 * b0 * d_x - d_x * l_car);
     out('C', 0i32, 260usize, -d_psi_cp);
     out('C', 0i32, 261usize, -d_psi_cp);
-    out(
-        'C',
-        0i32,
-        262usize,
-        a1 * b0 * d_x * h_sp / a + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
-    );
-    out(
-        'C',
-        0i32,
-        264usize,
-        a1 * b0 * d_x * h_sp / a + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
-    );
-    out(
-        'C',
-        0i32,
-        266usize,
-        2.0 * a1 * b0 * d_x * h_sp / a + a1 * d_x * h_sp * l_car / a + 2.0 * b0 * d_x
-            + d_x * l_car,
-    );
+    out('C', 0i32, 266usize, 2.0 * b0 * d_x + d_x * l_car);
     out('C', 0i32, 267usize, -d_psi_cp);
     out('C', 0i32, 268usize, -d_psi_cp);
     out(
@@ -5255,70 +5072,54 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         4.0 * b0 * d_x * l_car + 4.0 * b0 * b0 * d_x + 2.0 * d_psi_cp
             + d_x * l_car * l_car,
     );
-    out(
-        'C',
-        0i32,
-        272usize,
-        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
-    );
-    out(
-        'C',
-        0i32,
-        274usize,
-        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
-    );
+    out('C', 0i32, 272usize, -a1 * d * d * d_y / a - a1 * d_sp / a);
+    out('C', 0i32, 274usize, -a1 * d * d * d_y / a - a1 * d_sp / a);
     out(
         'C',
         0i32,
         276usize,
-        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * a1 * d_x * h * h_sp / a
-            - 2.0 * d_x * h,
+        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * d_x * h
+            - 2.0 * d_x * h_sp,
     );
-    out(
-        'C',
-        0i32,
-        279usize,
-        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
-    );
-    out(
-        'C',
-        0i32,
-        281usize,
-        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
-    );
+    out('C', 0i32, 279usize, -a1 * d * d * d_y / a - a1 * d_sp / a);
+    out('C', 0i32, 281usize, -a1 * d * d * d_y / a - a1 * d_sp / a);
     out(
         'C',
         0i32,
         283usize,
-        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * a1 * d_x * h * h_sp / a
-            - 2.0 * d_x * h,
+        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * d_x * h
+            - 2.0 * d_x * h_sp,
     );
-    out('C', 0i32, 286usize, 4.0 * d_x * h);
-    out('C', 0i32, 288usize, 4.0 * d * d * d_y + 4.0 * d_sp + 4.0 * d_x * h * h);
+    out('C', 0i32, 286usize, 4.0 * d_x * h + 4.0 * d_x * h_sp);
+    out(
+        'C',
+        0i32,
+        288usize,
+        4.0 * d * d * d_y + 4.0 * d_sp + 8.0 * d_x * h * h_sp + 4.0 * d_x * h * h
+            + 4.0 * d_x * h_sp * h_sp,
+    );
     out(
         'K',
         0i32,
         0usize,
         (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
             + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) + a1 * w_app / a
-            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp,
+            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + k_xl + 2.0 * k_xp,
     );
-    out('K', 0i32, 1usize, -2.0 * f11);
+    out('K', 0i32, 1usize, -2.0 * f11 - k_xl * l);
     out(
         'K',
         0i32,
         2usize,
         (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a),
+            + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) - k_xl,
     );
+    out('K', 0i32, 3usize, -k_xl * l);
     out(
         'K',
         0i32,
         4usize,
-        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * h_sp * h_sp * k_x / (a * a)
-            + a1 * a1 * k_sp / (a * a) + a1 * h_sp * k_x / a + a1 * w_app / a
+        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * k_sp / (a * a) + a1 * w_app / a
             - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
     );
     out(
@@ -5328,27 +5129,17 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         a1 * l * w_app / a - 2.0 * delta1 * f12 * l / (a * r0) + delta1 * l * w_app / a
             - 2.0 * f11,
     );
-    out('K', 0i32, 6usize, -2.0 * f11);
-    out('K', 0i32, 14usize, -a1 * h_sp * k_x / a);
-    out(
-        'K',
-        0i32,
-        15usize,
-        -a1 * b0 * h_sp * k_x / a - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
-    );
-    out(
-        'K',
-        0i32,
-        16usize,
-        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
-    );
+    out('K', 0i32, 6usize, -2.0 * f11 - 2.0 * k_xl * l);
+    out('K', 0i32, 16usize, -a1 * d * d * k_y / a - a1 * k_sp / a);
     out(
         'K',
         0i32,
         17usize,
-        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0 - k_xl * l,
     );
-    out('K', 0i32, 18usize, 2.0 * d * d * k_zp + 2.0 * f12);
+    out('K', 0i32, 18usize, 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l);
+    out('K', 0i32, 19usize, k_xl * l);
+    out('K', 0i32, 20usize, -k_theta_l + k_xl * l * l);
     out(
         'K',
         0i32,
@@ -5361,31 +5152,29 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         22usize,
         -2.0 * delta1 * f22 * l / (a * r0) + 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12,
     );
-    out('K', 0i32, 23usize, 2.0 * f12);
+    out('K', 0i32, 23usize, 2.0 * f12 + 2.0 * k_xl * l * l);
     out(
         'K',
         0i32,
         34usize,
         (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a),
+            + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) - k_xl,
     );
+    out('K', 0i32, 35usize, k_xl * l);
     out(
         'K',
         0i32,
         36usize,
         (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
             + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) + a1 * w_app / a
-            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp,
+            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + k_xl + 2.0 * k_xp,
     );
-    out('K', 0i32, 37usize, -2.0 * f11);
+    out('K', 0i32, 37usize, -2.0 * f11 + k_xl * l);
     out(
         'K',
         0i32,
         38usize,
-        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * h_sp * h_sp * k_x / (a * a)
-            + a1 * a1 * k_sp / (a * a) + a1 * h_sp * k_x / a + a1 * w_app / a
+        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * k_sp / (a * a) + a1 * w_app / a
             - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
     );
     out(
@@ -5395,27 +5184,17 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         -a1 * l * w_app / a + 2.0 * delta1 * f12 * l / (a * r0) - delta1 * l * w_app / a
             - 2.0 * f11,
     );
-    out('K', 0i32, 40usize, -2.0 * f11);
-    out('K', 0i32, 48usize, -a1 * h_sp * k_x / a);
-    out(
-        'K',
-        0i32,
-        49usize,
-        -a1 * b0 * h_sp * k_x / a - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
-    );
-    out(
-        'K',
-        0i32,
-        50usize,
-        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
-    );
+    out('K', 0i32, 40usize, -2.0 * f11 + 2.0 * k_xl * l);
+    out('K', 0i32, 50usize, -a1 * d * d * k_y / a - a1 * k_sp / a);
+    out('K', 0i32, 51usize, -k_xl * l);
+    out('K', 0i32, 52usize, -k_theta_l + k_xl * l * l);
     out(
         'K',
         0i32,
         53usize,
-        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0 + k_xl * l,
     );
-    out('K', 0i32, 54usize, 2.0 * d * d * k_zp + 2.0 * f12);
+    out('K', 0i32, 54usize, 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l);
     out(
         'K',
         0i32,
@@ -5428,13 +5207,12 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         56usize,
         2.0 * delta1 * f22 * l / (a * r0) - 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12,
     );
-    out('K', 0i32, 57usize, 2.0 * f12);
+    out('K', 0i32, 57usize, 2.0 * f12 + 2.0 * k_xl * l * l);
     out(
         'K',
         0i32,
         68usize,
-        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * h_sp * h_sp * k_x / (a * a)
-            + a1 * a1 * k_sp / (a * a) + a1 * h_sp * k_x / a + a1 * w_app / a
+        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * k_sp / (a * a) + a1 * w_app / a
             - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
     );
     out('K', 0i32, 69usize, -2.0 * f11);
@@ -5442,8 +5220,7 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         'K',
         0i32,
         70usize,
-        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * h_sp * h_sp * k_x / (a * a)
-            + a1 * a1 * k_sp / (a * a) + a1 * h_sp * k_x / a + a1 * w_app / a
+        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * k_sp / (a * a) + a1 * w_app / a
             - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
     );
     out('K', 0i32, 71usize, -2.0 * f11);
@@ -5451,28 +5228,20 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         'K',
         0i32,
         72usize,
-        2.0 * a1 * a1 * d * d * k_y / (a * a)
-            + 2.0 * a1 * a1 * h_sp * h_sp * k_x / (a * a)
-            + 2.0 * a1 * a1 * k_sp / (a * a) + 4.0 * a1 * h_sp * k_x / a
+        2.0 * a1 * a1 * d * d * k_y / (a * a) + 2.0 * a1 * a1 * k_sp / (a * a)
             + 2.0 * a1 * w_app / a - 4.0 * delta1 * f12 / (a * r0)
             + 2.0 * delta1 * w_app / a + 2.0 * k_x,
     );
     out('K', 0i32, 73usize, -4.0 * f11);
     out('K', 0i32, 74usize, -4.0 * f11);
-    out('K', 0i32, 82usize, -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x);
-    out(
-        'K',
-        0i32,
-        83usize,
-        -2.0 * a1 * b0 * h_sp * k_x / a - a1 * h_sp * k_x * l_car / a - 2.0 * b0 * k_x
-            - k_x * l_car,
-    );
+    out('K', 0i32, 82usize, -2.0 * k_x);
+    out('K', 0i32, 83usize, -2.0 * b0 * k_x - k_x * l_car);
     out(
         'K',
         0i32,
         84usize,
-        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a - 2.0 * a1 * k_sp / a
-            - 2.0 * h * k_x,
+        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * k_sp / a - 2.0 * h * k_x
+            - 2.0 * h_sp * k_x,
     );
     out(
         'K',
@@ -5511,16 +5280,16 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         'K',
         0i32,
         102usize,
-        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0 - 2.0 * k_xl * l,
     );
-    out('K', 0i32, 103usize, 2.0 * f12);
+    out('K', 0i32, 103usize, 2.0 * f12 + 2.0 * k_xl * l * l);
     out(
         'K',
         0i32,
         104usize,
-        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0 + 2.0 * k_xl * l,
     );
-    out('K', 0i32, 105usize, 2.0 * f12);
+    out('K', 0i32, 105usize, 2.0 * f12 + 2.0 * k_xl * l * l);
     out(
         'K',
         0i32,
@@ -5528,32 +5297,30 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         -4.0 * delta1 * f22 / (a * r0) + 4.0 * a * f33 * lambda1 / r0,
     );
     out('K', 0i32, 107usize, 4.0 * f12 + k_psi_cp);
-    out('K', 0i32, 108usize, 4.0 * f12 + k_psi_cp + k_theta_w);
+    out('K', 0i32, 108usize, 4.0 * f12 + k_psi_cp + k_theta_w + 4.0 * k_xl * l * l);
     out('K', 0i32, 117usize, -k_psi_cp);
     out(
         'K',
         0i32,
         126usize,
         (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
             + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) + a1 * w_app / a
-            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp,
+            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + k_xl + 2.0 * k_xp,
     );
-    out('K', 0i32, 127usize, -2.0 * f11);
+    out('K', 0i32, 127usize, -2.0 * f11 - k_xl * l);
     out(
         'K',
         0i32,
         128usize,
         (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a),
+            + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) - k_xl,
     );
+    out('K', 0i32, 129usize, -k_xl * l);
     out(
         'K',
         0i32,
         130usize,
-        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * h_sp * h_sp * k_x / (a * a)
-            + a1 * a1 * k_sp / (a * a) + a1 * h_sp * k_x / a + a1 * w_app / a
+        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * k_sp / (a * a) + a1 * w_app / a
             - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
     );
     out(
@@ -5563,27 +5330,17 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         a1 * l * w_app / a - 2.0 * delta1 * f12 * l / (a * r0) + delta1 * l * w_app / a
             - 2.0 * f11,
     );
-    out('K', 0i32, 132usize, -2.0 * f11);
-    out('K', 0i32, 133usize, -a1 * h_sp * k_x / a);
-    out(
-        'K',
-        0i32,
-        134usize,
-        a1 * b0 * h_sp * k_x / a + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
-    );
-    out(
-        'K',
-        0i32,
-        135usize,
-        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
-    );
+    out('K', 0i32, 132usize, -2.0 * f11 - 2.0 * k_xl * l);
+    out('K', 0i32, 135usize, -a1 * d * d * k_y / a - a1 * k_sp / a);
     out(
         'K',
         0i32,
         143usize,
-        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0 - k_xl * l,
     );
-    out('K', 0i32, 144usize, 2.0 * d * d * k_zp + 2.0 * f12);
+    out('K', 0i32, 144usize, 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l);
+    out('K', 0i32, 145usize, k_xl * l);
+    out('K', 0i32, 146usize, -k_theta_l + k_xl * l * l);
     out(
         'K',
         0i32,
@@ -5596,31 +5353,29 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         148usize,
         -2.0 * delta1 * f22 * l / (a * r0) + 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12,
     );
-    out('K', 0i32, 149usize, 2.0 * f12);
+    out('K', 0i32, 149usize, 2.0 * f12 + 2.0 * k_xl * l * l);
     out(
         'K',
         0i32,
         160usize,
         (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a),
+            + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) - k_xl,
     );
+    out('K', 0i32, 161usize, k_xl * l);
     out(
         'K',
         0i32,
         162usize,
         (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
             + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) + a1 * w_app / a
-            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp,
+            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + k_xl + 2.0 * k_xp,
     );
-    out('K', 0i32, 163usize, -2.0 * f11);
+    out('K', 0i32, 163usize, -2.0 * f11 + k_xl * l);
     out(
         'K',
         0i32,
         164usize,
-        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * h_sp * h_sp * k_x / (a * a)
-            + a1 * a1 * k_sp / (a * a) + a1 * h_sp * k_x / a + a1 * w_app / a
+        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * k_sp / (a * a) + a1 * w_app / a
             - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
     );
     out(
@@ -5630,27 +5385,17 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         -a1 * l * w_app / a + 2.0 * delta1 * f12 * l / (a * r0) - delta1 * l * w_app / a
             - 2.0 * f11,
     );
-    out('K', 0i32, 166usize, -2.0 * f11);
-    out('K', 0i32, 167usize, -a1 * h_sp * k_x / a);
-    out(
-        'K',
-        0i32,
-        168usize,
-        a1 * b0 * h_sp * k_x / a + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
-    );
-    out(
-        'K',
-        0i32,
-        169usize,
-        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
-    );
+    out('K', 0i32, 166usize, -2.0 * f11 + 2.0 * k_xl * l);
+    out('K', 0i32, 169usize, -a1 * d * d * k_y / a - a1 * k_sp / a);
+    out('K', 0i32, 177usize, -k_xl * l);
+    out('K', 0i32, 178usize, -k_theta_l + k_xl * l * l);
     out(
         'K',
         0i32,
         179usize,
-        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0 + k_xl * l,
     );
-    out('K', 0i32, 180usize, 2.0 * d * d * k_zp + 2.0 * f12);
+    out('K', 0i32, 180usize, 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l);
     out(
         'K',
         0i32,
@@ -5663,13 +5408,12 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         182usize,
         2.0 * delta1 * f22 * l / (a * r0) - 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12,
     );
-    out('K', 0i32, 183usize, 2.0 * f12);
+    out('K', 0i32, 183usize, 2.0 * f12 + 2.0 * k_xl * l * l);
     out(
         'K',
         0i32,
         194usize,
-        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * h_sp * h_sp * k_x / (a * a)
-            + a1 * a1 * k_sp / (a * a) + a1 * h_sp * k_x / a + a1 * w_app / a
+        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * k_sp / (a * a) + a1 * w_app / a
             - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
     );
     out('K', 0i32, 195usize, -2.0 * f11);
@@ -5677,8 +5421,7 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         'K',
         0i32,
         196usize,
-        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * h_sp * h_sp * k_x / (a * a)
-            + a1 * a1 * k_sp / (a * a) + a1 * h_sp * k_x / a + a1 * w_app / a
+        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * k_sp / (a * a) + a1 * w_app / a
             - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
     );
     out('K', 0i32, 197usize, -2.0 * f11);
@@ -5686,28 +5429,20 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         'K',
         0i32,
         198usize,
-        2.0 * a1 * a1 * d * d * k_y / (a * a)
-            + 2.0 * a1 * a1 * h_sp * h_sp * k_x / (a * a)
-            + 2.0 * a1 * a1 * k_sp / (a * a) + 4.0 * a1 * h_sp * k_x / a
+        2.0 * a1 * a1 * d * d * k_y / (a * a) + 2.0 * a1 * a1 * k_sp / (a * a)
             + 2.0 * a1 * w_app / a - 4.0 * delta1 * f12 / (a * r0)
             + 2.0 * delta1 * w_app / a + 2.0 * k_x,
     );
     out('K', 0i32, 199usize, -4.0 * f11);
     out('K', 0i32, 200usize, -4.0 * f11);
-    out('K', 0i32, 201usize, -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x);
-    out(
-        'K',
-        0i32,
-        202usize,
-        2.0 * a1 * b0 * h_sp * k_x / a + a1 * h_sp * k_x * l_car / a + 2.0 * b0 * k_x
-            + k_x * l_car,
-    );
+    out('K', 0i32, 201usize, -2.0 * k_x);
+    out('K', 0i32, 202usize, 2.0 * b0 * k_x + k_x * l_car);
     out(
         'K',
         0i32,
         203usize,
-        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a - 2.0 * a1 * k_sp / a
-            - 2.0 * h * k_x,
+        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * k_sp / a - 2.0 * h * k_x
+            - 2.0 * h_sp * k_x,
     );
     out(
         'K',
@@ -5746,16 +5481,16 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         'K',
         0i32,
         228usize,
-        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0 - 2.0 * k_xl * l,
     );
-    out('K', 0i32, 229usize, 2.0 * f12);
+    out('K', 0i32, 229usize, 2.0 * f12 + 2.0 * k_xl * l * l);
     out(
         'K',
         0i32,
         230usize,
-        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0 + 2.0 * k_xl * l,
     );
-    out('K', 0i32, 231usize, 2.0 * f12);
+    out('K', 0i32, 231usize, 2.0 * f12 + 2.0 * k_xl * l * l);
     out(
         'K',
         0i32,
@@ -5763,56 +5498,16 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         -4.0 * delta1 * f22 / (a * r0) + 4.0 * a * f33 * lambda1 / r0,
     );
     out('K', 0i32, 233usize, 4.0 * f12 + k_psi_cp);
-    out('K', 0i32, 234usize, 4.0 * f12 + k_psi_cp + k_theta_w);
+    out('K', 0i32, 234usize, 4.0 * f12 + k_psi_cp + k_theta_w + 4.0 * k_xl * l * l);
     out('K', 0i32, 236usize, -k_psi_cp);
-    out('K', 0i32, 238usize, -a1 * h_sp * k_x / a);
-    out('K', 0i32, 240usize, -a1 * h_sp * k_x / a);
-    out('K', 0i32, 242usize, -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x);
-    out('K', 0i32, 245usize, -a1 * h_sp * k_x / a);
-    out('K', 0i32, 247usize, -a1 * h_sp * k_x / a);
-    out('K', 0i32, 249usize, -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x);
+    out('K', 0i32, 242usize, -2.0 * k_x);
+    out('K', 0i32, 249usize, -2.0 * k_x);
     out('K', 0i32, 252usize, 4.0 * k_x);
-    out('K', 0i32, 254usize, 4.0 * h * k_x);
-    out(
-        'K',
-        0i32,
-        255usize,
-        -a1 * b0 * h_sp * k_x / a - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
-    );
-    out(
-        'K',
-        0i32,
-        257usize,
-        -a1 * b0 * h_sp * k_x / a - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
-    );
-    out(
-        'K',
-        0i32,
-        259usize,
-        -2.0 * a1 * b0 * h_sp * k_x / a - a1 * h_sp * k_x * l_car / a - 2.0 * b0 * k_x
-            - k_x * l_car,
-    );
+    out('K', 0i32, 254usize, 4.0 * h * k_x + 4.0 * h_sp * k_x);
+    out('K', 0i32, 259usize, -2.0 * b0 * k_x - k_x * l_car);
     out('K', 0i32, 260usize, -k_psi_cp);
     out('K', 0i32, 261usize, -k_psi_cp);
-    out(
-        'K',
-        0i32,
-        262usize,
-        a1 * b0 * h_sp * k_x / a + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
-    );
-    out(
-        'K',
-        0i32,
-        264usize,
-        a1 * b0 * h_sp * k_x / a + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
-    );
-    out(
-        'K',
-        0i32,
-        266usize,
-        2.0 * a1 * b0 * h_sp * k_x / a + a1 * h_sp * k_x * l_car / a + 2.0 * b0 * k_x
-            + k_x * l_car,
-    );
+    out('K', 0i32, 266usize, 2.0 * b0 * k_x + k_x * l_car);
     out('K', 0i32, 267usize, -k_psi_cp);
     out('K', 0i32, 268usize, -k_psi_cp);
     out(
@@ -5822,49 +5517,30 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         4.0 * b0 * k_x * l_car + 4.0 * b0 * b0 * k_x + 2.0 * k_psi_cp
             + k_x * l_car * l_car,
     );
-    out(
-        'K',
-        0i32,
-        272usize,
-        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
-    );
-    out(
-        'K',
-        0i32,
-        274usize,
-        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
-    );
+    out('K', 0i32, 272usize, -a1 * d * d * k_y / a - a1 * k_sp / a);
+    out('K', 0i32, 274usize, -a1 * d * d * k_y / a - a1 * k_sp / a);
     out(
         'K',
         0i32,
         276usize,
-        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a - 2.0 * a1 * k_sp / a
-            - 2.0 * h * k_x,
+        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * k_sp / a - 2.0 * h * k_x
+            - 2.0 * h_sp * k_x,
     );
-    out(
-        'K',
-        0i32,
-        279usize,
-        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
-    );
-    out(
-        'K',
-        0i32,
-        281usize,
-        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
-    );
+    out('K', 0i32, 279usize, -a1 * d * d * k_y / a - a1 * k_sp / a);
+    out('K', 0i32, 281usize, -a1 * d * d * k_y / a - a1 * k_sp / a);
     out(
         'K',
         0i32,
         283usize,
-        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a - 2.0 * a1 * k_sp / a
-            - 2.0 * h * k_x,
+        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * k_sp / a - 2.0 * h * k_x
+            - 2.0 * h_sp * k_x,
     );
-    out('K', 0i32, 286usize, 4.0 * h * k_x);
+    out('K', 0i32, 286usize, 4.0 * h * k_x + 4.0 * h_sp * k_x);
     out(
         'K',
         0i32,
         288usize,
-        4.0 * d * d * k_y - g * h_cg * m_c + 4.0 * h * h * k_x + 4.0 * k_sp,
+        4.0 * d * d * k_y - g * h_cg * m_c + 8.0 * h * h_sp * k_x + 4.0 * h * h * k_x
+            + 4.0 * h_sp * h_sp * k_x + 4.0 * k_sp,
     );
 }

@@ -278,6 +278,30 @@ pub const PARAMETERS: &[crate::model::Parameter] = &[
         description: "centre-plate yaw damping",
     },
     crate::model::Parameter {
+        name: "k_xl",
+        symbol: "k_XL",
+        unit: "lb/ft",
+        dim: [1i32, -1i32, 0i32],
+        rad: 0i32,
+        description: "wheelset interconnection shear stiffness",
+    },
+    crate::model::Parameter {
+        name: "k_theta_l",
+        symbol: "k_θL",
+        unit: "lb*ft/rad",
+        dim: [1i32, 1i32, 0i32],
+        rad: -1i32,
+        description: "wheelset interconnection bending stiffness",
+    },
+    crate::model::Parameter {
+        name: "d_theta_l",
+        symbol: "D_θL",
+        unit: "lb*ft*s/rad",
+        dim: [1i32, 1i32, 1i32],
+        rad: -1i32,
+        description: "wheelset interconnection bending damping",
+    },
+    crate::model::Parameter {
         name: "m_c",
         symbol: "m_C",
         unit: "slug",
@@ -534,6 +558,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
             },
             crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
+            },
+            crate::model::SetValue {
                 value: 1102.0,
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
             },
@@ -731,6 +767,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
             crate::model::SetValue {
                 value: 13733.0,
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
             },
             crate::model::SetValue {
                 value: 6282.0,
@@ -932,6 +980,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
             },
             crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
+            },
+            crate::model::SetValue {
                 value: 6282.0,
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
             },
@@ -1129,6 +1189,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
             crate::model::SetValue {
                 value: 2409.0,
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
             },
             crate::model::SetValue {
                 value: 1102.0,
@@ -1330,6 +1402,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
             },
             crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
+            },
+            crate::model::SetValue {
                 value: 6282.0,
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
             },
@@ -1527,6 +1611,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
             crate::model::SetValue {
                 value: 3756.0,
                 source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
             },
             crate::model::SetValue {
                 value: 1718.0,
@@ -1728,6 +1824,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
                 source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
             },
             crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
+            },
+            crate::model::SetValue {
                 value: 6358.0,
                 source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
             },
@@ -1927,6 +2035,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
                 source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
             },
             crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
+            },
+            crate::model::SetValue {
                 value: 6358.0,
                 source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
             },
@@ -2124,6 +2244,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
             crate::model::SetValue {
                 value: 13898.0,
                 source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
             },
             crate::model::SetValue {
                 value: 6358.0,
@@ -2661,7 +2793,13 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 1usize,
             col: 1usize,
-            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP",
+            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP + D_θL",
+        },
+        crate::model::Element {
+            matrix: 'C',
+            row: 1usize,
+            col: 3usize,
+            text: "-D_θL",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2714,6 +2852,12 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         crate::model::Element {
             matrix: 'C',
             row: 3usize,
+            col: 1usize,
+            text: "-D_θL",
+        },
+        crate::model::Element {
+            matrix: 'C',
+            row: 3usize,
             col: 2usize,
             text: "-2 f12/V + V a1 I_W1/(a r0)",
         },
@@ -2721,7 +2865,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 3usize,
             col: 3usize,
-            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP",
+            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP + D_θL",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2745,19 +2889,19 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 4usize,
             col: 0usize,
-            text: "a1 D_X h_SP/a - 2 D_XP",
+            text: "-2 D_XP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 4usize,
             col: 2usize,
-            text: "a1 D_X h_SP/a - 2 D_XP",
+            text: "-2 D_XP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 4usize,
             col: 4usize,
-            text: "2 a1 D_X h_SP/a + 2 D_X",
+            text: "2 D_X",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2775,7 +2919,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 4usize,
             col: 17usize,
-            text: "-2 D_X h",
+            text: "-2 D_X h - 2 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2901,7 +3045,13 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 8usize,
             col: 8usize,
-            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP",
+            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP + D_θL",
+        },
+        crate::model::Element {
+            matrix: 'C',
+            row: 8usize,
+            col: 10usize,
+            text: "-D_θL",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2954,6 +3104,12 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         crate::model::Element {
             matrix: 'C',
             row: 10usize,
+            col: 8usize,
+            text: "-D_θL",
+        },
+        crate::model::Element {
+            matrix: 'C',
+            row: 10usize,
             col: 9usize,
             text: "-2 f12/V + V a1 I_W1/(a r0)",
         },
@@ -2961,7 +3117,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 10usize,
             col: 10usize,
-            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP",
+            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP + D_θL",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2985,19 +3141,19 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 11usize,
             col: 7usize,
-            text: "a1 D_X h_SP/a - 2 D_XP",
+            text: "-2 D_XP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 11usize,
             col: 9usize,
-            text: "a1 D_X h_SP/a - 2 D_XP",
+            text: "-2 D_XP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 11usize,
             col: 11usize,
-            text: "2 a1 D_X h_SP/a + 2 D_X",
+            text: "2 D_X",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3015,7 +3171,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 11usize,
             col: 18usize,
-            text: "-2 D_X h",
+            text: "-2 D_X h - 2 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3104,38 +3260,14 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         crate::model::Element {
             matrix: 'C',
             row: 14usize,
-            col: 0usize,
-            text: "-a1 D_X h_SP/a",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 14usize,
-            col: 2usize,
-            text: "-a1 D_X h_SP/a",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 14usize,
             col: 4usize,
-            text: "-2 a1 D_X h_SP/a - 2 D_X",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 14usize,
-            col: 7usize,
-            text: "-a1 D_X h_SP/a",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 14usize,
-            col: 9usize,
-            text: "-a1 D_X h_SP/a",
+            text: "-2 D_X",
         },
         crate::model::Element {
             matrix: 'C',
             row: 14usize,
             col: 11usize,
-            text: "-2 a1 D_X h_SP/a - 2 D_X",
+            text: "-2 D_X",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3147,31 +3279,19 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 14usize,
             col: 17usize,
-            text: "2 D_X h",
+            text: "2 D_X h + 2 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 14usize,
             col: 18usize,
-            text: "2 D_X h",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 15usize,
-            col: 0usize,
-            text: "-a1 b0 D_X h_SP/a - a1 D_X h_SP L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 15usize,
-            col: 2usize,
-            text: "-a1 b0 D_X h_SP/a - a1 D_X h_SP L/(2 a)",
+            text: "2 D_X h + 2 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 15usize,
             col: 4usize,
-            text: "-2 a1 b0 D_X h_SP/a - a1 D_X h_SP L/a - 2 b0 D_X - D_X L",
+            text: "-2 b0 D_X - D_X L",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3188,20 +3308,8 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         crate::model::Element {
             matrix: 'C',
             row: 15usize,
-            col: 7usize,
-            text: "a1 b0 D_X h_SP/a + a1 D_X h_SP L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 15usize,
-            col: 9usize,
-            text: "a1 b0 D_X h_SP/a + a1 D_X h_SP L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 15usize,
             col: 11usize,
-            text: "2 a1 b0 D_X h_SP/a + a1 D_X h_SP L/a + 2 b0 D_X + D_X L",
+            text: "2 b0 D_X + D_X L",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3225,13 +3333,13 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 15usize,
             col: 17usize,
-            text: "2 b0 D_X h + D_X h L",
+            text: "2 b0 D_X h + 2 b0 D_X h_SP + D_X h L + D_X h_SP L",
         },
         crate::model::Element {
             matrix: 'C',
             row: 15usize,
             col: 18usize,
-            text: "-2 b0 D_X h - D_X h L",
+            text: "-2 b0 D_X h - 2 b0 D_X h_SP - D_X h L - D_X h_SP L",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3267,37 +3375,37 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 17usize,
             col: 0usize,
-            text: "-a1 d^2 D_Y/a - a1 D_SP/a - a1 D_X h h_SP/a",
+            text: "-a1 d^2 D_Y/a - a1 D_SP/a",
         },
         crate::model::Element {
             matrix: 'C',
             row: 17usize,
             col: 2usize,
-            text: "-a1 d^2 D_Y/a - a1 D_SP/a - a1 D_X h h_SP/a",
+            text: "-a1 d^2 D_Y/a - a1 D_SP/a",
         },
         crate::model::Element {
             matrix: 'C',
             row: 17usize,
             col: 4usize,
-            text: "-2 a1 d^2 D_Y/a - 2 a1 D_SP/a - 2 a1 D_X h h_SP/a - 2 D_X h",
+            text: "-2 a1 d^2 D_Y/a - 2 a1 D_SP/a - 2 D_X h - 2 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 17usize,
             col: 14usize,
-            text: "2 D_X h",
+            text: "2 D_X h + 2 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 17usize,
             col: 15usize,
-            text: "2 b0 D_X h + D_X h L",
+            text: "2 b0 D_X h + 2 b0 D_X h_SP + D_X h L + D_X h_SP L",
         },
         crate::model::Element {
             matrix: 'C',
             row: 17usize,
             col: 17usize,
-            text: "2 d^2 D_Y + 2 D_SP + D_TOR + 2 D_X h^2",
+            text: "2 d^2 D_Y + 2 D_SP + D_TOR + 4 D_X h h_SP + 2 D_X h^2 + 2 D_X h_SP^2",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3309,31 +3417,31 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 18usize,
             col: 7usize,
-            text: "-a1 d^2 D_Y/a - a1 D_SP/a - a1 D_X h h_SP/a",
+            text: "-a1 d^2 D_Y/a - a1 D_SP/a",
         },
         crate::model::Element {
             matrix: 'C',
             row: 18usize,
             col: 9usize,
-            text: "-a1 d^2 D_Y/a - a1 D_SP/a - a1 D_X h h_SP/a",
+            text: "-a1 d^2 D_Y/a - a1 D_SP/a",
         },
         crate::model::Element {
             matrix: 'C',
             row: 18usize,
             col: 11usize,
-            text: "-2 a1 d^2 D_Y/a - 2 a1 D_SP/a - 2 a1 D_X h h_SP/a - 2 D_X h",
+            text: "-2 a1 d^2 D_Y/a - 2 a1 D_SP/a - 2 D_X h - 2 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 18usize,
             col: 14usize,
-            text: "2 D_X h",
+            text: "2 D_X h + 2 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 18usize,
             col: 15usize,
-            text: "-2 b0 D_X h - D_X h L",
+            text: "-2 b0 D_X h - 2 b0 D_X h_SP - D_X h L - D_X h_SP L",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3345,19 +3453,31 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 18usize,
             col: 18usize,
-            text: "2 d^2 D_Y + 2 D_SP + D_TOR + 2 D_X h^2",
+            text: "2 d^2 D_Y + 2 D_SP + D_TOR + 4 D_X h h_SP + 2 D_X h^2 + 2 D_X h_SP^2",
         },
         crate::model::Element {
             matrix: 'K',
             row: 0usize,
             col: 0usize,
-            text: "a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + 2 k_XP",
+            text: "a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + k_XL + 2 k_XP",
         },
         crate::model::Element {
             matrix: 'K',
             row: 0usize,
             col: 1usize,
-            text: "-2 f11",
+            text: "-2 f11 - k_XL ℓ",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 0usize,
+            col: 2usize,
+            text: "-k_XL",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 0usize,
+            col: 3usize,
+            text: "-k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3375,19 +3495,31 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 0usize,
             col: 6usize,
-            text: "-2 f11",
+            text: "-2 f11 - 2 k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 1usize,
             col: 0usize,
-            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0",
+            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0 - k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 1usize,
             col: 1usize,
-            text: "2 d^2 k_ZP + 2 f12",
+            text: "2 d^2 k_ZP + 2 f12 + k_θL + k_XL ℓ^2",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 1usize,
+            col: 2usize,
+            text: "k_XL ℓ",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 1usize,
+            col: 3usize,
+            text: "-k_θL + k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3405,19 +3537,31 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 1usize,
             col: 6usize,
-            text: "2 f12",
+            text: "2 f12 + 2 k_XL ℓ^2",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 2usize,
+            col: 0usize,
+            text: "-k_XL",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 2usize,
+            col: 1usize,
+            text: "k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 2usize,
             col: 2usize,
-            text: "a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + 2 k_XP",
+            text: "a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + k_XL + 2 k_XP",
         },
         crate::model::Element {
             matrix: 'K',
             row: 2usize,
             col: 3usize,
-            text: "-2 f11",
+            text: "-2 f11 + k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3435,19 +3579,31 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 2usize,
             col: 6usize,
-            text: "-2 f11",
+            text: "-2 f11 + 2 k_XL ℓ",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 3usize,
+            col: 0usize,
+            text: "-k_XL ℓ",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 3usize,
+            col: 1usize,
+            text: "-k_θL + k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
             row: 3usize,
             col: 2usize,
-            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0",
+            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0 + k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 3usize,
             col: 3usize,
-            text: "2 d^2 k_ZP + 2 f12",
+            text: "2 d^2 k_ZP + 2 f12 + k_θL + k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3465,25 +3621,25 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 3usize,
             col: 6usize,
-            text: "2 f12",
+            text: "2 f12 + 2 k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
             row: 4usize,
             col: 0usize,
-            text: "a1 h_SP k_X/a - 2 k_XP",
+            text: "-2 k_XP",
         },
         crate::model::Element {
             matrix: 'K',
             row: 4usize,
             col: 2usize,
-            text: "a1 h_SP k_X/a - 2 k_XP",
+            text: "-2 k_XP",
         },
         crate::model::Element {
             matrix: 'K',
             row: 4usize,
             col: 4usize,
-            text: "2 a1 h_SP k_X/a + 2 k_X",
+            text: "2 k_X",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3501,7 +3657,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 4usize,
             col: 17usize,
-            text: "-2 h k_X",
+            text: "-2 h k_X - 2 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3591,13 +3747,25 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 7usize,
             col: 7usize,
-            text: "a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + 2 k_XP",
+            text: "a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + k_XL + 2 k_XP",
         },
         crate::model::Element {
             matrix: 'K',
             row: 7usize,
             col: 8usize,
-            text: "-2 f11",
+            text: "-2 f11 - k_XL ℓ",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 7usize,
+            col: 9usize,
+            text: "-k_XL",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 7usize,
+            col: 10usize,
+            text: "-k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3615,19 +3783,31 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 7usize,
             col: 13usize,
-            text: "-2 f11",
+            text: "-2 f11 - 2 k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 8usize,
             col: 7usize,
-            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0",
+            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0 - k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 8usize,
             col: 8usize,
-            text: "2 d^2 k_ZP + 2 f12",
+            text: "2 d^2 k_ZP + 2 f12 + k_θL + k_XL ℓ^2",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 8usize,
+            col: 9usize,
+            text: "k_XL ℓ",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 8usize,
+            col: 10usize,
+            text: "-k_θL + k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3645,19 +3825,31 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 8usize,
             col: 13usize,
-            text: "2 f12",
+            text: "2 f12 + 2 k_XL ℓ^2",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 9usize,
+            col: 7usize,
+            text: "-k_XL",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 9usize,
+            col: 8usize,
+            text: "k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 9usize,
             col: 9usize,
-            text: "a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + 2 k_XP",
+            text: "a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + k_XL + 2 k_XP",
         },
         crate::model::Element {
             matrix: 'K',
             row: 9usize,
             col: 10usize,
-            text: "-2 f11",
+            text: "-2 f11 + k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3675,19 +3867,31 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 9usize,
             col: 13usize,
-            text: "-2 f11",
+            text: "-2 f11 + 2 k_XL ℓ",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 10usize,
+            col: 7usize,
+            text: "-k_XL ℓ",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 10usize,
+            col: 8usize,
+            text: "-k_θL + k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
             row: 10usize,
             col: 9usize,
-            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0",
+            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0 + k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 10usize,
             col: 10usize,
-            text: "2 d^2 k_ZP + 2 f12",
+            text: "2 d^2 k_ZP + 2 f12 + k_θL + k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3705,25 +3909,25 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 10usize,
             col: 13usize,
-            text: "2 f12",
+            text: "2 f12 + 2 k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
             row: 11usize,
             col: 7usize,
-            text: "a1 h_SP k_X/a - 2 k_XP",
+            text: "-2 k_XP",
         },
         crate::model::Element {
             matrix: 'K',
             row: 11usize,
             col: 9usize,
-            text: "a1 h_SP k_X/a - 2 k_XP",
+            text: "-2 k_XP",
         },
         crate::model::Element {
             matrix: 'K',
             row: 11usize,
             col: 11usize,
-            text: "2 a1 h_SP k_X/a + 2 k_X",
+            text: "2 k_X",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3741,7 +3945,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 11usize,
             col: 18usize,
-            text: "-2 h k_X",
+            text: "-2 h k_X - 2 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3830,38 +4034,14 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         crate::model::Element {
             matrix: 'K',
             row: 14usize,
-            col: 0usize,
-            text: "-a1 h_SP k_X/a",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 14usize,
-            col: 2usize,
-            text: "-a1 h_SP k_X/a",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 14usize,
             col: 4usize,
-            text: "-2 a1 h_SP k_X/a - 2 k_X",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 14usize,
-            col: 7usize,
-            text: "-a1 h_SP k_X/a",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 14usize,
-            col: 9usize,
-            text: "-a1 h_SP k_X/a",
+            text: "-2 k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 14usize,
             col: 11usize,
-            text: "-2 a1 h_SP k_X/a - 2 k_X",
+            text: "-2 k_X",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3873,31 +4053,19 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 14usize,
             col: 17usize,
-            text: "2 h k_X",
+            text: "2 h k_X + 2 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 14usize,
             col: 18usize,
-            text: "2 h k_X",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 15usize,
-            col: 0usize,
-            text: "-a1 b0 h_SP k_X/a - a1 h_SP k_X L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 15usize,
-            col: 2usize,
-            text: "-a1 b0 h_SP k_X/a - a1 h_SP k_X L/(2 a)",
+            text: "2 h k_X + 2 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 15usize,
             col: 4usize,
-            text: "-2 a1 b0 h_SP k_X/a - a1 h_SP k_X L/a - 2 b0 k_X - k_X L",
+            text: "-2 b0 k_X - k_X L",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3914,20 +4082,8 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         crate::model::Element {
             matrix: 'K',
             row: 15usize,
-            col: 7usize,
-            text: "a1 b0 h_SP k_X/a + a1 h_SP k_X L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 15usize,
-            col: 9usize,
-            text: "a1 b0 h_SP k_X/a + a1 h_SP k_X L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 15usize,
             col: 11usize,
-            text: "2 a1 b0 h_SP k_X/a + a1 h_SP k_X L/a + 2 b0 k_X + k_X L",
+            text: "2 b0 k_X + k_X L",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3951,13 +4107,13 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 15usize,
             col: 17usize,
-            text: "2 b0 h k_X + h k_X L",
+            text: "2 b0 h k_X + 2 b0 h_SP k_X + h k_X L + h_SP k_X L",
         },
         crate::model::Element {
             matrix: 'K',
             row: 15usize,
             col: 18usize,
-            text: "-2 b0 h k_X - h k_X L",
+            text: "-2 b0 h k_X - 2 b0 h_SP k_X - h k_X L - h_SP k_X L",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3993,37 +4149,37 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 17usize,
             col: 0usize,
-            text: "-a1 d^2 k_Y/a - a1 h h_SP k_X/a - a1 k_SP/a",
+            text: "-a1 d^2 k_Y/a - a1 k_SP/a",
         },
         crate::model::Element {
             matrix: 'K',
             row: 17usize,
             col: 2usize,
-            text: "-a1 d^2 k_Y/a - a1 h h_SP k_X/a - a1 k_SP/a",
+            text: "-a1 d^2 k_Y/a - a1 k_SP/a",
         },
         crate::model::Element {
             matrix: 'K',
             row: 17usize,
             col: 4usize,
-            text: "-2 a1 d^2 k_Y/a - 2 a1 h h_SP k_X/a - 2 a1 k_SP/a - 2 h k_X",
+            text: "-2 a1 d^2 k_Y/a - 2 a1 k_SP/a - 2 h k_X - 2 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 17usize,
             col: 14usize,
-            text: "2 h k_X",
+            text: "2 h k_X + 2 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 17usize,
             col: 15usize,
-            text: "2 b0 h k_X + h k_X L",
+            text: "2 b0 h k_X + 2 b0 h_SP k_X + h k_X L + h_SP k_X L",
         },
         crate::model::Element {
             matrix: 'K',
             row: 17usize,
             col: 17usize,
-            text: "2 d^2 k_Y - g h_CG m_C/2 + 2 h^2 k_X + 2 k_SP + k_TOR",
+            text: "2 d^2 k_Y - g h_CG m_C/2 + 4 h h_SP k_X + 2 h^2 k_X + 2 h_SP^2 k_X + 2 k_SP + k_TOR",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4035,31 +4191,31 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 18usize,
             col: 7usize,
-            text: "-a1 d^2 k_Y/a - a1 h h_SP k_X/a - a1 k_SP/a",
+            text: "-a1 d^2 k_Y/a - a1 k_SP/a",
         },
         crate::model::Element {
             matrix: 'K',
             row: 18usize,
             col: 9usize,
-            text: "-a1 d^2 k_Y/a - a1 h h_SP k_X/a - a1 k_SP/a",
+            text: "-a1 d^2 k_Y/a - a1 k_SP/a",
         },
         crate::model::Element {
             matrix: 'K',
             row: 18usize,
             col: 11usize,
-            text: "-2 a1 d^2 k_Y/a - 2 a1 h h_SP k_X/a - 2 a1 k_SP/a - 2 h k_X",
+            text: "-2 a1 d^2 k_Y/a - 2 a1 k_SP/a - 2 h k_X - 2 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 18usize,
             col: 14usize,
-            text: "2 h k_X",
+            text: "2 h k_X + 2 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 18usize,
             col: 15usize,
-            text: "-2 b0 h k_X - h k_X L",
+            text: "-2 b0 h k_X - 2 b0 h_SP k_X - h k_X L - h_SP k_X L",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4071,7 +4227,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 18usize,
             col: 18usize,
-            text: "2 d^2 k_Y - g h_CG m_C/2 + 2 h^2 k_X + 2 k_SP + k_TOR",
+            text: "2 d^2 k_Y - g h_CG m_C/2 + 4 h h_SP k_X + 2 h^2 k_X + 2 h_SP^2 k_X + 2 k_SP + k_TOR",
         },
     ],
     listing: LISTING,
@@ -4091,7 +4247,7 @@ fn check_0(params: &[f64]) -> f64 {
     let m_s = params[16usize];
     let m_b = params[18usize];
     let g = params[23usize];
-    let m_c = params[34usize];
+    let m_c = params[37usize];
     (1.0 / 2.0) * g * m_b + (1.0 / 4.0) * g * m_c + g * m_s + g * m_w
 }
 /// Fills M, C and K (row-major, n × n, every element written) for the
@@ -4104,7 +4260,7 @@ pub fn assemble(
     k_out: &mut [f64],
 ) {
     assert!(
-        params.len() == 48usize && m_out.len() == 19usize * 19usize && c_out.len() ==
+        params.len() == 51usize && m_out.len() == 19usize * 19usize && c_out.len() ==
         19usize * 19usize && k_out.len() == 19usize * 19usize,
         "assemble: wrong buffer sizes"
     );
@@ -4142,20 +4298,23 @@ pub fn assemble(
     let d_theta_w = params[31usize];
     let k_psi_cp = params[32usize];
     let d_psi_cp = params[33usize];
-    let m_c = params[34usize];
-    let i_c2 = params[35usize];
-    let i_c3 = params[36usize];
-    let h = params[37usize];
-    let h_cg = params[38usize];
-    let h_sp = params[39usize];
-    let b0 = params[40usize];
-    let l_car = params[41usize];
-    let k_flex = params[42usize];
-    let d_flex = params[43usize];
-    let k_tor = params[44usize];
-    let d_tor = params[45usize];
-    let k_sp = params[46usize];
-    let d_sp = params[47usize];
+    let k_xl = params[34usize];
+    let k_theta_l = params[35usize];
+    let d_theta_l = params[36usize];
+    let m_c = params[37usize];
+    let i_c2 = params[38usize];
+    let i_c3 = params[39usize];
+    let h = params[40usize];
+    let h_cg = params[41usize];
+    let h_sp = params[42usize];
+    let b0 = params[43usize];
+    let l_car = params[44usize];
+    let k_flex = params[45usize];
+    let d_flex = params[46usize];
+    let k_tor = params[47usize];
+    let d_tor = params[48usize];
+    let k_sp = params[49usize];
+    let d_sp = params[50usize];
     m_out.fill(0.0);
     c_out.fill(0.0);
     k_out.fill(0.0);
@@ -4226,7 +4385,9 @@ pub fn assemble(
         - speed * delta0 * i_w1 / (a * r0);
     c_out[6usize] = 2.0 * f12 / speed - speed * delta0 * i_w1 / (a * r0);
     c_out[19usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
-    c_out[20usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp;
+    c_out[20usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp
+        + d_theta_l;
+    c_out[22usize] = -d_theta_l;
     c_out[23usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
     c_out[24usize] = 2.0 * a * a * f33 / speed - 2.0 * f12 * l / speed
         + 2.0 * f22 / speed + speed * a1 * i_w1 * l / (a * r0);
@@ -4237,18 +4398,20 @@ pub fn assemble(
     c_out[43usize] = -2.0 * f11 * l / speed + 2.0 * f12 / speed
         - speed * delta0 * i_w1 / (a * r0);
     c_out[44usize] = 2.0 * f12 / speed - speed * delta0 * i_w1 / (a * r0);
+    c_out[58usize] = -d_theta_l;
     c_out[59usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
-    c_out[60usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp;
+    c_out[60usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp
+        + d_theta_l;
     c_out[61usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
     c_out[62usize] = 2.0 * a * a * f33 / speed + 2.0 * f12 * l / speed
         + 2.0 * f22 / speed - speed * a1 * i_w1 * l / (a * r0);
     c_out[63usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed;
-    c_out[76usize] = a1 * d_x * h_sp / a - 2.0 * d_xp;
-    c_out[78usize] = a1 * d_x * h_sp / a - 2.0 * d_xp;
-    c_out[80usize] = 2.0 * a1 * d_x * h_sp / a + 2.0 * d_x;
+    c_out[76usize] = -2.0 * d_xp;
+    c_out[78usize] = -2.0 * d_xp;
+    c_out[80usize] = 2.0 * d_x;
     c_out[90usize] = -2.0 * d_x;
     c_out[91usize] = -2.0 * b0 * d_x - d_x * l_car;
-    c_out[93usize] = -2.0 * d_x * h;
+    c_out[93usize] = -2.0 * d_x * h - 2.0 * d_x * h_sp;
     c_out[95usize] = -2.0 * d_xp * l;
     c_out[96usize] = -2.0 * d * d * d_zp;
     c_out[97usize] = 2.0 * d_xp * l;
@@ -4270,7 +4433,9 @@ pub fn assemble(
         - speed * delta0 * i_w1 / (a * r0);
     c_out[146usize] = 2.0 * f12 / speed - speed * delta0 * i_w1 / (a * r0);
     c_out[159usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
-    c_out[160usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp;
+    c_out[160usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp
+        + d_theta_l;
+    c_out[162usize] = -d_theta_l;
     c_out[163usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
     c_out[164usize] = 2.0 * a * a * f33 / speed - 2.0 * f12 * l / speed
         + 2.0 * f22 / speed + speed * a1 * i_w1 * l / (a * r0);
@@ -4281,18 +4446,20 @@ pub fn assemble(
     c_out[183usize] = -2.0 * f11 * l / speed + 2.0 * f12 / speed
         - speed * delta0 * i_w1 / (a * r0);
     c_out[184usize] = 2.0 * f12 / speed - speed * delta0 * i_w1 / (a * r0);
+    c_out[198usize] = -d_theta_l;
     c_out[199usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
-    c_out[200usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp;
+    c_out[200usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp
+        + d_theta_l;
     c_out[201usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
     c_out[202usize] = 2.0 * a * a * f33 / speed + 2.0 * f12 * l / speed
         + 2.0 * f22 / speed - speed * a1 * i_w1 * l / (a * r0);
     c_out[203usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed;
-    c_out[216usize] = a1 * d_x * h_sp / a - 2.0 * d_xp;
-    c_out[218usize] = a1 * d_x * h_sp / a - 2.0 * d_xp;
-    c_out[220usize] = 2.0 * a1 * d_x * h_sp / a + 2.0 * d_x;
+    c_out[216usize] = -2.0 * d_xp;
+    c_out[218usize] = -2.0 * d_xp;
+    c_out[220usize] = 2.0 * d_x;
     c_out[223usize] = -2.0 * d_x;
     c_out[224usize] = 2.0 * b0 * d_x + d_x * l_car;
-    c_out[227usize] = -2.0 * d_x * h;
+    c_out[227usize] = -2.0 * d_x * h - 2.0 * d_x * h_sp;
     c_out[235usize] = -2.0 * d_xp * l;
     c_out[236usize] = -2.0 * d * d * d_zp;
     c_out[237usize] = 2.0 * d_xp * l;
@@ -4307,88 +4474,90 @@ pub fn assemble(
     c_out[260usize] = d_psi_cp + d_theta_w;
     c_out[262usize] = -d_psi_cp;
     c_out[263usize] = -d_psi_cp;
-    c_out[266usize] = -a1 * d_x * h_sp / a;
-    c_out[268usize] = -a1 * d_x * h_sp / a;
-    c_out[270usize] = -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x;
-    c_out[273usize] = -a1 * d_x * h_sp / a;
-    c_out[275usize] = -a1 * d_x * h_sp / a;
-    c_out[277usize] = -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x;
+    c_out[270usize] = -2.0 * d_x;
+    c_out[277usize] = -2.0 * d_x;
     c_out[280usize] = 4.0 * d_x;
-    c_out[283usize] = 2.0 * d_x * h;
-    c_out[284usize] = 2.0 * d_x * h;
-    c_out[285usize] = -a1 * b0 * d_x * h_sp / a
-        - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a;
-    c_out[287usize] = -a1 * b0 * d_x * h_sp / a
-        - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a;
-    c_out[289usize] = -2.0 * a1 * b0 * d_x * h_sp / a - a1 * d_x * h_sp * l_car / a
-        - 2.0 * b0 * d_x - d_x * l_car;
+    c_out[283usize] = 2.0 * d_x * h + 2.0 * d_x * h_sp;
+    c_out[284usize] = 2.0 * d_x * h + 2.0 * d_x * h_sp;
+    c_out[289usize] = -2.0 * b0 * d_x - d_x * l_car;
     c_out[290usize] = -d_psi_cp;
     c_out[291usize] = -d_psi_cp;
-    c_out[292usize] = a1 * b0 * d_x * h_sp / a
-        + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a;
-    c_out[294usize] = a1 * b0 * d_x * h_sp / a
-        + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a;
-    c_out[296usize] = 2.0 * a1 * b0 * d_x * h_sp / a + a1 * d_x * h_sp * l_car / a
-        + 2.0 * b0 * d_x + d_x * l_car;
+    c_out[296usize] = 2.0 * b0 * d_x + d_x * l_car;
     c_out[297usize] = -d_psi_cp;
     c_out[298usize] = -d_psi_cp;
     c_out[300usize] = 4.0 * b0 * d_x * l_car + 4.0 * b0 * b0 * d_x + 2.0 * d_psi_cp
         + d_x * l_car * l_car;
-    c_out[302usize] = 2.0 * b0 * d_x * h + d_x * h * l_car;
-    c_out[303usize] = -2.0 * b0 * d_x * h - d_x * h * l_car;
+    c_out[302usize] = 2.0 * b0 * d_x * h + 2.0 * b0 * d_x * h_sp + d_x * h * l_car
+        + d_x * h_sp * l_car;
+    c_out[303usize] = -2.0 * b0 * d_x * h - 2.0 * b0 * d_x * h_sp - d_x * h * l_car
+        - d_x * h_sp * l_car;
     c_out[309usize] = d_psi_cp;
     c_out[310usize] = d_psi_cp;
     c_out[316usize] = -d_psi_cp;
     c_out[317usize] = -d_psi_cp;
     c_out[320usize] = 4.0 * d_flex + 2.0 * d_psi_cp;
-    c_out[323usize] = -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a;
-    c_out[325usize] = -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a;
-    c_out[327usize] = -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a
-        - 2.0 * a1 * d_x * h * h_sp / a - 2.0 * d_x * h;
-    c_out[337usize] = 2.0 * d_x * h;
-    c_out[338usize] = 2.0 * b0 * d_x * h + d_x * h * l_car;
-    c_out[340usize] = 2.0 * d * d * d_y + 2.0 * d_sp + d_tor + 2.0 * d_x * h * h;
+    c_out[323usize] = -a1 * d * d * d_y / a - a1 * d_sp / a;
+    c_out[325usize] = -a1 * d * d * d_y / a - a1 * d_sp / a;
+    c_out[327usize] = -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * d_x * h
+        - 2.0 * d_x * h_sp;
+    c_out[337usize] = 2.0 * d_x * h + 2.0 * d_x * h_sp;
+    c_out[338usize] = 2.0 * b0 * d_x * h + 2.0 * b0 * d_x * h_sp + d_x * h * l_car
+        + d_x * h_sp * l_car;
+    c_out[340usize] = 2.0 * d * d * d_y + 2.0 * d_sp + d_tor + 4.0 * d_x * h * h_sp
+        + 2.0 * d_x * h * h + 2.0 * d_x * h_sp * h_sp;
     c_out[341usize] = -d_tor;
-    c_out[349usize] = -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a;
-    c_out[351usize] = -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a;
-    c_out[353usize] = -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a
-        - 2.0 * a1 * d_x * h * h_sp / a - 2.0 * d_x * h;
-    c_out[356usize] = 2.0 * d_x * h;
-    c_out[357usize] = -2.0 * b0 * d_x * h - d_x * h * l_car;
+    c_out[349usize] = -a1 * d * d * d_y / a - a1 * d_sp / a;
+    c_out[351usize] = -a1 * d * d * d_y / a - a1 * d_sp / a;
+    c_out[353usize] = -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * d_x * h
+        - 2.0 * d_x * h_sp;
+    c_out[356usize] = 2.0 * d_x * h + 2.0 * d_x * h_sp;
+    c_out[357usize] = -2.0 * b0 * d_x * h - 2.0 * b0 * d_x * h_sp - d_x * h * l_car
+        - d_x * h_sp * l_car;
     c_out[359usize] = -d_tor;
-    c_out[360usize] = 2.0 * d * d * d_y + 2.0 * d_sp + d_tor + 2.0 * d_x * h * h;
+    c_out[360usize] = 2.0 * d * d * d_y + 2.0 * d_sp + d_tor + 4.0 * d_x * h * h_sp
+        + 2.0 * d_x * h * h + 2.0 * d_x * h_sp * h_sp;
     k_out[0usize] = a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a
-        + 2.0 * k_xp;
-    k_out[1usize] = -2.0 * f11;
+        + k_xl + 2.0 * k_xp;
+    k_out[1usize] = -2.0 * f11 - k_xl * l;
+    k_out[2usize] = -k_xl;
+    k_out[3usize] = -k_xl * l;
     k_out[4usize] = a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a;
     k_out[5usize] = a1 * l * w_app / a - 2.0 * delta1 * f12 * l / (a * r0)
         + delta1 * l * w_app / a - 2.0 * f11;
-    k_out[6usize] = -2.0 * f11;
-    k_out[19usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
-    k_out[20usize] = 2.0 * d * d * k_zp + 2.0 * f12;
+    k_out[6usize] = -2.0 * f11 - 2.0 * k_xl * l;
+    k_out[19usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0
+        - k_xl * l;
+    k_out[20usize] = 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l;
+    k_out[21usize] = k_xl * l;
+    k_out[22usize] = -k_theta_l + k_xl * l * l;
     k_out[23usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
     k_out[24usize] = -2.0 * delta1 * f22 * l / (a * r0)
         + 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12;
-    k_out[25usize] = 2.0 * f12;
+    k_out[25usize] = 2.0 * f12 + 2.0 * k_xl * l * l;
+    k_out[38usize] = -k_xl;
+    k_out[39usize] = k_xl * l;
     k_out[40usize] = a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a
-        + 2.0 * k_xp;
-    k_out[41usize] = -2.0 * f11;
+        + k_xl + 2.0 * k_xp;
+    k_out[41usize] = -2.0 * f11 + k_xl * l;
     k_out[42usize] = a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a;
     k_out[43usize] = -a1 * l * w_app / a + 2.0 * delta1 * f12 * l / (a * r0)
         - delta1 * l * w_app / a - 2.0 * f11;
-    k_out[44usize] = -2.0 * f11;
-    k_out[59usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
-    k_out[60usize] = 2.0 * d * d * k_zp + 2.0 * f12;
+    k_out[44usize] = -2.0 * f11 + 2.0 * k_xl * l;
+    k_out[57usize] = -k_xl * l;
+    k_out[58usize] = -k_theta_l + k_xl * l * l;
+    k_out[59usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0
+        + k_xl * l;
+    k_out[60usize] = 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l;
     k_out[61usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
     k_out[62usize] = 2.0 * delta1 * f22 * l / (a * r0) - 2.0 * a * f33 * l * lambda1 / r0
         + 2.0 * f12;
-    k_out[63usize] = 2.0 * f12;
-    k_out[76usize] = a1 * h_sp * k_x / a - 2.0 * k_xp;
-    k_out[78usize] = a1 * h_sp * k_x / a - 2.0 * k_xp;
-    k_out[80usize] = 2.0 * a1 * h_sp * k_x / a + 2.0 * k_x;
+    k_out[63usize] = 2.0 * f12 + 2.0 * k_xl * l * l;
+    k_out[76usize] = -2.0 * k_xp;
+    k_out[78usize] = -2.0 * k_xp;
+    k_out[80usize] = 2.0 * k_x;
     k_out[90usize] = -2.0 * k_x;
     k_out[91usize] = -2.0 * b0 * k_x - k_x * l_car;
-    k_out[93usize] = -2.0 * h * k_x;
+    k_out[93usize] = -2.0 * h * k_x - 2.0 * h_sp * k_x;
     k_out[95usize] = -2.0 * k_xp * l;
     k_out[96usize] = -2.0 * d * d * k_zp;
     k_out[97usize] = 2.0 * k_xp * l;
@@ -4404,39 +4573,49 @@ pub fn assemble(
     k_out[129usize] = -k_psi_cp;
     k_out[130usize] = k_psi_cp;
     k_out[140usize] = a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a
-        + 2.0 * k_xp;
-    k_out[141usize] = -2.0 * f11;
+        + k_xl + 2.0 * k_xp;
+    k_out[141usize] = -2.0 * f11 - k_xl * l;
+    k_out[142usize] = -k_xl;
+    k_out[143usize] = -k_xl * l;
     k_out[144usize] = a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0)
         + delta1 * w_app / a;
     k_out[145usize] = a1 * l * w_app / a - 2.0 * delta1 * f12 * l / (a * r0)
         + delta1 * l * w_app / a - 2.0 * f11;
-    k_out[146usize] = -2.0 * f11;
-    k_out[159usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
-    k_out[160usize] = 2.0 * d * d * k_zp + 2.0 * f12;
+    k_out[146usize] = -2.0 * f11 - 2.0 * k_xl * l;
+    k_out[159usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0
+        - k_xl * l;
+    k_out[160usize] = 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l;
+    k_out[161usize] = k_xl * l;
+    k_out[162usize] = -k_theta_l + k_xl * l * l;
     k_out[163usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
     k_out[164usize] = -2.0 * delta1 * f22 * l / (a * r0)
         + 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12;
-    k_out[165usize] = 2.0 * f12;
+    k_out[165usize] = 2.0 * f12 + 2.0 * k_xl * l * l;
+    k_out[178usize] = -k_xl;
+    k_out[179usize] = k_xl * l;
     k_out[180usize] = a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a
-        + 2.0 * k_xp;
-    k_out[181usize] = -2.0 * f11;
+        + k_xl + 2.0 * k_xp;
+    k_out[181usize] = -2.0 * f11 + k_xl * l;
     k_out[182usize] = a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0)
         + delta1 * w_app / a;
     k_out[183usize] = -a1 * l * w_app / a + 2.0 * delta1 * f12 * l / (a * r0)
         - delta1 * l * w_app / a - 2.0 * f11;
-    k_out[184usize] = -2.0 * f11;
-    k_out[199usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
-    k_out[200usize] = 2.0 * d * d * k_zp + 2.0 * f12;
+    k_out[184usize] = -2.0 * f11 + 2.0 * k_xl * l;
+    k_out[197usize] = -k_xl * l;
+    k_out[198usize] = -k_theta_l + k_xl * l * l;
+    k_out[199usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0
+        + k_xl * l;
+    k_out[200usize] = 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l;
     k_out[201usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
     k_out[202usize] = 2.0 * delta1 * f22 * l / (a * r0)
         - 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12;
-    k_out[203usize] = 2.0 * f12;
-    k_out[216usize] = a1 * h_sp * k_x / a - 2.0 * k_xp;
-    k_out[218usize] = a1 * h_sp * k_x / a - 2.0 * k_xp;
-    k_out[220usize] = 2.0 * a1 * h_sp * k_x / a + 2.0 * k_x;
+    k_out[203usize] = 2.0 * f12 + 2.0 * k_xl * l * l;
+    k_out[216usize] = -2.0 * k_xp;
+    k_out[218usize] = -2.0 * k_xp;
+    k_out[220usize] = 2.0 * k_x;
     k_out[223usize] = -2.0 * k_x;
     k_out[224usize] = 2.0 * b0 * k_x + k_x * l_car;
-    k_out[227usize] = -2.0 * h * k_x;
+    k_out[227usize] = -2.0 * h * k_x - 2.0 * h_sp * k_x;
     k_out[235usize] = -2.0 * k_xp * l;
     k_out[236usize] = -2.0 * d * d * k_zp;
     k_out[237usize] = 2.0 * k_xp * l;
@@ -4451,64 +4630,56 @@ pub fn assemble(
     k_out[260usize] = k_psi_cp + k_theta_w;
     k_out[262usize] = -k_psi_cp;
     k_out[263usize] = -k_psi_cp;
-    k_out[266usize] = -a1 * h_sp * k_x / a;
-    k_out[268usize] = -a1 * h_sp * k_x / a;
-    k_out[270usize] = -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x;
-    k_out[273usize] = -a1 * h_sp * k_x / a;
-    k_out[275usize] = -a1 * h_sp * k_x / a;
-    k_out[277usize] = -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x;
+    k_out[270usize] = -2.0 * k_x;
+    k_out[277usize] = -2.0 * k_x;
     k_out[280usize] = 4.0 * k_x;
-    k_out[283usize] = 2.0 * h * k_x;
-    k_out[284usize] = 2.0 * h * k_x;
-    k_out[285usize] = -a1 * b0 * h_sp * k_x / a
-        - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a;
-    k_out[287usize] = -a1 * b0 * h_sp * k_x / a
-        - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a;
-    k_out[289usize] = -2.0 * a1 * b0 * h_sp * k_x / a - a1 * h_sp * k_x * l_car / a
-        - 2.0 * b0 * k_x - k_x * l_car;
+    k_out[283usize] = 2.0 * h * k_x + 2.0 * h_sp * k_x;
+    k_out[284usize] = 2.0 * h * k_x + 2.0 * h_sp * k_x;
+    k_out[289usize] = -2.0 * b0 * k_x - k_x * l_car;
     k_out[290usize] = -k_psi_cp;
     k_out[291usize] = -k_psi_cp;
-    k_out[292usize] = a1 * b0 * h_sp * k_x / a
-        + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a;
-    k_out[294usize] = a1 * b0 * h_sp * k_x / a
-        + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a;
-    k_out[296usize] = 2.0 * a1 * b0 * h_sp * k_x / a + a1 * h_sp * k_x * l_car / a
-        + 2.0 * b0 * k_x + k_x * l_car;
+    k_out[296usize] = 2.0 * b0 * k_x + k_x * l_car;
     k_out[297usize] = -k_psi_cp;
     k_out[298usize] = -k_psi_cp;
     k_out[300usize] = 4.0 * b0 * k_x * l_car + 4.0 * b0 * b0 * k_x + 2.0 * k_psi_cp
         + k_x * l_car * l_car;
-    k_out[302usize] = 2.0 * b0 * h * k_x + h * k_x * l_car;
-    k_out[303usize] = -2.0 * b0 * h * k_x - h * k_x * l_car;
+    k_out[302usize] = 2.0 * b0 * h * k_x + 2.0 * b0 * h_sp * k_x + h * k_x * l_car
+        + h_sp * k_x * l_car;
+    k_out[303usize] = -2.0 * b0 * h * k_x - 2.0 * b0 * h_sp * k_x - h * k_x * l_car
+        - h_sp * k_x * l_car;
     k_out[309usize] = k_psi_cp;
     k_out[310usize] = k_psi_cp;
     k_out[316usize] = -k_psi_cp;
     k_out[317usize] = -k_psi_cp;
     k_out[320usize] = 4.0 * k_flex + 2.0 * k_psi_cp;
-    k_out[323usize] = -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a;
-    k_out[325usize] = -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a;
-    k_out[327usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a
-        - 2.0 * a1 * k_sp / a - 2.0 * h * k_x;
-    k_out[337usize] = 2.0 * h * k_x;
-    k_out[338usize] = 2.0 * b0 * h * k_x + h * k_x * l_car;
+    k_out[323usize] = -a1 * d * d * k_y / a - a1 * k_sp / a;
+    k_out[325usize] = -a1 * d * d * k_y / a - a1 * k_sp / a;
+    k_out[327usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * k_sp / a - 2.0 * h * k_x
+        - 2.0 * h_sp * k_x;
+    k_out[337usize] = 2.0 * h * k_x + 2.0 * h_sp * k_x;
+    k_out[338usize] = 2.0 * b0 * h * k_x + 2.0 * b0 * h_sp * k_x + h * k_x * l_car
+        + h_sp * k_x * l_car;
     k_out[340usize] = 2.0 * d * d * k_y - (1.0 / 2.0) * g * h_cg * m_c
-        + 2.0 * h * h * k_x + 2.0 * k_sp + k_tor;
+        + 4.0 * h * h_sp * k_x + 2.0 * h * h * k_x + 2.0 * h_sp * h_sp * k_x + 2.0 * k_sp
+        + k_tor;
     k_out[341usize] = -k_tor;
-    k_out[349usize] = -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a;
-    k_out[351usize] = -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a;
-    k_out[353usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a
-        - 2.0 * a1 * k_sp / a - 2.0 * h * k_x;
-    k_out[356usize] = 2.0 * h * k_x;
-    k_out[357usize] = -2.0 * b0 * h * k_x - h * k_x * l_car;
+    k_out[349usize] = -a1 * d * d * k_y / a - a1 * k_sp / a;
+    k_out[351usize] = -a1 * d * d * k_y / a - a1 * k_sp / a;
+    k_out[353usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * k_sp / a - 2.0 * h * k_x
+        - 2.0 * h_sp * k_x;
+    k_out[356usize] = 2.0 * h * k_x + 2.0 * h_sp * k_x;
+    k_out[357usize] = -2.0 * b0 * h * k_x - 2.0 * b0 * h_sp * k_x - h * k_x * l_car
+        - h_sp * k_x * l_car;
     k_out[359usize] = -k_tor;
     k_out[360usize] = 2.0 * d * d * k_y - (1.0 / 2.0) * g * h_cg * m_c
-        + 2.0 * h * h * k_x + 2.0 * k_sp + k_tor;
+        + 4.0 * h * h_sp * k_x + 2.0 * h * h * k_x + 2.0 * h_sp * h_sp * k_x + 2.0 * k_sp
+        + k_tor;
 }
 /// The matrices split by powers of the speed V (ft/s): calls
 /// `out(matrix, power, index, value)` for every non-zero part, so that
 /// M = Σ_p V^p M_p, and likewise C and K (row-major, n × n indices).
 pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)) {
-    assert!(params.len() == 48usize, "assemble_split: wrong parameter count");
+    assert!(params.len() == 51usize, "assemble_split: wrong parameter count");
     let m_w = params[0usize];
     let i_w1 = params[1usize];
     let i_w2 = params[2usize];
@@ -4543,20 +4714,23 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
     let d_theta_w = params[31usize];
     let k_psi_cp = params[32usize];
     let d_psi_cp = params[33usize];
-    let m_c = params[34usize];
-    let i_c2 = params[35usize];
-    let i_c3 = params[36usize];
-    let h = params[37usize];
-    let h_cg = params[38usize];
-    let h_sp = params[39usize];
-    let b0 = params[40usize];
-    let l_car = params[41usize];
-    let k_flex = params[42usize];
-    let d_flex = params[43usize];
-    let k_tor = params[44usize];
-    let d_tor = params[45usize];
-    let k_sp = params[46usize];
-    let d_sp = params[47usize];
+    let k_xl = params[34usize];
+    let k_theta_l = params[35usize];
+    let d_theta_l = params[36usize];
+    let m_c = params[37usize];
+    let i_c2 = params[38usize];
+    let i_c3 = params[39usize];
+    let h = params[40usize];
+    let h_cg = params[41usize];
+    let h_sp = params[42usize];
+    let b0 = params[43usize];
+    let l_car = params[44usize];
+    let k_flex = params[45usize];
+    let d_flex = params[46usize];
+    let k_tor = params[47usize];
+    let d_tor = params[48usize];
+    let k_sp = params[49usize];
+    let d_sp = params[50usize];
     out('M', 0i32, 0usize, m_w);
     out('M', 0i32, 4usize, m_w);
     out('M', 0i32, 5usize, l * m_w);
@@ -4664,7 +4838,8 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
     out('C', -1i32, 19usize, -2.0 * f12);
     out('C', 1i32, 19usize, a1 * i_w1 / (a * r0));
     out('C', -1i32, 20usize, 2.0 * a * a * f33 + 2.0 * f22);
-    out('C', 0i32, 20usize, 2.0 * d * d * d_zp);
+    out('C', 0i32, 20usize, 2.0 * d * d * d_zp + d_theta_l);
+    out('C', 0i32, 22usize, -d_theta_l);
     out('C', -1i32, 23usize, -2.0 * f12);
     out('C', 1i32, 23usize, a1 * i_w1 / (a * r0));
     out('C', -1i32, 24usize, 2.0 * a * a * f33 - 2.0 * f12 * l + 2.0 * f22);
@@ -4679,21 +4854,22 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
     out('C', 1i32, 43usize, -delta0 * i_w1 / (a * r0));
     out('C', -1i32, 44usize, 2.0 * f12);
     out('C', 1i32, 44usize, -delta0 * i_w1 / (a * r0));
+    out('C', 0i32, 58usize, -d_theta_l);
     out('C', -1i32, 59usize, -2.0 * f12);
     out('C', 1i32, 59usize, a1 * i_w1 / (a * r0));
     out('C', -1i32, 60usize, 2.0 * a * a * f33 + 2.0 * f22);
-    out('C', 0i32, 60usize, 2.0 * d * d * d_zp);
+    out('C', 0i32, 60usize, 2.0 * d * d * d_zp + d_theta_l);
     out('C', -1i32, 61usize, -2.0 * f12);
     out('C', 1i32, 61usize, a1 * i_w1 / (a * r0));
     out('C', -1i32, 62usize, 2.0 * a * a * f33 + 2.0 * f12 * l + 2.0 * f22);
     out('C', 1i32, 62usize, -a1 * i_w1 * l / (a * r0));
     out('C', -1i32, 63usize, 2.0 * a * a * f33 + 2.0 * f22);
-    out('C', 0i32, 76usize, a1 * d_x * h_sp / a - 2.0 * d_xp);
-    out('C', 0i32, 78usize, a1 * d_x * h_sp / a - 2.0 * d_xp);
-    out('C', 0i32, 80usize, 2.0 * a1 * d_x * h_sp / a + 2.0 * d_x);
+    out('C', 0i32, 76usize, -2.0 * d_xp);
+    out('C', 0i32, 78usize, -2.0 * d_xp);
+    out('C', 0i32, 80usize, 2.0 * d_x);
     out('C', 0i32, 90usize, -2.0 * d_x);
     out('C', 0i32, 91usize, -2.0 * b0 * d_x - d_x * l_car);
-    out('C', 0i32, 93usize, -2.0 * d_x * h);
+    out('C', 0i32, 93usize, -2.0 * d_x * h - 2.0 * d_x * h_sp);
     out('C', 0i32, 95usize, -2.0 * d_xp * l);
     out('C', 0i32, 96usize, -2.0 * d * d * d_zp);
     out('C', 0i32, 97usize, 2.0 * d_xp * l);
@@ -4720,7 +4896,8 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
     out('C', -1i32, 159usize, -2.0 * f12);
     out('C', 1i32, 159usize, a1 * i_w1 / (a * r0));
     out('C', -1i32, 160usize, 2.0 * a * a * f33 + 2.0 * f22);
-    out('C', 0i32, 160usize, 2.0 * d * d * d_zp);
+    out('C', 0i32, 160usize, 2.0 * d * d * d_zp + d_theta_l);
+    out('C', 0i32, 162usize, -d_theta_l);
     out('C', -1i32, 163usize, -2.0 * f12);
     out('C', 1i32, 163usize, a1 * i_w1 / (a * r0));
     out('C', -1i32, 164usize, 2.0 * a * a * f33 - 2.0 * f12 * l + 2.0 * f22);
@@ -4735,21 +4912,22 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
     out('C', 1i32, 183usize, -delta0 * i_w1 / (a * r0));
     out('C', -1i32, 184usize, 2.0 * f12);
     out('C', 1i32, 184usize, -delta0 * i_w1 / (a * r0));
+    out('C', 0i32, 198usize, -d_theta_l);
     out('C', -1i32, 199usize, -2.0 * f12);
     out('C', 1i32, 199usize, a1 * i_w1 / (a * r0));
     out('C', -1i32, 200usize, 2.0 * a * a * f33 + 2.0 * f22);
-    out('C', 0i32, 200usize, 2.0 * d * d * d_zp);
+    out('C', 0i32, 200usize, 2.0 * d * d * d_zp + d_theta_l);
     out('C', -1i32, 201usize, -2.0 * f12);
     out('C', 1i32, 201usize, a1 * i_w1 / (a * r0));
     out('C', -1i32, 202usize, 2.0 * a * a * f33 + 2.0 * f12 * l + 2.0 * f22);
     out('C', 1i32, 202usize, -a1 * i_w1 * l / (a * r0));
     out('C', -1i32, 203usize, 2.0 * a * a * f33 + 2.0 * f22);
-    out('C', 0i32, 216usize, a1 * d_x * h_sp / a - 2.0 * d_xp);
-    out('C', 0i32, 218usize, a1 * d_x * h_sp / a - 2.0 * d_xp);
-    out('C', 0i32, 220usize, 2.0 * a1 * d_x * h_sp / a + 2.0 * d_x);
+    out('C', 0i32, 216usize, -2.0 * d_xp);
+    out('C', 0i32, 218usize, -2.0 * d_xp);
+    out('C', 0i32, 220usize, 2.0 * d_x);
     out('C', 0i32, 223usize, -2.0 * d_x);
     out('C', 0i32, 224usize, 2.0 * b0 * d_x + d_x * l_car);
-    out('C', 0i32, 227usize, -2.0 * d_x * h);
+    out('C', 0i32, 227usize, -2.0 * d_x * h - 2.0 * d_x * h_sp);
     out('C', 0i32, 235usize, -2.0 * d_xp * l);
     out('C', 0i32, 236usize, -2.0 * d * d * d_zp);
     out('C', 0i32, 237usize, 2.0 * d_xp * l);
@@ -4764,55 +4942,15 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
     out('C', 0i32, 260usize, d_psi_cp + d_theta_w);
     out('C', 0i32, 262usize, -d_psi_cp);
     out('C', 0i32, 263usize, -d_psi_cp);
-    out('C', 0i32, 266usize, -a1 * d_x * h_sp / a);
-    out('C', 0i32, 268usize, -a1 * d_x * h_sp / a);
-    out('C', 0i32, 270usize, -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x);
-    out('C', 0i32, 273usize, -a1 * d_x * h_sp / a);
-    out('C', 0i32, 275usize, -a1 * d_x * h_sp / a);
-    out('C', 0i32, 277usize, -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x);
+    out('C', 0i32, 270usize, -2.0 * d_x);
+    out('C', 0i32, 277usize, -2.0 * d_x);
     out('C', 0i32, 280usize, 4.0 * d_x);
-    out('C', 0i32, 283usize, 2.0 * d_x * h);
-    out('C', 0i32, 284usize, 2.0 * d_x * h);
-    out(
-        'C',
-        0i32,
-        285usize,
-        -a1 * b0 * d_x * h_sp / a - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
-    );
-    out(
-        'C',
-        0i32,
-        287usize,
-        -a1 * b0 * d_x * h_sp / a - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
-    );
-    out(
-        'C',
-        0i32,
-        289usize,
-        -2.0 * a1 * b0 * d_x * h_sp / a - a1 * d_x * h_sp * l_car / a - 2.0 * b0 * d_x
-            - d_x * l_car,
-    );
+    out('C', 0i32, 283usize, 2.0 * d_x * h + 2.0 * d_x * h_sp);
+    out('C', 0i32, 284usize, 2.0 * d_x * h + 2.0 * d_x * h_sp);
+    out('C', 0i32, 289usize, -2.0 * b0 * d_x - d_x * l_car);
     out('C', 0i32, 290usize, -d_psi_cp);
     out('C', 0i32, 291usize, -d_psi_cp);
-    out(
-        'C',
-        0i32,
-        292usize,
-        a1 * b0 * d_x * h_sp / a + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
-    );
-    out(
-        'C',
-        0i32,
-        294usize,
-        a1 * b0 * d_x * h_sp / a + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
-    );
-    out(
-        'C',
-        0i32,
-        296usize,
-        2.0 * a1 * b0 * d_x * h_sp / a + a1 * d_x * h_sp * l_car / a + 2.0 * b0 * d_x
-            + d_x * l_car,
-    );
+    out('C', 0i32, 296usize, 2.0 * b0 * d_x + d_x * l_car);
     out('C', 0i32, 297usize, -d_psi_cp);
     out('C', 0i32, 298usize, -d_psi_cp);
     out(
@@ -4822,66 +4960,83 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         4.0 * b0 * d_x * l_car + 4.0 * b0 * b0 * d_x + 2.0 * d_psi_cp
             + d_x * l_car * l_car,
     );
-    out('C', 0i32, 302usize, 2.0 * b0 * d_x * h + d_x * h * l_car);
-    out('C', 0i32, 303usize, -2.0 * b0 * d_x * h - d_x * h * l_car);
+    out(
+        'C',
+        0i32,
+        302usize,
+        2.0 * b0 * d_x * h + 2.0 * b0 * d_x * h_sp + d_x * h * l_car + d_x * h_sp * l_car,
+    );
+    out(
+        'C',
+        0i32,
+        303usize,
+        -2.0 * b0 * d_x * h - 2.0 * b0 * d_x * h_sp - d_x * h * l_car
+            - d_x * h_sp * l_car,
+    );
     out('C', 0i32, 309usize, d_psi_cp);
     out('C', 0i32, 310usize, d_psi_cp);
     out('C', 0i32, 316usize, -d_psi_cp);
     out('C', 0i32, 317usize, -d_psi_cp);
     out('C', 0i32, 320usize, 4.0 * d_flex + 2.0 * d_psi_cp);
-    out(
-        'C',
-        0i32,
-        323usize,
-        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
-    );
-    out(
-        'C',
-        0i32,
-        325usize,
-        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
-    );
+    out('C', 0i32, 323usize, -a1 * d * d * d_y / a - a1 * d_sp / a);
+    out('C', 0i32, 325usize, -a1 * d * d * d_y / a - a1 * d_sp / a);
     out(
         'C',
         0i32,
         327usize,
-        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * a1 * d_x * h * h_sp / a
-            - 2.0 * d_x * h,
+        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * d_x * h
+            - 2.0 * d_x * h_sp,
     );
-    out('C', 0i32, 337usize, 2.0 * d_x * h);
-    out('C', 0i32, 338usize, 2.0 * b0 * d_x * h + d_x * h * l_car);
-    out('C', 0i32, 340usize, 2.0 * d * d * d_y + 2.0 * d_sp + d_tor + 2.0 * d_x * h * h);
+    out('C', 0i32, 337usize, 2.0 * d_x * h + 2.0 * d_x * h_sp);
+    out(
+        'C',
+        0i32,
+        338usize,
+        2.0 * b0 * d_x * h + 2.0 * b0 * d_x * h_sp + d_x * h * l_car + d_x * h_sp * l_car,
+    );
+    out(
+        'C',
+        0i32,
+        340usize,
+        2.0 * d * d * d_y + 2.0 * d_sp + d_tor + 4.0 * d_x * h * h_sp + 2.0 * d_x * h * h
+            + 2.0 * d_x * h_sp * h_sp,
+    );
     out('C', 0i32, 341usize, -d_tor);
-    out(
-        'C',
-        0i32,
-        349usize,
-        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
-    );
-    out(
-        'C',
-        0i32,
-        351usize,
-        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
-    );
+    out('C', 0i32, 349usize, -a1 * d * d * d_y / a - a1 * d_sp / a);
+    out('C', 0i32, 351usize, -a1 * d * d * d_y / a - a1 * d_sp / a);
     out(
         'C',
         0i32,
         353usize,
-        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * a1 * d_x * h * h_sp / a
-            - 2.0 * d_x * h,
+        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * d_x * h
+            - 2.0 * d_x * h_sp,
     );
-    out('C', 0i32, 356usize, 2.0 * d_x * h);
-    out('C', 0i32, 357usize, -2.0 * b0 * d_x * h - d_x * h * l_car);
+    out('C', 0i32, 356usize, 2.0 * d_x * h + 2.0 * d_x * h_sp);
+    out(
+        'C',
+        0i32,
+        357usize,
+        -2.0 * b0 * d_x * h - 2.0 * b0 * d_x * h_sp - d_x * h * l_car
+            - d_x * h_sp * l_car,
+    );
     out('C', 0i32, 359usize, -d_tor);
-    out('C', 0i32, 360usize, 2.0 * d * d * d_y + 2.0 * d_sp + d_tor + 2.0 * d_x * h * h);
+    out(
+        'C',
+        0i32,
+        360usize,
+        2.0 * d * d * d_y + 2.0 * d_sp + d_tor + 4.0 * d_x * h * h_sp + 2.0 * d_x * h * h
+            + 2.0 * d_x * h_sp * h_sp,
+    );
     out(
         'K',
         0i32,
         0usize,
-        a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp,
+        a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + k_xl
+            + 2.0 * k_xp,
     );
-    out('K', 0i32, 1usize, -2.0 * f11);
+    out('K', 0i32, 1usize, -2.0 * f11 - k_xl * l);
+    out('K', 0i32, 2usize, -k_xl);
+    out('K', 0i32, 3usize, -k_xl * l);
     out(
         'K',
         0i32,
@@ -4895,14 +5050,16 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         a1 * l * w_app / a - 2.0 * delta1 * f12 * l / (a * r0) + delta1 * l * w_app / a
             - 2.0 * f11,
     );
-    out('K', 0i32, 6usize, -2.0 * f11);
+    out('K', 0i32, 6usize, -2.0 * f11 - 2.0 * k_xl * l);
     out(
         'K',
         0i32,
         19usize,
-        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0 - k_xl * l,
     );
-    out('K', 0i32, 20usize, 2.0 * d * d * k_zp + 2.0 * f12);
+    out('K', 0i32, 20usize, 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l);
+    out('K', 0i32, 21usize, k_xl * l);
+    out('K', 0i32, 22usize, -k_theta_l + k_xl * l * l);
     out(
         'K',
         0i32,
@@ -4915,14 +5072,17 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         24usize,
         -2.0 * delta1 * f22 * l / (a * r0) + 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12,
     );
-    out('K', 0i32, 25usize, 2.0 * f12);
+    out('K', 0i32, 25usize, 2.0 * f12 + 2.0 * k_xl * l * l);
+    out('K', 0i32, 38usize, -k_xl);
+    out('K', 0i32, 39usize, k_xl * l);
     out(
         'K',
         0i32,
         40usize,
-        a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp,
+        a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + k_xl
+            + 2.0 * k_xp,
     );
-    out('K', 0i32, 41usize, -2.0 * f11);
+    out('K', 0i32, 41usize, -2.0 * f11 + k_xl * l);
     out(
         'K',
         0i32,
@@ -4936,14 +5096,16 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         -a1 * l * w_app / a + 2.0 * delta1 * f12 * l / (a * r0) - delta1 * l * w_app / a
             - 2.0 * f11,
     );
-    out('K', 0i32, 44usize, -2.0 * f11);
+    out('K', 0i32, 44usize, -2.0 * f11 + 2.0 * k_xl * l);
+    out('K', 0i32, 57usize, -k_xl * l);
+    out('K', 0i32, 58usize, -k_theta_l + k_xl * l * l);
     out(
         'K',
         0i32,
         59usize,
-        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0 + k_xl * l,
     );
-    out('K', 0i32, 60usize, 2.0 * d * d * k_zp + 2.0 * f12);
+    out('K', 0i32, 60usize, 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l);
     out(
         'K',
         0i32,
@@ -4956,13 +5118,13 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         62usize,
         2.0 * delta1 * f22 * l / (a * r0) - 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12,
     );
-    out('K', 0i32, 63usize, 2.0 * f12);
-    out('K', 0i32, 76usize, a1 * h_sp * k_x / a - 2.0 * k_xp);
-    out('K', 0i32, 78usize, a1 * h_sp * k_x / a - 2.0 * k_xp);
-    out('K', 0i32, 80usize, 2.0 * a1 * h_sp * k_x / a + 2.0 * k_x);
+    out('K', 0i32, 63usize, 2.0 * f12 + 2.0 * k_xl * l * l);
+    out('K', 0i32, 76usize, -2.0 * k_xp);
+    out('K', 0i32, 78usize, -2.0 * k_xp);
+    out('K', 0i32, 80usize, 2.0 * k_x);
     out('K', 0i32, 90usize, -2.0 * k_x);
     out('K', 0i32, 91usize, -2.0 * b0 * k_x - k_x * l_car);
-    out('K', 0i32, 93usize, -2.0 * h * k_x);
+    out('K', 0i32, 93usize, -2.0 * h * k_x - 2.0 * h_sp * k_x);
     out('K', 0i32, 95usize, -2.0 * k_xp * l);
     out('K', 0i32, 96usize, -2.0 * d * d * k_zp);
     out('K', 0i32, 97usize, 2.0 * k_xp * l);
@@ -4981,9 +5143,12 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         'K',
         0i32,
         140usize,
-        a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp,
+        a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + k_xl
+            + 2.0 * k_xp,
     );
-    out('K', 0i32, 141usize, -2.0 * f11);
+    out('K', 0i32, 141usize, -2.0 * f11 - k_xl * l);
+    out('K', 0i32, 142usize, -k_xl);
+    out('K', 0i32, 143usize, -k_xl * l);
     out(
         'K',
         0i32,
@@ -4997,14 +5162,16 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         a1 * l * w_app / a - 2.0 * delta1 * f12 * l / (a * r0) + delta1 * l * w_app / a
             - 2.0 * f11,
     );
-    out('K', 0i32, 146usize, -2.0 * f11);
+    out('K', 0i32, 146usize, -2.0 * f11 - 2.0 * k_xl * l);
     out(
         'K',
         0i32,
         159usize,
-        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0 - k_xl * l,
     );
-    out('K', 0i32, 160usize, 2.0 * d * d * k_zp + 2.0 * f12);
+    out('K', 0i32, 160usize, 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l);
+    out('K', 0i32, 161usize, k_xl * l);
+    out('K', 0i32, 162usize, -k_theta_l + k_xl * l * l);
     out(
         'K',
         0i32,
@@ -5017,14 +5184,17 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         164usize,
         -2.0 * delta1 * f22 * l / (a * r0) + 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12,
     );
-    out('K', 0i32, 165usize, 2.0 * f12);
+    out('K', 0i32, 165usize, 2.0 * f12 + 2.0 * k_xl * l * l);
+    out('K', 0i32, 178usize, -k_xl);
+    out('K', 0i32, 179usize, k_xl * l);
     out(
         'K',
         0i32,
         180usize,
-        a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp,
+        a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + k_xl
+            + 2.0 * k_xp,
     );
-    out('K', 0i32, 181usize, -2.0 * f11);
+    out('K', 0i32, 181usize, -2.0 * f11 + k_xl * l);
     out(
         'K',
         0i32,
@@ -5038,14 +5208,16 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         -a1 * l * w_app / a + 2.0 * delta1 * f12 * l / (a * r0) - delta1 * l * w_app / a
             - 2.0 * f11,
     );
-    out('K', 0i32, 184usize, -2.0 * f11);
+    out('K', 0i32, 184usize, -2.0 * f11 + 2.0 * k_xl * l);
+    out('K', 0i32, 197usize, -k_xl * l);
+    out('K', 0i32, 198usize, -k_theta_l + k_xl * l * l);
     out(
         'K',
         0i32,
         199usize,
-        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0 + k_xl * l,
     );
-    out('K', 0i32, 200usize, 2.0 * d * d * k_zp + 2.0 * f12);
+    out('K', 0i32, 200usize, 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l);
     out(
         'K',
         0i32,
@@ -5058,13 +5230,13 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         202usize,
         2.0 * delta1 * f22 * l / (a * r0) - 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12,
     );
-    out('K', 0i32, 203usize, 2.0 * f12);
-    out('K', 0i32, 216usize, a1 * h_sp * k_x / a - 2.0 * k_xp);
-    out('K', 0i32, 218usize, a1 * h_sp * k_x / a - 2.0 * k_xp);
-    out('K', 0i32, 220usize, 2.0 * a1 * h_sp * k_x / a + 2.0 * k_x);
+    out('K', 0i32, 203usize, 2.0 * f12 + 2.0 * k_xl * l * l);
+    out('K', 0i32, 216usize, -2.0 * k_xp);
+    out('K', 0i32, 218usize, -2.0 * k_xp);
+    out('K', 0i32, 220usize, 2.0 * k_x);
     out('K', 0i32, 223usize, -2.0 * k_x);
     out('K', 0i32, 224usize, 2.0 * b0 * k_x + k_x * l_car);
-    out('K', 0i32, 227usize, -2.0 * h * k_x);
+    out('K', 0i32, 227usize, -2.0 * h * k_x - 2.0 * h_sp * k_x);
     out('K', 0i32, 235usize, -2.0 * k_xp * l);
     out('K', 0i32, 236usize, -2.0 * d * d * k_zp);
     out('K', 0i32, 237usize, 2.0 * k_xp * l);
@@ -5079,55 +5251,15 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
     out('K', 0i32, 260usize, k_psi_cp + k_theta_w);
     out('K', 0i32, 262usize, -k_psi_cp);
     out('K', 0i32, 263usize, -k_psi_cp);
-    out('K', 0i32, 266usize, -a1 * h_sp * k_x / a);
-    out('K', 0i32, 268usize, -a1 * h_sp * k_x / a);
-    out('K', 0i32, 270usize, -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x);
-    out('K', 0i32, 273usize, -a1 * h_sp * k_x / a);
-    out('K', 0i32, 275usize, -a1 * h_sp * k_x / a);
-    out('K', 0i32, 277usize, -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x);
+    out('K', 0i32, 270usize, -2.0 * k_x);
+    out('K', 0i32, 277usize, -2.0 * k_x);
     out('K', 0i32, 280usize, 4.0 * k_x);
-    out('K', 0i32, 283usize, 2.0 * h * k_x);
-    out('K', 0i32, 284usize, 2.0 * h * k_x);
-    out(
-        'K',
-        0i32,
-        285usize,
-        -a1 * b0 * h_sp * k_x / a - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
-    );
-    out(
-        'K',
-        0i32,
-        287usize,
-        -a1 * b0 * h_sp * k_x / a - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
-    );
-    out(
-        'K',
-        0i32,
-        289usize,
-        -2.0 * a1 * b0 * h_sp * k_x / a - a1 * h_sp * k_x * l_car / a - 2.0 * b0 * k_x
-            - k_x * l_car,
-    );
+    out('K', 0i32, 283usize, 2.0 * h * k_x + 2.0 * h_sp * k_x);
+    out('K', 0i32, 284usize, 2.0 * h * k_x + 2.0 * h_sp * k_x);
+    out('K', 0i32, 289usize, -2.0 * b0 * k_x - k_x * l_car);
     out('K', 0i32, 290usize, -k_psi_cp);
     out('K', 0i32, 291usize, -k_psi_cp);
-    out(
-        'K',
-        0i32,
-        292usize,
-        a1 * b0 * h_sp * k_x / a + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
-    );
-    out(
-        'K',
-        0i32,
-        294usize,
-        a1 * b0 * h_sp * k_x / a + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
-    );
-    out(
-        'K',
-        0i32,
-        296usize,
-        2.0 * a1 * b0 * h_sp * k_x / a + a1 * h_sp * k_x * l_car / a + 2.0 * b0 * k_x
-            + k_x * l_car,
-    );
+    out('K', 0i32, 296usize, 2.0 * b0 * k_x + k_x * l_car);
     out('K', 0i32, 297usize, -k_psi_cp);
     out('K', 0i32, 298usize, -k_psi_cp);
     out(
@@ -5137,69 +5269,71 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         4.0 * b0 * k_x * l_car + 4.0 * b0 * b0 * k_x + 2.0 * k_psi_cp
             + k_x * l_car * l_car,
     );
-    out('K', 0i32, 302usize, 2.0 * b0 * h * k_x + h * k_x * l_car);
-    out('K', 0i32, 303usize, -2.0 * b0 * h * k_x - h * k_x * l_car);
+    out(
+        'K',
+        0i32,
+        302usize,
+        2.0 * b0 * h * k_x + 2.0 * b0 * h_sp * k_x + h * k_x * l_car + h_sp * k_x * l_car,
+    );
+    out(
+        'K',
+        0i32,
+        303usize,
+        -2.0 * b0 * h * k_x - 2.0 * b0 * h_sp * k_x - h * k_x * l_car
+            - h_sp * k_x * l_car,
+    );
     out('K', 0i32, 309usize, k_psi_cp);
     out('K', 0i32, 310usize, k_psi_cp);
     out('K', 0i32, 316usize, -k_psi_cp);
     out('K', 0i32, 317usize, -k_psi_cp);
     out('K', 0i32, 320usize, 4.0 * k_flex + 2.0 * k_psi_cp);
-    out(
-        'K',
-        0i32,
-        323usize,
-        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
-    );
-    out(
-        'K',
-        0i32,
-        325usize,
-        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
-    );
+    out('K', 0i32, 323usize, -a1 * d * d * k_y / a - a1 * k_sp / a);
+    out('K', 0i32, 325usize, -a1 * d * d * k_y / a - a1 * k_sp / a);
     out(
         'K',
         0i32,
         327usize,
-        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a - 2.0 * a1 * k_sp / a
-            - 2.0 * h * k_x,
+        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * k_sp / a - 2.0 * h * k_x
+            - 2.0 * h_sp * k_x,
     );
-    out('K', 0i32, 337usize, 2.0 * h * k_x);
-    out('K', 0i32, 338usize, 2.0 * b0 * h * k_x + h * k_x * l_car);
+    out('K', 0i32, 337usize, 2.0 * h * k_x + 2.0 * h_sp * k_x);
+    out(
+        'K',
+        0i32,
+        338usize,
+        2.0 * b0 * h * k_x + 2.0 * b0 * h_sp * k_x + h * k_x * l_car + h_sp * k_x * l_car,
+    );
     out(
         'K',
         0i32,
         340usize,
-        2.0 * d * d * k_y - (1.0 / 2.0) * g * h_cg * m_c + 2.0 * h * h * k_x + 2.0 * k_sp
-            + k_tor,
+        2.0 * d * d * k_y - (1.0 / 2.0) * g * h_cg * m_c + 4.0 * h * h_sp * k_x
+            + 2.0 * h * h * k_x + 2.0 * h_sp * h_sp * k_x + 2.0 * k_sp + k_tor,
     );
     out('K', 0i32, 341usize, -k_tor);
-    out(
-        'K',
-        0i32,
-        349usize,
-        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
-    );
-    out(
-        'K',
-        0i32,
-        351usize,
-        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
-    );
+    out('K', 0i32, 349usize, -a1 * d * d * k_y / a - a1 * k_sp / a);
+    out('K', 0i32, 351usize, -a1 * d * d * k_y / a - a1 * k_sp / a);
     out(
         'K',
         0i32,
         353usize,
-        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a - 2.0 * a1 * k_sp / a
-            - 2.0 * h * k_x,
+        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * k_sp / a - 2.0 * h * k_x
+            - 2.0 * h_sp * k_x,
     );
-    out('K', 0i32, 356usize, 2.0 * h * k_x);
-    out('K', 0i32, 357usize, -2.0 * b0 * h * k_x - h * k_x * l_car);
+    out('K', 0i32, 356usize, 2.0 * h * k_x + 2.0 * h_sp * k_x);
+    out(
+        'K',
+        0i32,
+        357usize,
+        -2.0 * b0 * h * k_x - 2.0 * b0 * h_sp * k_x - h * k_x * l_car
+            - h_sp * k_x * l_car,
+    );
     out('K', 0i32, 359usize, -k_tor);
     out(
         'K',
         0i32,
         360usize,
-        2.0 * d * d * k_y - (1.0 / 2.0) * g * h_cg * m_c + 2.0 * h * h * k_x + 2.0 * k_sp
-            + k_tor,
+        2.0 * d * d * k_y - (1.0 / 2.0) * g * h_cg * m_c + 4.0 * h * h_sp * k_x
+            + 2.0 * h * h * k_x + 2.0 * h_sp * h_sp * k_x + 2.0 * k_sp + k_tor,
     );
 }

@@ -294,6 +294,30 @@ pub const PARAMETERS: &[crate::model::Parameter] = &[
         description: "centre-plate yaw damping",
     },
     crate::model::Parameter {
+        name: "k_xl",
+        symbol: "k_XL",
+        unit: "lb/ft",
+        dim: [1i32, -1i32, 0i32],
+        rad: 0i32,
+        description: "wheelset interconnection shear stiffness",
+    },
+    crate::model::Parameter {
+        name: "k_theta_l",
+        symbol: "k_θL",
+        unit: "lb*ft/rad",
+        dim: [1i32, 1i32, 0i32],
+        rad: -1i32,
+        description: "wheelset interconnection bending stiffness",
+    },
+    crate::model::Parameter {
+        name: "d_theta_l",
+        symbol: "D_θL",
+        unit: "lb*ft*s/rad",
+        dim: [1i32, 1i32, 1i32],
+        rad: -1i32,
+        description: "wheelset interconnection bending damping",
+    },
+    crate::model::Parameter {
         name: "m_c",
         symbol: "m_C",
         unit: "slug",
@@ -558,6 +582,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
             },
             crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
+            },
+            crate::model::SetValue {
                 value: 1102.0,
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
             },
@@ -763,6 +799,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
             crate::model::SetValue {
                 value: 13733.0,
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
             },
             crate::model::SetValue {
                 value: 6282.0,
@@ -972,6 +1020,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
             },
             crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
+            },
+            crate::model::SetValue {
                 value: 6282.0,
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
             },
@@ -1177,6 +1237,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
             crate::model::SetValue {
                 value: 2409.0,
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
             },
             crate::model::SetValue {
                 value: 1102.0,
@@ -1386,6 +1458,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
             },
             crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
+            },
+            crate::model::SetValue {
                 value: 6282.0,
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
             },
@@ -1591,6 +1675,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
             crate::model::SetValue {
                 value: 3756.0,
                 source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
             },
             crate::model::SetValue {
                 value: 1718.0,
@@ -1800,6 +1896,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
                 source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
             },
             crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
+            },
+            crate::model::SetValue {
                 value: 6358.0,
                 source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
             },
@@ -2007,6 +2115,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
                 source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
             },
             crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
+            },
+            crate::model::SetValue {
                 value: 6358.0,
                 source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
             },
@@ -2212,6 +2332,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
             crate::model::SetValue {
                 value: 13898.0,
                 source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
             },
             crate::model::SetValue {
                 value: 6358.0,
@@ -2793,13 +2925,19 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 1usize,
             col: 1usize,
-            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP",
+            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP + D_θL",
         },
         crate::model::Element {
             matrix: 'C',
             row: 1usize,
             col: 2usize,
             text: "a f33 r0/V",
+        },
+        crate::model::Element {
+            matrix: 'C',
+            row: 1usize,
+            col: 4usize,
+            text: "-D_θL",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2876,6 +3014,12 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         crate::model::Element {
             matrix: 'C',
             row: 4usize,
+            col: 1usize,
+            text: "-D_θL",
+        },
+        crate::model::Element {
+            matrix: 'C',
+            row: 4usize,
             col: 3usize,
             text: "-2 f12/V + V a1 I_W1/(a r0)",
         },
@@ -2883,7 +3027,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 4usize,
             col: 4usize,
-            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP",
+            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP + D_θL",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2937,19 +3081,19 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 6usize,
             col: 0usize,
-            text: "a1 D_X h_SP/a - 2 D_XP",
+            text: "-2 D_XP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 6usize,
             col: 3usize,
-            text: "a1 D_X h_SP/a - 2 D_XP",
+            text: "-2 D_XP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 6usize,
             col: 6usize,
-            text: "2 a1 D_X h_SP/a + 2 D_X",
+            text: "2 D_X",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2967,7 +3111,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 6usize,
             col: 21usize,
-            text: "-2 D_X h",
+            text: "-2 D_X h - 2 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3093,13 +3237,19 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 10usize,
             col: 10usize,
-            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP",
+            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP + D_θL",
         },
         crate::model::Element {
             matrix: 'C',
             row: 10usize,
             col: 11usize,
             text: "a f33 r0/V",
+        },
+        crate::model::Element {
+            matrix: 'C',
+            row: 10usize,
+            col: 13usize,
+            text: "-D_θL",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3176,6 +3326,12 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         crate::model::Element {
             matrix: 'C',
             row: 13usize,
+            col: 10usize,
+            text: "-D_θL",
+        },
+        crate::model::Element {
+            matrix: 'C',
+            row: 13usize,
             col: 12usize,
             text: "-2 f12/V + V a1 I_W1/(a r0)",
         },
@@ -3183,7 +3339,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 13usize,
             col: 13usize,
-            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP",
+            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP + D_θL",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3237,19 +3393,19 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 15usize,
             col: 9usize,
-            text: "a1 D_X h_SP/a - 2 D_XP",
+            text: "-2 D_XP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 15usize,
             col: 12usize,
-            text: "a1 D_X h_SP/a - 2 D_XP",
+            text: "-2 D_XP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 15usize,
             col: 15usize,
-            text: "2 a1 D_X h_SP/a + 2 D_X",
+            text: "2 D_X",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3267,7 +3423,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 15usize,
             col: 22usize,
-            text: "-2 D_X h",
+            text: "-2 D_X h - 2 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3356,38 +3512,14 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         crate::model::Element {
             matrix: 'C',
             row: 18usize,
-            col: 0usize,
-            text: "-a1 D_X h_SP/a",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 18usize,
-            col: 3usize,
-            text: "-a1 D_X h_SP/a",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 18usize,
             col: 6usize,
-            text: "-2 a1 D_X h_SP/a - 2 D_X",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 18usize,
-            col: 9usize,
-            text: "-a1 D_X h_SP/a",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 18usize,
-            col: 12usize,
-            text: "-a1 D_X h_SP/a",
+            text: "-2 D_X",
         },
         crate::model::Element {
             matrix: 'C',
             row: 18usize,
             col: 15usize,
-            text: "-2 a1 D_X h_SP/a - 2 D_X",
+            text: "-2 D_X",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3399,31 +3531,19 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 18usize,
             col: 21usize,
-            text: "2 D_X h",
+            text: "2 D_X h + 2 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 18usize,
             col: 22usize,
-            text: "2 D_X h",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 19usize,
-            col: 0usize,
-            text: "-a1 b0 D_X h_SP/a - a1 D_X h_SP L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 19usize,
-            col: 3usize,
-            text: "-a1 b0 D_X h_SP/a - a1 D_X h_SP L/(2 a)",
+            text: "2 D_X h + 2 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 19usize,
             col: 6usize,
-            text: "-2 a1 b0 D_X h_SP/a - a1 D_X h_SP L/a - 2 b0 D_X - D_X L",
+            text: "-2 b0 D_X - D_X L",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3440,20 +3560,8 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         crate::model::Element {
             matrix: 'C',
             row: 19usize,
-            col: 9usize,
-            text: "a1 b0 D_X h_SP/a + a1 D_X h_SP L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 19usize,
-            col: 12usize,
-            text: "a1 b0 D_X h_SP/a + a1 D_X h_SP L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 19usize,
             col: 15usize,
-            text: "2 a1 b0 D_X h_SP/a + a1 D_X h_SP L/a + 2 b0 D_X + D_X L",
+            text: "2 b0 D_X + D_X L",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3477,13 +3585,13 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 19usize,
             col: 21usize,
-            text: "2 b0 D_X h + D_X h L",
+            text: "2 b0 D_X h + 2 b0 D_X h_SP + D_X h L + D_X h_SP L",
         },
         crate::model::Element {
             matrix: 'C',
             row: 19usize,
             col: 22usize,
-            text: "-2 b0 D_X h - D_X h L",
+            text: "-2 b0 D_X h - 2 b0 D_X h_SP - D_X h L - D_X h_SP L",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3519,37 +3627,37 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 21usize,
             col: 0usize,
-            text: "-a1 d^2 D_Y/a - a1 D_SP/a - a1 D_X h h_SP/a",
+            text: "-a1 d^2 D_Y/a - a1 D_SP/a",
         },
         crate::model::Element {
             matrix: 'C',
             row: 21usize,
             col: 3usize,
-            text: "-a1 d^2 D_Y/a - a1 D_SP/a - a1 D_X h h_SP/a",
+            text: "-a1 d^2 D_Y/a - a1 D_SP/a",
         },
         crate::model::Element {
             matrix: 'C',
             row: 21usize,
             col: 6usize,
-            text: "-2 a1 d^2 D_Y/a - 2 a1 D_SP/a - 2 a1 D_X h h_SP/a - 2 D_X h",
+            text: "-2 a1 d^2 D_Y/a - 2 a1 D_SP/a - 2 D_X h - 2 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 21usize,
             col: 18usize,
-            text: "2 D_X h",
+            text: "2 D_X h + 2 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 21usize,
             col: 19usize,
-            text: "2 b0 D_X h + D_X h L",
+            text: "2 b0 D_X h + 2 b0 D_X h_SP + D_X h L + D_X h_SP L",
         },
         crate::model::Element {
             matrix: 'C',
             row: 21usize,
             col: 21usize,
-            text: "2 d^2 D_Y + 2 D_SP + D_TOR + 2 D_X h^2",
+            text: "2 d^2 D_Y + 2 D_SP + D_TOR + 4 D_X h h_SP + 2 D_X h^2 + 2 D_X h_SP^2",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3561,31 +3669,31 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 22usize,
             col: 9usize,
-            text: "-a1 d^2 D_Y/a - a1 D_SP/a - a1 D_X h h_SP/a",
+            text: "-a1 d^2 D_Y/a - a1 D_SP/a",
         },
         crate::model::Element {
             matrix: 'C',
             row: 22usize,
             col: 12usize,
-            text: "-a1 d^2 D_Y/a - a1 D_SP/a - a1 D_X h h_SP/a",
+            text: "-a1 d^2 D_Y/a - a1 D_SP/a",
         },
         crate::model::Element {
             matrix: 'C',
             row: 22usize,
             col: 15usize,
-            text: "-2 a1 d^2 D_Y/a - 2 a1 D_SP/a - 2 a1 D_X h h_SP/a - 2 D_X h",
+            text: "-2 a1 d^2 D_Y/a - 2 a1 D_SP/a - 2 D_X h - 2 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 22usize,
             col: 18usize,
-            text: "2 D_X h",
+            text: "2 D_X h + 2 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 22usize,
             col: 19usize,
-            text: "-2 b0 D_X h - D_X h L",
+            text: "-2 b0 D_X h - 2 b0 D_X h_SP - D_X h L - D_X h_SP L",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3597,19 +3705,31 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 22usize,
             col: 22usize,
-            text: "2 d^2 D_Y + 2 D_SP + D_TOR + 2 D_X h^2",
+            text: "2 d^2 D_Y + 2 D_SP + D_TOR + 4 D_X h h_SP + 2 D_X h^2 + 2 D_X h_SP^2",
         },
         crate::model::Element {
             matrix: 'K',
             row: 0usize,
             col: 0usize,
-            text: "a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + 2 k_XP",
+            text: "a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + k_XL + 2 k_XP",
         },
         crate::model::Element {
             matrix: 'K',
             row: 0usize,
             col: 1usize,
-            text: "-2 f11",
+            text: "-2 f11 - k_XL ℓ",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 0usize,
+            col: 3usize,
+            text: "-k_XL",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 0usize,
+            col: 4usize,
+            text: "-k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3627,19 +3747,31 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 0usize,
             col: 8usize,
-            text: "-2 f11",
+            text: "-2 f11 - 2 k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 1usize,
             col: 0usize,
-            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0",
+            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0 - k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 1usize,
             col: 1usize,
-            text: "2 d^2 k_ZP + 2 f12",
+            text: "2 d^2 k_ZP + 2 f12 + k_θL + k_XL ℓ^2",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 1usize,
+            col: 3usize,
+            text: "k_XL ℓ",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 1usize,
+            col: 4usize,
+            text: "-k_θL + k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3657,7 +3789,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 1usize,
             col: 8usize,
-            text: "2 f12",
+            text: "2 f12 + 2 k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3686,14 +3818,26 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         crate::model::Element {
             matrix: 'K',
             row: 3usize,
+            col: 0usize,
+            text: "-k_XL",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 3usize,
+            col: 1usize,
+            text: "k_XL ℓ",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 3usize,
             col: 3usize,
-            text: "a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + 2 k_XP",
+            text: "a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + k_XL + 2 k_XP",
         },
         crate::model::Element {
             matrix: 'K',
             row: 3usize,
             col: 4usize,
-            text: "-2 f11",
+            text: "-2 f11 + k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3711,19 +3855,31 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 3usize,
             col: 8usize,
-            text: "-2 f11",
+            text: "-2 f11 + 2 k_XL ℓ",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 4usize,
+            col: 0usize,
+            text: "-k_XL ℓ",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 4usize,
+            col: 1usize,
+            text: "-k_θL + k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
             row: 4usize,
             col: 3usize,
-            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0",
+            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0 + k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 4usize,
             col: 4usize,
-            text: "2 d^2 k_ZP + 2 f12",
+            text: "2 d^2 k_ZP + 2 f12 + k_θL + k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3741,7 +3897,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 4usize,
             col: 8usize,
-            text: "2 f12",
+            text: "2 f12 + 2 k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3771,19 +3927,19 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 6usize,
             col: 0usize,
-            text: "a1 h_SP k_X/a - 2 k_XP",
+            text: "-2 k_XP",
         },
         crate::model::Element {
             matrix: 'K',
             row: 6usize,
             col: 3usize,
-            text: "a1 h_SP k_X/a - 2 k_XP",
+            text: "-2 k_XP",
         },
         crate::model::Element {
             matrix: 'K',
             row: 6usize,
             col: 6usize,
-            text: "2 a1 h_SP k_X/a + 2 k_X",
+            text: "2 k_X",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3801,7 +3957,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 6usize,
             col: 21usize,
-            text: "-2 h k_X",
+            text: "-2 h k_X - 2 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3891,13 +4047,25 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 9usize,
             col: 9usize,
-            text: "a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + 2 k_XP",
+            text: "a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + k_XL + 2 k_XP",
         },
         crate::model::Element {
             matrix: 'K',
             row: 9usize,
             col: 10usize,
-            text: "-2 f11",
+            text: "-2 f11 - k_XL ℓ",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 9usize,
+            col: 12usize,
+            text: "-k_XL",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 9usize,
+            col: 13usize,
+            text: "-k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3915,19 +4083,31 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 9usize,
             col: 17usize,
-            text: "-2 f11",
+            text: "-2 f11 - 2 k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 10usize,
             col: 9usize,
-            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0",
+            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0 - k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 10usize,
             col: 10usize,
-            text: "2 d^2 k_ZP + 2 f12",
+            text: "2 d^2 k_ZP + 2 f12 + k_θL + k_XL ℓ^2",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 10usize,
+            col: 12usize,
+            text: "k_XL ℓ",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 10usize,
+            col: 13usize,
+            text: "-k_θL + k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3945,7 +4125,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 10usize,
             col: 17usize,
-            text: "2 f12",
+            text: "2 f12 + 2 k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3974,14 +4154,26 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         crate::model::Element {
             matrix: 'K',
             row: 12usize,
+            col: 9usize,
+            text: "-k_XL",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 12usize,
+            col: 10usize,
+            text: "k_XL ℓ",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 12usize,
             col: 12usize,
-            text: "a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + 2 k_XP",
+            text: "a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + k_XL + 2 k_XP",
         },
         crate::model::Element {
             matrix: 'K',
             row: 12usize,
             col: 13usize,
-            text: "-2 f11",
+            text: "-2 f11 + k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3999,19 +4191,31 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 12usize,
             col: 17usize,
-            text: "-2 f11",
+            text: "-2 f11 + 2 k_XL ℓ",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 13usize,
+            col: 9usize,
+            text: "-k_XL ℓ",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 13usize,
+            col: 10usize,
+            text: "-k_θL + k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
             row: 13usize,
             col: 12usize,
-            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0",
+            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0 + k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 13usize,
             col: 13usize,
-            text: "2 d^2 k_ZP + 2 f12",
+            text: "2 d^2 k_ZP + 2 f12 + k_θL + k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4029,7 +4233,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 13usize,
             col: 17usize,
-            text: "2 f12",
+            text: "2 f12 + 2 k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4059,19 +4263,19 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 15usize,
             col: 9usize,
-            text: "a1 h_SP k_X/a - 2 k_XP",
+            text: "-2 k_XP",
         },
         crate::model::Element {
             matrix: 'K',
             row: 15usize,
             col: 12usize,
-            text: "a1 h_SP k_X/a - 2 k_XP",
+            text: "-2 k_XP",
         },
         crate::model::Element {
             matrix: 'K',
             row: 15usize,
             col: 15usize,
-            text: "2 a1 h_SP k_X/a + 2 k_X",
+            text: "2 k_X",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4089,7 +4293,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 15usize,
             col: 22usize,
-            text: "-2 h k_X",
+            text: "-2 h k_X - 2 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4178,38 +4382,14 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         crate::model::Element {
             matrix: 'K',
             row: 18usize,
-            col: 0usize,
-            text: "-a1 h_SP k_X/a",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 18usize,
-            col: 3usize,
-            text: "-a1 h_SP k_X/a",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 18usize,
             col: 6usize,
-            text: "-2 a1 h_SP k_X/a - 2 k_X",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 18usize,
-            col: 9usize,
-            text: "-a1 h_SP k_X/a",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 18usize,
-            col: 12usize,
-            text: "-a1 h_SP k_X/a",
+            text: "-2 k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 18usize,
             col: 15usize,
-            text: "-2 a1 h_SP k_X/a - 2 k_X",
+            text: "-2 k_X",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4221,31 +4401,19 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 18usize,
             col: 21usize,
-            text: "2 h k_X",
+            text: "2 h k_X + 2 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 18usize,
             col: 22usize,
-            text: "2 h k_X",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 19usize,
-            col: 0usize,
-            text: "-a1 b0 h_SP k_X/a - a1 h_SP k_X L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 19usize,
-            col: 3usize,
-            text: "-a1 b0 h_SP k_X/a - a1 h_SP k_X L/(2 a)",
+            text: "2 h k_X + 2 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 19usize,
             col: 6usize,
-            text: "-2 a1 b0 h_SP k_X/a - a1 h_SP k_X L/a - 2 b0 k_X - k_X L",
+            text: "-2 b0 k_X - k_X L",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4262,20 +4430,8 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         crate::model::Element {
             matrix: 'K',
             row: 19usize,
-            col: 9usize,
-            text: "a1 b0 h_SP k_X/a + a1 h_SP k_X L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 19usize,
-            col: 12usize,
-            text: "a1 b0 h_SP k_X/a + a1 h_SP k_X L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 19usize,
             col: 15usize,
-            text: "2 a1 b0 h_SP k_X/a + a1 h_SP k_X L/a + 2 b0 k_X + k_X L",
+            text: "2 b0 k_X + k_X L",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4299,13 +4455,13 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 19usize,
             col: 21usize,
-            text: "2 b0 h k_X + h k_X L",
+            text: "2 b0 h k_X + 2 b0 h_SP k_X + h k_X L + h_SP k_X L",
         },
         crate::model::Element {
             matrix: 'K',
             row: 19usize,
             col: 22usize,
-            text: "-2 b0 h k_X - h k_X L",
+            text: "-2 b0 h k_X - 2 b0 h_SP k_X - h k_X L - h_SP k_X L",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4341,37 +4497,37 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 21usize,
             col: 0usize,
-            text: "-a1 d^2 k_Y/a - a1 h h_SP k_X/a - a1 k_SP/a",
+            text: "-a1 d^2 k_Y/a - a1 k_SP/a",
         },
         crate::model::Element {
             matrix: 'K',
             row: 21usize,
             col: 3usize,
-            text: "-a1 d^2 k_Y/a - a1 h h_SP k_X/a - a1 k_SP/a",
+            text: "-a1 d^2 k_Y/a - a1 k_SP/a",
         },
         crate::model::Element {
             matrix: 'K',
             row: 21usize,
             col: 6usize,
-            text: "-2 a1 d^2 k_Y/a - 2 a1 h h_SP k_X/a - 2 a1 k_SP/a - 2 h k_X",
+            text: "-2 a1 d^2 k_Y/a - 2 a1 k_SP/a - 2 h k_X - 2 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 21usize,
             col: 18usize,
-            text: "2 h k_X",
+            text: "2 h k_X + 2 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 21usize,
             col: 19usize,
-            text: "2 b0 h k_X + h k_X L",
+            text: "2 b0 h k_X + 2 b0 h_SP k_X + h k_X L + h_SP k_X L",
         },
         crate::model::Element {
             matrix: 'K',
             row: 21usize,
             col: 21usize,
-            text: "2 d^2 k_Y - g h_CG m_C/2 + 2 h^2 k_X + 2 k_SP + k_TOR",
+            text: "2 d^2 k_Y - g h_CG m_C/2 + 4 h h_SP k_X + 2 h^2 k_X + 2 h_SP^2 k_X + 2 k_SP + k_TOR",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4383,31 +4539,31 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 22usize,
             col: 9usize,
-            text: "-a1 d^2 k_Y/a - a1 h h_SP k_X/a - a1 k_SP/a",
+            text: "-a1 d^2 k_Y/a - a1 k_SP/a",
         },
         crate::model::Element {
             matrix: 'K',
             row: 22usize,
             col: 12usize,
-            text: "-a1 d^2 k_Y/a - a1 h h_SP k_X/a - a1 k_SP/a",
+            text: "-a1 d^2 k_Y/a - a1 k_SP/a",
         },
         crate::model::Element {
             matrix: 'K',
             row: 22usize,
             col: 15usize,
-            text: "-2 a1 d^2 k_Y/a - 2 a1 h h_SP k_X/a - 2 a1 k_SP/a - 2 h k_X",
+            text: "-2 a1 d^2 k_Y/a - 2 a1 k_SP/a - 2 h k_X - 2 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 22usize,
             col: 18usize,
-            text: "2 h k_X",
+            text: "2 h k_X + 2 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 22usize,
             col: 19usize,
-            text: "-2 b0 h k_X - h k_X L",
+            text: "-2 b0 h k_X - 2 b0 h_SP k_X - h k_X L - h_SP k_X L",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4419,7 +4575,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 22usize,
             col: 22usize,
-            text: "2 d^2 k_Y - g h_CG m_C/2 + 2 h^2 k_X + 2 k_SP + k_TOR",
+            text: "2 d^2 k_Y - g h_CG m_C/2 + 4 h h_SP k_X + 2 h^2 k_X + 2 h_SP^2 k_X + 2 k_SP + k_TOR",
         },
     ],
     listing: LISTING,
@@ -4439,7 +4595,7 @@ fn check_0(params: &[f64]) -> f64 {
     let m_s = params[18usize];
     let m_b = params[20usize];
     let g = params[25usize];
-    let m_c = params[36usize];
+    let m_c = params[39usize];
     (1.0 / 2.0) * g * m_b + (1.0 / 4.0) * g * m_c + g * m_s + g * m_w
 }
 /// Fills M, C and K (row-major, n × n, every element written) for the
@@ -4452,7 +4608,7 @@ pub fn assemble(
     k_out: &mut [f64],
 ) {
     assert!(
-        params.len() == 50usize && m_out.len() == 23usize * 23usize && c_out.len() ==
+        params.len() == 53usize && m_out.len() == 23usize * 23usize && c_out.len() ==
         23usize * 23usize && k_out.len() == 23usize * 23usize,
         "assemble: wrong buffer sizes"
     );
@@ -4492,20 +4648,23 @@ pub fn assemble(
     let d_theta_w = params[33usize];
     let k_psi_cp = params[34usize];
     let d_psi_cp = params[35usize];
-    let m_c = params[36usize];
-    let i_c2 = params[37usize];
-    let i_c3 = params[38usize];
-    let h = params[39usize];
-    let h_cg = params[40usize];
-    let h_sp = params[41usize];
-    let b0 = params[42usize];
-    let l_car = params[43usize];
-    let k_flex = params[44usize];
-    let d_flex = params[45usize];
-    let k_tor = params[46usize];
-    let d_tor = params[47usize];
-    let k_sp = params[48usize];
-    let d_sp = params[49usize];
+    let k_xl = params[36usize];
+    let k_theta_l = params[37usize];
+    let d_theta_l = params[38usize];
+    let m_c = params[39usize];
+    let i_c2 = params[40usize];
+    let i_c3 = params[41usize];
+    let h = params[42usize];
+    let h_cg = params[43usize];
+    let h_sp = params[44usize];
+    let b0 = params[45usize];
+    let l_car = params[46usize];
+    let k_flex = params[47usize];
+    let d_flex = params[48usize];
+    let k_tor = params[49usize];
+    let d_tor = params[50usize];
+    let k_sp = params[51usize];
+    let d_sp = params[52usize];
     m_out.fill(0.0);
     c_out.fill(0.0);
     k_out.fill(0.0);
@@ -4580,8 +4739,10 @@ pub fn assemble(
         - speed * delta0 * i_w1 / (a * r0);
     c_out[8usize] = 2.0 * f12 / speed - speed * delta0 * i_w1 / (a * r0);
     c_out[23usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
-    c_out[24usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp;
+    c_out[24usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp
+        + d_theta_l;
     c_out[25usize] = a * f33 * r0 / speed;
+    c_out[27usize] = -d_theta_l;
     c_out[29usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
     c_out[30usize] = 2.0 * a * a * f33 / speed - 2.0 * f12 * l / speed
         + 2.0 * f22 / speed + speed * a1 * i_w1 * l / (a * r0);
@@ -4596,8 +4757,10 @@ pub fn assemble(
     c_out[76usize] = -2.0 * f11 * l / speed + 2.0 * f12 / speed
         - speed * delta0 * i_w1 / (a * r0);
     c_out[77usize] = 2.0 * f12 / speed - speed * delta0 * i_w1 / (a * r0);
+    c_out[93usize] = -d_theta_l;
     c_out[95usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
-    c_out[96usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp;
+    c_out[96usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp
+        + d_theta_l;
     c_out[97usize] = a * f33 * r0 / speed;
     c_out[98usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
     c_out[99usize] = 2.0 * a * a * f33 / speed + 2.0 * f12 * l / speed
@@ -4607,12 +4770,12 @@ pub fn assemble(
     c_out[120usize] = f33 * r0 * r0 / speed + 2.0 * d_ax;
     c_out[122usize] = 2.0 * a * f33 * r0 / speed;
     c_out[123usize] = 2.0 * a * f33 * r0 / speed;
-    c_out[138usize] = a1 * d_x * h_sp / a - 2.0 * d_xp;
-    c_out[141usize] = a1 * d_x * h_sp / a - 2.0 * d_xp;
-    c_out[144usize] = 2.0 * a1 * d_x * h_sp / a + 2.0 * d_x;
+    c_out[138usize] = -2.0 * d_xp;
+    c_out[141usize] = -2.0 * d_xp;
+    c_out[144usize] = 2.0 * d_x;
     c_out[156usize] = -2.0 * d_x;
     c_out[157usize] = -2.0 * b0 * d_x - d_x * l_car;
-    c_out[159usize] = -2.0 * d_x * h;
+    c_out[159usize] = -2.0 * d_x * h - 2.0 * d_x * h_sp;
     c_out[161usize] = -2.0 * d_xp * l;
     c_out[162usize] = -2.0 * d * d * d_zp;
     c_out[164usize] = 2.0 * d_xp * l;
@@ -4634,8 +4797,10 @@ pub fn assemble(
         - speed * delta0 * i_w1 / (a * r0);
     c_out[224usize] = 2.0 * f12 / speed - speed * delta0 * i_w1 / (a * r0);
     c_out[239usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
-    c_out[240usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp;
+    c_out[240usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp
+        + d_theta_l;
     c_out[241usize] = a * f33 * r0 / speed;
+    c_out[243usize] = -d_theta_l;
     c_out[245usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
     c_out[246usize] = 2.0 * a * a * f33 / speed - 2.0 * f12 * l / speed
         + 2.0 * f22 / speed + speed * a1 * i_w1 * l / (a * r0);
@@ -4650,8 +4815,10 @@ pub fn assemble(
     c_out[292usize] = -2.0 * f11 * l / speed + 2.0 * f12 / speed
         - speed * delta0 * i_w1 / (a * r0);
     c_out[293usize] = 2.0 * f12 / speed - speed * delta0 * i_w1 / (a * r0);
+    c_out[309usize] = -d_theta_l;
     c_out[311usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
-    c_out[312usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp;
+    c_out[312usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp
+        + d_theta_l;
     c_out[313usize] = a * f33 * r0 / speed;
     c_out[314usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
     c_out[315usize] = 2.0 * a * a * f33 / speed + 2.0 * f12 * l / speed
@@ -4661,12 +4828,12 @@ pub fn assemble(
     c_out[336usize] = f33 * r0 * r0 / speed + 2.0 * d_ax;
     c_out[338usize] = 2.0 * a * f33 * r0 / speed;
     c_out[339usize] = 2.0 * a * f33 * r0 / speed;
-    c_out[354usize] = a1 * d_x * h_sp / a - 2.0 * d_xp;
-    c_out[357usize] = a1 * d_x * h_sp / a - 2.0 * d_xp;
-    c_out[360usize] = 2.0 * a1 * d_x * h_sp / a + 2.0 * d_x;
+    c_out[354usize] = -2.0 * d_xp;
+    c_out[357usize] = -2.0 * d_xp;
+    c_out[360usize] = 2.0 * d_x;
     c_out[363usize] = -2.0 * d_x;
     c_out[364usize] = 2.0 * b0 * d_x + d_x * l_car;
-    c_out[367usize] = -2.0 * d_x * h;
+    c_out[367usize] = -2.0 * d_x * h - 2.0 * d_x * h_sp;
     c_out[377usize] = -2.0 * d_xp * l;
     c_out[378usize] = -2.0 * d * d * d_zp;
     c_out[380usize] = 2.0 * d_xp * l;
@@ -4681,96 +4848,98 @@ pub fn assemble(
     c_out[408usize] = d_psi_cp + d_theta_w;
     c_out[410usize] = -d_psi_cp;
     c_out[411usize] = -d_psi_cp;
-    c_out[414usize] = -a1 * d_x * h_sp / a;
-    c_out[417usize] = -a1 * d_x * h_sp / a;
-    c_out[420usize] = -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x;
-    c_out[423usize] = -a1 * d_x * h_sp / a;
-    c_out[426usize] = -a1 * d_x * h_sp / a;
-    c_out[429usize] = -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x;
+    c_out[420usize] = -2.0 * d_x;
+    c_out[429usize] = -2.0 * d_x;
     c_out[432usize] = 4.0 * d_x;
-    c_out[435usize] = 2.0 * d_x * h;
-    c_out[436usize] = 2.0 * d_x * h;
-    c_out[437usize] = -a1 * b0 * d_x * h_sp / a
-        - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a;
-    c_out[440usize] = -a1 * b0 * d_x * h_sp / a
-        - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a;
-    c_out[443usize] = -2.0 * a1 * b0 * d_x * h_sp / a - a1 * d_x * h_sp * l_car / a
-        - 2.0 * b0 * d_x - d_x * l_car;
+    c_out[435usize] = 2.0 * d_x * h + 2.0 * d_x * h_sp;
+    c_out[436usize] = 2.0 * d_x * h + 2.0 * d_x * h_sp;
+    c_out[443usize] = -2.0 * b0 * d_x - d_x * l_car;
     c_out[444usize] = -d_psi_cp;
     c_out[445usize] = -d_psi_cp;
-    c_out[446usize] = a1 * b0 * d_x * h_sp / a
-        + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a;
-    c_out[449usize] = a1 * b0 * d_x * h_sp / a
-        + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a;
-    c_out[452usize] = 2.0 * a1 * b0 * d_x * h_sp / a + a1 * d_x * h_sp * l_car / a
-        + 2.0 * b0 * d_x + d_x * l_car;
+    c_out[452usize] = 2.0 * b0 * d_x + d_x * l_car;
     c_out[453usize] = -d_psi_cp;
     c_out[454usize] = -d_psi_cp;
     c_out[456usize] = 4.0 * b0 * d_x * l_car + 4.0 * b0 * b0 * d_x + 2.0 * d_psi_cp
         + d_x * l_car * l_car;
-    c_out[458usize] = 2.0 * b0 * d_x * h + d_x * h * l_car;
-    c_out[459usize] = -2.0 * b0 * d_x * h - d_x * h * l_car;
+    c_out[458usize] = 2.0 * b0 * d_x * h + 2.0 * b0 * d_x * h_sp + d_x * h * l_car
+        + d_x * h_sp * l_car;
+    c_out[459usize] = -2.0 * b0 * d_x * h - 2.0 * b0 * d_x * h_sp - d_x * h * l_car
+        - d_x * h_sp * l_car;
     c_out[467usize] = d_psi_cp;
     c_out[468usize] = d_psi_cp;
     c_out[476usize] = -d_psi_cp;
     c_out[477usize] = -d_psi_cp;
     c_out[480usize] = 4.0 * d_flex + 2.0 * d_psi_cp;
-    c_out[483usize] = -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a;
-    c_out[486usize] = -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a;
-    c_out[489usize] = -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a
-        - 2.0 * a1 * d_x * h * h_sp / a - 2.0 * d_x * h;
-    c_out[501usize] = 2.0 * d_x * h;
-    c_out[502usize] = 2.0 * b0 * d_x * h + d_x * h * l_car;
-    c_out[504usize] = 2.0 * d * d * d_y + 2.0 * d_sp + d_tor + 2.0 * d_x * h * h;
+    c_out[483usize] = -a1 * d * d * d_y / a - a1 * d_sp / a;
+    c_out[486usize] = -a1 * d * d * d_y / a - a1 * d_sp / a;
+    c_out[489usize] = -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * d_x * h
+        - 2.0 * d_x * h_sp;
+    c_out[501usize] = 2.0 * d_x * h + 2.0 * d_x * h_sp;
+    c_out[502usize] = 2.0 * b0 * d_x * h + 2.0 * b0 * d_x * h_sp + d_x * h * l_car
+        + d_x * h_sp * l_car;
+    c_out[504usize] = 2.0 * d * d * d_y + 2.0 * d_sp + d_tor + 4.0 * d_x * h * h_sp
+        + 2.0 * d_x * h * h + 2.0 * d_x * h_sp * h_sp;
     c_out[505usize] = -d_tor;
-    c_out[515usize] = -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a;
-    c_out[518usize] = -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a;
-    c_out[521usize] = -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a
-        - 2.0 * a1 * d_x * h * h_sp / a - 2.0 * d_x * h;
-    c_out[524usize] = 2.0 * d_x * h;
-    c_out[525usize] = -2.0 * b0 * d_x * h - d_x * h * l_car;
+    c_out[515usize] = -a1 * d * d * d_y / a - a1 * d_sp / a;
+    c_out[518usize] = -a1 * d * d * d_y / a - a1 * d_sp / a;
+    c_out[521usize] = -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * d_x * h
+        - 2.0 * d_x * h_sp;
+    c_out[524usize] = 2.0 * d_x * h + 2.0 * d_x * h_sp;
+    c_out[525usize] = -2.0 * b0 * d_x * h - 2.0 * b0 * d_x * h_sp - d_x * h * l_car
+        - d_x * h_sp * l_car;
     c_out[527usize] = -d_tor;
-    c_out[528usize] = 2.0 * d * d * d_y + 2.0 * d_sp + d_tor + 2.0 * d_x * h * h;
+    c_out[528usize] = 2.0 * d * d * d_y + 2.0 * d_sp + d_tor + 4.0 * d_x * h * h_sp
+        + 2.0 * d_x * h * h + 2.0 * d_x * h_sp * h_sp;
     k_out[0usize] = a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a
-        + 2.0 * k_xp;
-    k_out[1usize] = -2.0 * f11;
+        + k_xl + 2.0 * k_xp;
+    k_out[1usize] = -2.0 * f11 - k_xl * l;
+    k_out[3usize] = -k_xl;
+    k_out[4usize] = -k_xl * l;
     k_out[6usize] = a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a;
     k_out[7usize] = a1 * l * w_app / a - 2.0 * delta1 * f12 * l / (a * r0)
         + delta1 * l * w_app / a - 2.0 * f11;
-    k_out[8usize] = -2.0 * f11;
-    k_out[23usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
-    k_out[24usize] = 2.0 * d * d * k_zp + 2.0 * f12;
+    k_out[8usize] = -2.0 * f11 - 2.0 * k_xl * l;
+    k_out[23usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0
+        - k_xl * l;
+    k_out[24usize] = 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l;
+    k_out[26usize] = k_xl * l;
+    k_out[27usize] = -k_theta_l + k_xl * l * l;
     k_out[29usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
     k_out[30usize] = -2.0 * delta1 * f22 * l / (a * r0)
         + 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12;
-    k_out[31usize] = 2.0 * f12;
+    k_out[31usize] = 2.0 * f12 + 2.0 * k_xl * l * l;
     k_out[46usize] = 2.0 * f33 * lambda1;
     k_out[48usize] = 2.0 * k_ax;
     k_out[52usize] = 2.0 * f33 * lambda1;
     k_out[53usize] = 2.0 * f33 * l * lambda1;
+    k_out[69usize] = -k_xl;
+    k_out[70usize] = k_xl * l;
     k_out[72usize] = a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a
-        + 2.0 * k_xp;
-    k_out[73usize] = -2.0 * f11;
+        + k_xl + 2.0 * k_xp;
+    k_out[73usize] = -2.0 * f11 + k_xl * l;
     k_out[75usize] = a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a;
     k_out[76usize] = -a1 * l * w_app / a + 2.0 * delta1 * f12 * l / (a * r0)
         - delta1 * l * w_app / a - 2.0 * f11;
-    k_out[77usize] = -2.0 * f11;
-    k_out[95usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
-    k_out[96usize] = 2.0 * d * d * k_zp + 2.0 * f12;
+    k_out[77usize] = -2.0 * f11 + 2.0 * k_xl * l;
+    k_out[92usize] = -k_xl * l;
+    k_out[93usize] = -k_theta_l + k_xl * l * l;
+    k_out[95usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0
+        + k_xl * l;
+    k_out[96usize] = 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l;
     k_out[98usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
     k_out[99usize] = 2.0 * delta1 * f22 * l / (a * r0) - 2.0 * a * f33 * l * lambda1 / r0
         + 2.0 * f12;
-    k_out[100usize] = 2.0 * f12;
+    k_out[100usize] = 2.0 * f12 + 2.0 * k_xl * l * l;
     k_out[118usize] = 2.0 * f33 * lambda1;
     k_out[120usize] = 2.0 * k_ax;
     k_out[121usize] = 2.0 * f33 * lambda1;
     k_out[122usize] = -2.0 * f33 * l * lambda1;
-    k_out[138usize] = a1 * h_sp * k_x / a - 2.0 * k_xp;
-    k_out[141usize] = a1 * h_sp * k_x / a - 2.0 * k_xp;
-    k_out[144usize] = 2.0 * a1 * h_sp * k_x / a + 2.0 * k_x;
+    k_out[138usize] = -2.0 * k_xp;
+    k_out[141usize] = -2.0 * k_xp;
+    k_out[144usize] = 2.0 * k_x;
     k_out[156usize] = -2.0 * k_x;
     k_out[157usize] = -2.0 * b0 * k_x - k_x * l_car;
-    k_out[159usize] = -2.0 * h * k_x;
+    k_out[159usize] = -2.0 * h * k_x - 2.0 * h_sp * k_x;
     k_out[161usize] = -2.0 * k_xp * l;
     k_out[162usize] = -2.0 * d * d * k_zp;
     k_out[164usize] = 2.0 * k_xp * l;
@@ -4786,47 +4955,57 @@ pub fn assemble(
     k_out[203usize] = -k_psi_cp;
     k_out[204usize] = k_psi_cp;
     k_out[216usize] = a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a
-        + 2.0 * k_xp;
-    k_out[217usize] = -2.0 * f11;
+        + k_xl + 2.0 * k_xp;
+    k_out[217usize] = -2.0 * f11 - k_xl * l;
+    k_out[219usize] = -k_xl;
+    k_out[220usize] = -k_xl * l;
     k_out[222usize] = a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0)
         + delta1 * w_app / a;
     k_out[223usize] = a1 * l * w_app / a - 2.0 * delta1 * f12 * l / (a * r0)
         + delta1 * l * w_app / a - 2.0 * f11;
-    k_out[224usize] = -2.0 * f11;
-    k_out[239usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
-    k_out[240usize] = 2.0 * d * d * k_zp + 2.0 * f12;
+    k_out[224usize] = -2.0 * f11 - 2.0 * k_xl * l;
+    k_out[239usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0
+        - k_xl * l;
+    k_out[240usize] = 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l;
+    k_out[242usize] = k_xl * l;
+    k_out[243usize] = -k_theta_l + k_xl * l * l;
     k_out[245usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
     k_out[246usize] = -2.0 * delta1 * f22 * l / (a * r0)
         + 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12;
-    k_out[247usize] = 2.0 * f12;
+    k_out[247usize] = 2.0 * f12 + 2.0 * k_xl * l * l;
     k_out[262usize] = 2.0 * f33 * lambda1;
     k_out[264usize] = 2.0 * k_ax;
     k_out[268usize] = 2.0 * f33 * lambda1;
     k_out[269usize] = 2.0 * f33 * l * lambda1;
+    k_out[285usize] = -k_xl;
+    k_out[286usize] = k_xl * l;
     k_out[288usize] = a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a
-        + 2.0 * k_xp;
-    k_out[289usize] = -2.0 * f11;
+        + k_xl + 2.0 * k_xp;
+    k_out[289usize] = -2.0 * f11 + k_xl * l;
     k_out[291usize] = a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0)
         + delta1 * w_app / a;
     k_out[292usize] = -a1 * l * w_app / a + 2.0 * delta1 * f12 * l / (a * r0)
         - delta1 * l * w_app / a - 2.0 * f11;
-    k_out[293usize] = -2.0 * f11;
-    k_out[311usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
-    k_out[312usize] = 2.0 * d * d * k_zp + 2.0 * f12;
+    k_out[293usize] = -2.0 * f11 + 2.0 * k_xl * l;
+    k_out[308usize] = -k_xl * l;
+    k_out[309usize] = -k_theta_l + k_xl * l * l;
+    k_out[311usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0
+        + k_xl * l;
+    k_out[312usize] = 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l;
     k_out[314usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
     k_out[315usize] = 2.0 * delta1 * f22 * l / (a * r0)
         - 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12;
-    k_out[316usize] = 2.0 * f12;
+    k_out[316usize] = 2.0 * f12 + 2.0 * k_xl * l * l;
     k_out[334usize] = 2.0 * f33 * lambda1;
     k_out[336usize] = 2.0 * k_ax;
     k_out[337usize] = 2.0 * f33 * lambda1;
     k_out[338usize] = -2.0 * f33 * l * lambda1;
-    k_out[354usize] = a1 * h_sp * k_x / a - 2.0 * k_xp;
-    k_out[357usize] = a1 * h_sp * k_x / a - 2.0 * k_xp;
-    k_out[360usize] = 2.0 * a1 * h_sp * k_x / a + 2.0 * k_x;
+    k_out[354usize] = -2.0 * k_xp;
+    k_out[357usize] = -2.0 * k_xp;
+    k_out[360usize] = 2.0 * k_x;
     k_out[363usize] = -2.0 * k_x;
     k_out[364usize] = 2.0 * b0 * k_x + k_x * l_car;
-    k_out[367usize] = -2.0 * h * k_x;
+    k_out[367usize] = -2.0 * h * k_x - 2.0 * h_sp * k_x;
     k_out[377usize] = -2.0 * k_xp * l;
     k_out[378usize] = -2.0 * d * d * k_zp;
     k_out[380usize] = 2.0 * k_xp * l;
@@ -4841,64 +5020,56 @@ pub fn assemble(
     k_out[408usize] = k_psi_cp + k_theta_w;
     k_out[410usize] = -k_psi_cp;
     k_out[411usize] = -k_psi_cp;
-    k_out[414usize] = -a1 * h_sp * k_x / a;
-    k_out[417usize] = -a1 * h_sp * k_x / a;
-    k_out[420usize] = -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x;
-    k_out[423usize] = -a1 * h_sp * k_x / a;
-    k_out[426usize] = -a1 * h_sp * k_x / a;
-    k_out[429usize] = -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x;
+    k_out[420usize] = -2.0 * k_x;
+    k_out[429usize] = -2.0 * k_x;
     k_out[432usize] = 4.0 * k_x;
-    k_out[435usize] = 2.0 * h * k_x;
-    k_out[436usize] = 2.0 * h * k_x;
-    k_out[437usize] = -a1 * b0 * h_sp * k_x / a
-        - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a;
-    k_out[440usize] = -a1 * b0 * h_sp * k_x / a
-        - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a;
-    k_out[443usize] = -2.0 * a1 * b0 * h_sp * k_x / a - a1 * h_sp * k_x * l_car / a
-        - 2.0 * b0 * k_x - k_x * l_car;
+    k_out[435usize] = 2.0 * h * k_x + 2.0 * h_sp * k_x;
+    k_out[436usize] = 2.0 * h * k_x + 2.0 * h_sp * k_x;
+    k_out[443usize] = -2.0 * b0 * k_x - k_x * l_car;
     k_out[444usize] = -k_psi_cp;
     k_out[445usize] = -k_psi_cp;
-    k_out[446usize] = a1 * b0 * h_sp * k_x / a
-        + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a;
-    k_out[449usize] = a1 * b0 * h_sp * k_x / a
-        + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a;
-    k_out[452usize] = 2.0 * a1 * b0 * h_sp * k_x / a + a1 * h_sp * k_x * l_car / a
-        + 2.0 * b0 * k_x + k_x * l_car;
+    k_out[452usize] = 2.0 * b0 * k_x + k_x * l_car;
     k_out[453usize] = -k_psi_cp;
     k_out[454usize] = -k_psi_cp;
     k_out[456usize] = 4.0 * b0 * k_x * l_car + 4.0 * b0 * b0 * k_x + 2.0 * k_psi_cp
         + k_x * l_car * l_car;
-    k_out[458usize] = 2.0 * b0 * h * k_x + h * k_x * l_car;
-    k_out[459usize] = -2.0 * b0 * h * k_x - h * k_x * l_car;
+    k_out[458usize] = 2.0 * b0 * h * k_x + 2.0 * b0 * h_sp * k_x + h * k_x * l_car
+        + h_sp * k_x * l_car;
+    k_out[459usize] = -2.0 * b0 * h * k_x - 2.0 * b0 * h_sp * k_x - h * k_x * l_car
+        - h_sp * k_x * l_car;
     k_out[467usize] = k_psi_cp;
     k_out[468usize] = k_psi_cp;
     k_out[476usize] = -k_psi_cp;
     k_out[477usize] = -k_psi_cp;
     k_out[480usize] = 4.0 * k_flex + 2.0 * k_psi_cp;
-    k_out[483usize] = -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a;
-    k_out[486usize] = -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a;
-    k_out[489usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a
-        - 2.0 * a1 * k_sp / a - 2.0 * h * k_x;
-    k_out[501usize] = 2.0 * h * k_x;
-    k_out[502usize] = 2.0 * b0 * h * k_x + h * k_x * l_car;
+    k_out[483usize] = -a1 * d * d * k_y / a - a1 * k_sp / a;
+    k_out[486usize] = -a1 * d * d * k_y / a - a1 * k_sp / a;
+    k_out[489usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * k_sp / a - 2.0 * h * k_x
+        - 2.0 * h_sp * k_x;
+    k_out[501usize] = 2.0 * h * k_x + 2.0 * h_sp * k_x;
+    k_out[502usize] = 2.0 * b0 * h * k_x + 2.0 * b0 * h_sp * k_x + h * k_x * l_car
+        + h_sp * k_x * l_car;
     k_out[504usize] = 2.0 * d * d * k_y - (1.0 / 2.0) * g * h_cg * m_c
-        + 2.0 * h * h * k_x + 2.0 * k_sp + k_tor;
+        + 4.0 * h * h_sp * k_x + 2.0 * h * h * k_x + 2.0 * h_sp * h_sp * k_x + 2.0 * k_sp
+        + k_tor;
     k_out[505usize] = -k_tor;
-    k_out[515usize] = -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a;
-    k_out[518usize] = -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a;
-    k_out[521usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a
-        - 2.0 * a1 * k_sp / a - 2.0 * h * k_x;
-    k_out[524usize] = 2.0 * h * k_x;
-    k_out[525usize] = -2.0 * b0 * h * k_x - h * k_x * l_car;
+    k_out[515usize] = -a1 * d * d * k_y / a - a1 * k_sp / a;
+    k_out[518usize] = -a1 * d * d * k_y / a - a1 * k_sp / a;
+    k_out[521usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * k_sp / a - 2.0 * h * k_x
+        - 2.0 * h_sp * k_x;
+    k_out[524usize] = 2.0 * h * k_x + 2.0 * h_sp * k_x;
+    k_out[525usize] = -2.0 * b0 * h * k_x - 2.0 * b0 * h_sp * k_x - h * k_x * l_car
+        - h_sp * k_x * l_car;
     k_out[527usize] = -k_tor;
     k_out[528usize] = 2.0 * d * d * k_y - (1.0 / 2.0) * g * h_cg * m_c
-        + 2.0 * h * h * k_x + 2.0 * k_sp + k_tor;
+        + 4.0 * h * h_sp * k_x + 2.0 * h * h * k_x + 2.0 * h_sp * h_sp * k_x + 2.0 * k_sp
+        + k_tor;
 }
 /// The matrices split by powers of the speed V (ft/s): calls
 /// `out(matrix, power, index, value)` for every non-zero part, so that
 /// M = Σ_p V^p M_p, and likewise C and K (row-major, n × n indices).
 pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)) {
-    assert!(params.len() == 50usize, "assemble_split: wrong parameter count");
+    assert!(params.len() == 53usize, "assemble_split: wrong parameter count");
     let m_w = params[0usize];
     let i_w1 = params[1usize];
     let i_w2 = params[2usize];
@@ -4935,20 +5106,23 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
     let d_theta_w = params[33usize];
     let k_psi_cp = params[34usize];
     let d_psi_cp = params[35usize];
-    let m_c = params[36usize];
-    let i_c2 = params[37usize];
-    let i_c3 = params[38usize];
-    let h = params[39usize];
-    let h_cg = params[40usize];
-    let h_sp = params[41usize];
-    let b0 = params[42usize];
-    let l_car = params[43usize];
-    let k_flex = params[44usize];
-    let d_flex = params[45usize];
-    let k_tor = params[46usize];
-    let d_tor = params[47usize];
-    let k_sp = params[48usize];
-    let d_sp = params[49usize];
+    let k_xl = params[36usize];
+    let k_theta_l = params[37usize];
+    let d_theta_l = params[38usize];
+    let m_c = params[39usize];
+    let i_c2 = params[40usize];
+    let i_c3 = params[41usize];
+    let h = params[42usize];
+    let h_cg = params[43usize];
+    let h_sp = params[44usize];
+    let b0 = params[45usize];
+    let l_car = params[46usize];
+    let k_flex = params[47usize];
+    let d_flex = params[48usize];
+    let k_tor = params[49usize];
+    let d_tor = params[50usize];
+    let k_sp = params[51usize];
+    let d_sp = params[52usize];
     out('M', 0i32, 0usize, m_w);
     out('M', 0i32, 6usize, m_w);
     out('M', 0i32, 7usize, l * m_w);
@@ -5060,8 +5234,9 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
     out('C', -1i32, 23usize, -2.0 * f12);
     out('C', 1i32, 23usize, a1 * i_w1 / (a * r0));
     out('C', -1i32, 24usize, 2.0 * a * a * f33 + 2.0 * f22);
-    out('C', 0i32, 24usize, 2.0 * d * d * d_zp);
+    out('C', 0i32, 24usize, 2.0 * d * d * d_zp + d_theta_l);
     out('C', -1i32, 25usize, a * f33 * r0);
+    out('C', 0i32, 27usize, -d_theta_l);
     out('C', -1i32, 29usize, -2.0 * f12);
     out('C', 1i32, 29usize, a1 * i_w1 / (a * r0));
     out('C', -1i32, 30usize, 2.0 * a * a * f33 - 2.0 * f12 * l + 2.0 * f22);
@@ -5081,10 +5256,11 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
     out('C', 1i32, 76usize, -delta0 * i_w1 / (a * r0));
     out('C', -1i32, 77usize, 2.0 * f12);
     out('C', 1i32, 77usize, -delta0 * i_w1 / (a * r0));
+    out('C', 0i32, 93usize, -d_theta_l);
     out('C', -1i32, 95usize, -2.0 * f12);
     out('C', 1i32, 95usize, a1 * i_w1 / (a * r0));
     out('C', -1i32, 96usize, 2.0 * a * a * f33 + 2.0 * f22);
-    out('C', 0i32, 96usize, 2.0 * d * d * d_zp);
+    out('C', 0i32, 96usize, 2.0 * d * d * d_zp + d_theta_l);
     out('C', -1i32, 97usize, a * f33 * r0);
     out('C', -1i32, 98usize, -2.0 * f12);
     out('C', 1i32, 98usize, a1 * i_w1 / (a * r0));
@@ -5096,12 +5272,12 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
     out('C', 0i32, 120usize, 2.0 * d_ax);
     out('C', -1i32, 122usize, 2.0 * a * f33 * r0);
     out('C', -1i32, 123usize, 2.0 * a * f33 * r0);
-    out('C', 0i32, 138usize, a1 * d_x * h_sp / a - 2.0 * d_xp);
-    out('C', 0i32, 141usize, a1 * d_x * h_sp / a - 2.0 * d_xp);
-    out('C', 0i32, 144usize, 2.0 * a1 * d_x * h_sp / a + 2.0 * d_x);
+    out('C', 0i32, 138usize, -2.0 * d_xp);
+    out('C', 0i32, 141usize, -2.0 * d_xp);
+    out('C', 0i32, 144usize, 2.0 * d_x);
     out('C', 0i32, 156usize, -2.0 * d_x);
     out('C', 0i32, 157usize, -2.0 * b0 * d_x - d_x * l_car);
-    out('C', 0i32, 159usize, -2.0 * d_x * h);
+    out('C', 0i32, 159usize, -2.0 * d_x * h - 2.0 * d_x * h_sp);
     out('C', 0i32, 161usize, -2.0 * d_xp * l);
     out('C', 0i32, 162usize, -2.0 * d * d * d_zp);
     out('C', 0i32, 164usize, 2.0 * d_xp * l);
@@ -5128,8 +5304,9 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
     out('C', -1i32, 239usize, -2.0 * f12);
     out('C', 1i32, 239usize, a1 * i_w1 / (a * r0));
     out('C', -1i32, 240usize, 2.0 * a * a * f33 + 2.0 * f22);
-    out('C', 0i32, 240usize, 2.0 * d * d * d_zp);
+    out('C', 0i32, 240usize, 2.0 * d * d * d_zp + d_theta_l);
     out('C', -1i32, 241usize, a * f33 * r0);
+    out('C', 0i32, 243usize, -d_theta_l);
     out('C', -1i32, 245usize, -2.0 * f12);
     out('C', 1i32, 245usize, a1 * i_w1 / (a * r0));
     out('C', -1i32, 246usize, 2.0 * a * a * f33 - 2.0 * f12 * l + 2.0 * f22);
@@ -5149,10 +5326,11 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
     out('C', 1i32, 292usize, -delta0 * i_w1 / (a * r0));
     out('C', -1i32, 293usize, 2.0 * f12);
     out('C', 1i32, 293usize, -delta0 * i_w1 / (a * r0));
+    out('C', 0i32, 309usize, -d_theta_l);
     out('C', -1i32, 311usize, -2.0 * f12);
     out('C', 1i32, 311usize, a1 * i_w1 / (a * r0));
     out('C', -1i32, 312usize, 2.0 * a * a * f33 + 2.0 * f22);
-    out('C', 0i32, 312usize, 2.0 * d * d * d_zp);
+    out('C', 0i32, 312usize, 2.0 * d * d * d_zp + d_theta_l);
     out('C', -1i32, 313usize, a * f33 * r0);
     out('C', -1i32, 314usize, -2.0 * f12);
     out('C', 1i32, 314usize, a1 * i_w1 / (a * r0));
@@ -5164,12 +5342,12 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
     out('C', 0i32, 336usize, 2.0 * d_ax);
     out('C', -1i32, 338usize, 2.0 * a * f33 * r0);
     out('C', -1i32, 339usize, 2.0 * a * f33 * r0);
-    out('C', 0i32, 354usize, a1 * d_x * h_sp / a - 2.0 * d_xp);
-    out('C', 0i32, 357usize, a1 * d_x * h_sp / a - 2.0 * d_xp);
-    out('C', 0i32, 360usize, 2.0 * a1 * d_x * h_sp / a + 2.0 * d_x);
+    out('C', 0i32, 354usize, -2.0 * d_xp);
+    out('C', 0i32, 357usize, -2.0 * d_xp);
+    out('C', 0i32, 360usize, 2.0 * d_x);
     out('C', 0i32, 363usize, -2.0 * d_x);
     out('C', 0i32, 364usize, 2.0 * b0 * d_x + d_x * l_car);
-    out('C', 0i32, 367usize, -2.0 * d_x * h);
+    out('C', 0i32, 367usize, -2.0 * d_x * h - 2.0 * d_x * h_sp);
     out('C', 0i32, 377usize, -2.0 * d_xp * l);
     out('C', 0i32, 378usize, -2.0 * d * d * d_zp);
     out('C', 0i32, 380usize, 2.0 * d_xp * l);
@@ -5184,55 +5362,15 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
     out('C', 0i32, 408usize, d_psi_cp + d_theta_w);
     out('C', 0i32, 410usize, -d_psi_cp);
     out('C', 0i32, 411usize, -d_psi_cp);
-    out('C', 0i32, 414usize, -a1 * d_x * h_sp / a);
-    out('C', 0i32, 417usize, -a1 * d_x * h_sp / a);
-    out('C', 0i32, 420usize, -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x);
-    out('C', 0i32, 423usize, -a1 * d_x * h_sp / a);
-    out('C', 0i32, 426usize, -a1 * d_x * h_sp / a);
-    out('C', 0i32, 429usize, -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x);
+    out('C', 0i32, 420usize, -2.0 * d_x);
+    out('C', 0i32, 429usize, -2.0 * d_x);
     out('C', 0i32, 432usize, 4.0 * d_x);
-    out('C', 0i32, 435usize, 2.0 * d_x * h);
-    out('C', 0i32, 436usize, 2.0 * d_x * h);
-    out(
-        'C',
-        0i32,
-        437usize,
-        -a1 * b0 * d_x * h_sp / a - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
-    );
-    out(
-        'C',
-        0i32,
-        440usize,
-        -a1 * b0 * d_x * h_sp / a - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
-    );
-    out(
-        'C',
-        0i32,
-        443usize,
-        -2.0 * a1 * b0 * d_x * h_sp / a - a1 * d_x * h_sp * l_car / a - 2.0 * b0 * d_x
-            - d_x * l_car,
-    );
+    out('C', 0i32, 435usize, 2.0 * d_x * h + 2.0 * d_x * h_sp);
+    out('C', 0i32, 436usize, 2.0 * d_x * h + 2.0 * d_x * h_sp);
+    out('C', 0i32, 443usize, -2.0 * b0 * d_x - d_x * l_car);
     out('C', 0i32, 444usize, -d_psi_cp);
     out('C', 0i32, 445usize, -d_psi_cp);
-    out(
-        'C',
-        0i32,
-        446usize,
-        a1 * b0 * d_x * h_sp / a + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
-    );
-    out(
-        'C',
-        0i32,
-        449usize,
-        a1 * b0 * d_x * h_sp / a + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
-    );
-    out(
-        'C',
-        0i32,
-        452usize,
-        2.0 * a1 * b0 * d_x * h_sp / a + a1 * d_x * h_sp * l_car / a + 2.0 * b0 * d_x
-            + d_x * l_car,
-    );
+    out('C', 0i32, 452usize, 2.0 * b0 * d_x + d_x * l_car);
     out('C', 0i32, 453usize, -d_psi_cp);
     out('C', 0i32, 454usize, -d_psi_cp);
     out(
@@ -5242,66 +5380,83 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         4.0 * b0 * d_x * l_car + 4.0 * b0 * b0 * d_x + 2.0 * d_psi_cp
             + d_x * l_car * l_car,
     );
-    out('C', 0i32, 458usize, 2.0 * b0 * d_x * h + d_x * h * l_car);
-    out('C', 0i32, 459usize, -2.0 * b0 * d_x * h - d_x * h * l_car);
+    out(
+        'C',
+        0i32,
+        458usize,
+        2.0 * b0 * d_x * h + 2.0 * b0 * d_x * h_sp + d_x * h * l_car + d_x * h_sp * l_car,
+    );
+    out(
+        'C',
+        0i32,
+        459usize,
+        -2.0 * b0 * d_x * h - 2.0 * b0 * d_x * h_sp - d_x * h * l_car
+            - d_x * h_sp * l_car,
+    );
     out('C', 0i32, 467usize, d_psi_cp);
     out('C', 0i32, 468usize, d_psi_cp);
     out('C', 0i32, 476usize, -d_psi_cp);
     out('C', 0i32, 477usize, -d_psi_cp);
     out('C', 0i32, 480usize, 4.0 * d_flex + 2.0 * d_psi_cp);
-    out(
-        'C',
-        0i32,
-        483usize,
-        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
-    );
-    out(
-        'C',
-        0i32,
-        486usize,
-        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
-    );
+    out('C', 0i32, 483usize, -a1 * d * d * d_y / a - a1 * d_sp / a);
+    out('C', 0i32, 486usize, -a1 * d * d * d_y / a - a1 * d_sp / a);
     out(
         'C',
         0i32,
         489usize,
-        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * a1 * d_x * h * h_sp / a
-            - 2.0 * d_x * h,
+        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * d_x * h
+            - 2.0 * d_x * h_sp,
     );
-    out('C', 0i32, 501usize, 2.0 * d_x * h);
-    out('C', 0i32, 502usize, 2.0 * b0 * d_x * h + d_x * h * l_car);
-    out('C', 0i32, 504usize, 2.0 * d * d * d_y + 2.0 * d_sp + d_tor + 2.0 * d_x * h * h);
+    out('C', 0i32, 501usize, 2.0 * d_x * h + 2.0 * d_x * h_sp);
+    out(
+        'C',
+        0i32,
+        502usize,
+        2.0 * b0 * d_x * h + 2.0 * b0 * d_x * h_sp + d_x * h * l_car + d_x * h_sp * l_car,
+    );
+    out(
+        'C',
+        0i32,
+        504usize,
+        2.0 * d * d * d_y + 2.0 * d_sp + d_tor + 4.0 * d_x * h * h_sp + 2.0 * d_x * h * h
+            + 2.0 * d_x * h_sp * h_sp,
+    );
     out('C', 0i32, 505usize, -d_tor);
-    out(
-        'C',
-        0i32,
-        515usize,
-        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
-    );
-    out(
-        'C',
-        0i32,
-        518usize,
-        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
-    );
+    out('C', 0i32, 515usize, -a1 * d * d * d_y / a - a1 * d_sp / a);
+    out('C', 0i32, 518usize, -a1 * d * d * d_y / a - a1 * d_sp / a);
     out(
         'C',
         0i32,
         521usize,
-        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * a1 * d_x * h * h_sp / a
-            - 2.0 * d_x * h,
+        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * d_x * h
+            - 2.0 * d_x * h_sp,
     );
-    out('C', 0i32, 524usize, 2.0 * d_x * h);
-    out('C', 0i32, 525usize, -2.0 * b0 * d_x * h - d_x * h * l_car);
+    out('C', 0i32, 524usize, 2.0 * d_x * h + 2.0 * d_x * h_sp);
+    out(
+        'C',
+        0i32,
+        525usize,
+        -2.0 * b0 * d_x * h - 2.0 * b0 * d_x * h_sp - d_x * h * l_car
+            - d_x * h_sp * l_car,
+    );
     out('C', 0i32, 527usize, -d_tor);
-    out('C', 0i32, 528usize, 2.0 * d * d * d_y + 2.0 * d_sp + d_tor + 2.0 * d_x * h * h);
+    out(
+        'C',
+        0i32,
+        528usize,
+        2.0 * d * d * d_y + 2.0 * d_sp + d_tor + 4.0 * d_x * h * h_sp + 2.0 * d_x * h * h
+            + 2.0 * d_x * h_sp * h_sp,
+    );
     out(
         'K',
         0i32,
         0usize,
-        a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp,
+        a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + k_xl
+            + 2.0 * k_xp,
     );
-    out('K', 0i32, 1usize, -2.0 * f11);
+    out('K', 0i32, 1usize, -2.0 * f11 - k_xl * l);
+    out('K', 0i32, 3usize, -k_xl);
+    out('K', 0i32, 4usize, -k_xl * l);
     out(
         'K',
         0i32,
@@ -5315,14 +5470,16 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         a1 * l * w_app / a - 2.0 * delta1 * f12 * l / (a * r0) + delta1 * l * w_app / a
             - 2.0 * f11,
     );
-    out('K', 0i32, 8usize, -2.0 * f11);
+    out('K', 0i32, 8usize, -2.0 * f11 - 2.0 * k_xl * l);
     out(
         'K',
         0i32,
         23usize,
-        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0 - k_xl * l,
     );
-    out('K', 0i32, 24usize, 2.0 * d * d * k_zp + 2.0 * f12);
+    out('K', 0i32, 24usize, 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l);
+    out('K', 0i32, 26usize, k_xl * l);
+    out('K', 0i32, 27usize, -k_theta_l + k_xl * l * l);
     out(
         'K',
         0i32,
@@ -5335,18 +5492,21 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         30usize,
         -2.0 * delta1 * f22 * l / (a * r0) + 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12,
     );
-    out('K', 0i32, 31usize, 2.0 * f12);
+    out('K', 0i32, 31usize, 2.0 * f12 + 2.0 * k_xl * l * l);
     out('K', 0i32, 46usize, 2.0 * f33 * lambda1);
     out('K', 0i32, 48usize, 2.0 * k_ax);
     out('K', 0i32, 52usize, 2.0 * f33 * lambda1);
     out('K', 0i32, 53usize, 2.0 * f33 * l * lambda1);
+    out('K', 0i32, 69usize, -k_xl);
+    out('K', 0i32, 70usize, k_xl * l);
     out(
         'K',
         0i32,
         72usize,
-        a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp,
+        a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + k_xl
+            + 2.0 * k_xp,
     );
-    out('K', 0i32, 73usize, -2.0 * f11);
+    out('K', 0i32, 73usize, -2.0 * f11 + k_xl * l);
     out(
         'K',
         0i32,
@@ -5360,14 +5520,16 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         -a1 * l * w_app / a + 2.0 * delta1 * f12 * l / (a * r0) - delta1 * l * w_app / a
             - 2.0 * f11,
     );
-    out('K', 0i32, 77usize, -2.0 * f11);
+    out('K', 0i32, 77usize, -2.0 * f11 + 2.0 * k_xl * l);
+    out('K', 0i32, 92usize, -k_xl * l);
+    out('K', 0i32, 93usize, -k_theta_l + k_xl * l * l);
     out(
         'K',
         0i32,
         95usize,
-        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0 + k_xl * l,
     );
-    out('K', 0i32, 96usize, 2.0 * d * d * k_zp + 2.0 * f12);
+    out('K', 0i32, 96usize, 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l);
     out(
         'K',
         0i32,
@@ -5380,17 +5542,17 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         99usize,
         2.0 * delta1 * f22 * l / (a * r0) - 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12,
     );
-    out('K', 0i32, 100usize, 2.0 * f12);
+    out('K', 0i32, 100usize, 2.0 * f12 + 2.0 * k_xl * l * l);
     out('K', 0i32, 118usize, 2.0 * f33 * lambda1);
     out('K', 0i32, 120usize, 2.0 * k_ax);
     out('K', 0i32, 121usize, 2.0 * f33 * lambda1);
     out('K', 0i32, 122usize, -2.0 * f33 * l * lambda1);
-    out('K', 0i32, 138usize, a1 * h_sp * k_x / a - 2.0 * k_xp);
-    out('K', 0i32, 141usize, a1 * h_sp * k_x / a - 2.0 * k_xp);
-    out('K', 0i32, 144usize, 2.0 * a1 * h_sp * k_x / a + 2.0 * k_x);
+    out('K', 0i32, 138usize, -2.0 * k_xp);
+    out('K', 0i32, 141usize, -2.0 * k_xp);
+    out('K', 0i32, 144usize, 2.0 * k_x);
     out('K', 0i32, 156usize, -2.0 * k_x);
     out('K', 0i32, 157usize, -2.0 * b0 * k_x - k_x * l_car);
-    out('K', 0i32, 159usize, -2.0 * h * k_x);
+    out('K', 0i32, 159usize, -2.0 * h * k_x - 2.0 * h_sp * k_x);
     out('K', 0i32, 161usize, -2.0 * k_xp * l);
     out('K', 0i32, 162usize, -2.0 * d * d * k_zp);
     out('K', 0i32, 164usize, 2.0 * k_xp * l);
@@ -5409,9 +5571,12 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         'K',
         0i32,
         216usize,
-        a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp,
+        a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + k_xl
+            + 2.0 * k_xp,
     );
-    out('K', 0i32, 217usize, -2.0 * f11);
+    out('K', 0i32, 217usize, -2.0 * f11 - k_xl * l);
+    out('K', 0i32, 219usize, -k_xl);
+    out('K', 0i32, 220usize, -k_xl * l);
     out(
         'K',
         0i32,
@@ -5425,14 +5590,16 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         a1 * l * w_app / a - 2.0 * delta1 * f12 * l / (a * r0) + delta1 * l * w_app / a
             - 2.0 * f11,
     );
-    out('K', 0i32, 224usize, -2.0 * f11);
+    out('K', 0i32, 224usize, -2.0 * f11 - 2.0 * k_xl * l);
     out(
         'K',
         0i32,
         239usize,
-        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0 - k_xl * l,
     );
-    out('K', 0i32, 240usize, 2.0 * d * d * k_zp + 2.0 * f12);
+    out('K', 0i32, 240usize, 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l);
+    out('K', 0i32, 242usize, k_xl * l);
+    out('K', 0i32, 243usize, -k_theta_l + k_xl * l * l);
     out(
         'K',
         0i32,
@@ -5445,18 +5612,21 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         246usize,
         -2.0 * delta1 * f22 * l / (a * r0) + 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12,
     );
-    out('K', 0i32, 247usize, 2.0 * f12);
+    out('K', 0i32, 247usize, 2.0 * f12 + 2.0 * k_xl * l * l);
     out('K', 0i32, 262usize, 2.0 * f33 * lambda1);
     out('K', 0i32, 264usize, 2.0 * k_ax);
     out('K', 0i32, 268usize, 2.0 * f33 * lambda1);
     out('K', 0i32, 269usize, 2.0 * f33 * l * lambda1);
+    out('K', 0i32, 285usize, -k_xl);
+    out('K', 0i32, 286usize, k_xl * l);
     out(
         'K',
         0i32,
         288usize,
-        a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp,
+        a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + k_xl
+            + 2.0 * k_xp,
     );
-    out('K', 0i32, 289usize, -2.0 * f11);
+    out('K', 0i32, 289usize, -2.0 * f11 + k_xl * l);
     out(
         'K',
         0i32,
@@ -5470,14 +5640,16 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         -a1 * l * w_app / a + 2.0 * delta1 * f12 * l / (a * r0) - delta1 * l * w_app / a
             - 2.0 * f11,
     );
-    out('K', 0i32, 293usize, -2.0 * f11);
+    out('K', 0i32, 293usize, -2.0 * f11 + 2.0 * k_xl * l);
+    out('K', 0i32, 308usize, -k_xl * l);
+    out('K', 0i32, 309usize, -k_theta_l + k_xl * l * l);
     out(
         'K',
         0i32,
         311usize,
-        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0 + k_xl * l,
     );
-    out('K', 0i32, 312usize, 2.0 * d * d * k_zp + 2.0 * f12);
+    out('K', 0i32, 312usize, 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l);
     out(
         'K',
         0i32,
@@ -5490,17 +5662,17 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         315usize,
         2.0 * delta1 * f22 * l / (a * r0) - 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12,
     );
-    out('K', 0i32, 316usize, 2.0 * f12);
+    out('K', 0i32, 316usize, 2.0 * f12 + 2.0 * k_xl * l * l);
     out('K', 0i32, 334usize, 2.0 * f33 * lambda1);
     out('K', 0i32, 336usize, 2.0 * k_ax);
     out('K', 0i32, 337usize, 2.0 * f33 * lambda1);
     out('K', 0i32, 338usize, -2.0 * f33 * l * lambda1);
-    out('K', 0i32, 354usize, a1 * h_sp * k_x / a - 2.0 * k_xp);
-    out('K', 0i32, 357usize, a1 * h_sp * k_x / a - 2.0 * k_xp);
-    out('K', 0i32, 360usize, 2.0 * a1 * h_sp * k_x / a + 2.0 * k_x);
+    out('K', 0i32, 354usize, -2.0 * k_xp);
+    out('K', 0i32, 357usize, -2.0 * k_xp);
+    out('K', 0i32, 360usize, 2.0 * k_x);
     out('K', 0i32, 363usize, -2.0 * k_x);
     out('K', 0i32, 364usize, 2.0 * b0 * k_x + k_x * l_car);
-    out('K', 0i32, 367usize, -2.0 * h * k_x);
+    out('K', 0i32, 367usize, -2.0 * h * k_x - 2.0 * h_sp * k_x);
     out('K', 0i32, 377usize, -2.0 * k_xp * l);
     out('K', 0i32, 378usize, -2.0 * d * d * k_zp);
     out('K', 0i32, 380usize, 2.0 * k_xp * l);
@@ -5515,55 +5687,15 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
     out('K', 0i32, 408usize, k_psi_cp + k_theta_w);
     out('K', 0i32, 410usize, -k_psi_cp);
     out('K', 0i32, 411usize, -k_psi_cp);
-    out('K', 0i32, 414usize, -a1 * h_sp * k_x / a);
-    out('K', 0i32, 417usize, -a1 * h_sp * k_x / a);
-    out('K', 0i32, 420usize, -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x);
-    out('K', 0i32, 423usize, -a1 * h_sp * k_x / a);
-    out('K', 0i32, 426usize, -a1 * h_sp * k_x / a);
-    out('K', 0i32, 429usize, -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x);
+    out('K', 0i32, 420usize, -2.0 * k_x);
+    out('K', 0i32, 429usize, -2.0 * k_x);
     out('K', 0i32, 432usize, 4.0 * k_x);
-    out('K', 0i32, 435usize, 2.0 * h * k_x);
-    out('K', 0i32, 436usize, 2.0 * h * k_x);
-    out(
-        'K',
-        0i32,
-        437usize,
-        -a1 * b0 * h_sp * k_x / a - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
-    );
-    out(
-        'K',
-        0i32,
-        440usize,
-        -a1 * b0 * h_sp * k_x / a - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
-    );
-    out(
-        'K',
-        0i32,
-        443usize,
-        -2.0 * a1 * b0 * h_sp * k_x / a - a1 * h_sp * k_x * l_car / a - 2.0 * b0 * k_x
-            - k_x * l_car,
-    );
+    out('K', 0i32, 435usize, 2.0 * h * k_x + 2.0 * h_sp * k_x);
+    out('K', 0i32, 436usize, 2.0 * h * k_x + 2.0 * h_sp * k_x);
+    out('K', 0i32, 443usize, -2.0 * b0 * k_x - k_x * l_car);
     out('K', 0i32, 444usize, -k_psi_cp);
     out('K', 0i32, 445usize, -k_psi_cp);
-    out(
-        'K',
-        0i32,
-        446usize,
-        a1 * b0 * h_sp * k_x / a + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
-    );
-    out(
-        'K',
-        0i32,
-        449usize,
-        a1 * b0 * h_sp * k_x / a + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
-    );
-    out(
-        'K',
-        0i32,
-        452usize,
-        2.0 * a1 * b0 * h_sp * k_x / a + a1 * h_sp * k_x * l_car / a + 2.0 * b0 * k_x
-            + k_x * l_car,
-    );
+    out('K', 0i32, 452usize, 2.0 * b0 * k_x + k_x * l_car);
     out('K', 0i32, 453usize, -k_psi_cp);
     out('K', 0i32, 454usize, -k_psi_cp);
     out(
@@ -5573,69 +5705,71 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         4.0 * b0 * k_x * l_car + 4.0 * b0 * b0 * k_x + 2.0 * k_psi_cp
             + k_x * l_car * l_car,
     );
-    out('K', 0i32, 458usize, 2.0 * b0 * h * k_x + h * k_x * l_car);
-    out('K', 0i32, 459usize, -2.0 * b0 * h * k_x - h * k_x * l_car);
+    out(
+        'K',
+        0i32,
+        458usize,
+        2.0 * b0 * h * k_x + 2.0 * b0 * h_sp * k_x + h * k_x * l_car + h_sp * k_x * l_car,
+    );
+    out(
+        'K',
+        0i32,
+        459usize,
+        -2.0 * b0 * h * k_x - 2.0 * b0 * h_sp * k_x - h * k_x * l_car
+            - h_sp * k_x * l_car,
+    );
     out('K', 0i32, 467usize, k_psi_cp);
     out('K', 0i32, 468usize, k_psi_cp);
     out('K', 0i32, 476usize, -k_psi_cp);
     out('K', 0i32, 477usize, -k_psi_cp);
     out('K', 0i32, 480usize, 4.0 * k_flex + 2.0 * k_psi_cp);
-    out(
-        'K',
-        0i32,
-        483usize,
-        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
-    );
-    out(
-        'K',
-        0i32,
-        486usize,
-        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
-    );
+    out('K', 0i32, 483usize, -a1 * d * d * k_y / a - a1 * k_sp / a);
+    out('K', 0i32, 486usize, -a1 * d * d * k_y / a - a1 * k_sp / a);
     out(
         'K',
         0i32,
         489usize,
-        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a - 2.0 * a1 * k_sp / a
-            - 2.0 * h * k_x,
+        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * k_sp / a - 2.0 * h * k_x
+            - 2.0 * h_sp * k_x,
     );
-    out('K', 0i32, 501usize, 2.0 * h * k_x);
-    out('K', 0i32, 502usize, 2.0 * b0 * h * k_x + h * k_x * l_car);
+    out('K', 0i32, 501usize, 2.0 * h * k_x + 2.0 * h_sp * k_x);
+    out(
+        'K',
+        0i32,
+        502usize,
+        2.0 * b0 * h * k_x + 2.0 * b0 * h_sp * k_x + h * k_x * l_car + h_sp * k_x * l_car,
+    );
     out(
         'K',
         0i32,
         504usize,
-        2.0 * d * d * k_y - (1.0 / 2.0) * g * h_cg * m_c + 2.0 * h * h * k_x + 2.0 * k_sp
-            + k_tor,
+        2.0 * d * d * k_y - (1.0 / 2.0) * g * h_cg * m_c + 4.0 * h * h_sp * k_x
+            + 2.0 * h * h * k_x + 2.0 * h_sp * h_sp * k_x + 2.0 * k_sp + k_tor,
     );
     out('K', 0i32, 505usize, -k_tor);
-    out(
-        'K',
-        0i32,
-        515usize,
-        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
-    );
-    out(
-        'K',
-        0i32,
-        518usize,
-        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
-    );
+    out('K', 0i32, 515usize, -a1 * d * d * k_y / a - a1 * k_sp / a);
+    out('K', 0i32, 518usize, -a1 * d * d * k_y / a - a1 * k_sp / a);
     out(
         'K',
         0i32,
         521usize,
-        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a - 2.0 * a1 * k_sp / a
-            - 2.0 * h * k_x,
+        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * k_sp / a - 2.0 * h * k_x
+            - 2.0 * h_sp * k_x,
     );
-    out('K', 0i32, 524usize, 2.0 * h * k_x);
-    out('K', 0i32, 525usize, -2.0 * b0 * h * k_x - h * k_x * l_car);
+    out('K', 0i32, 524usize, 2.0 * h * k_x + 2.0 * h_sp * k_x);
+    out(
+        'K',
+        0i32,
+        525usize,
+        -2.0 * b0 * h * k_x - 2.0 * b0 * h_sp * k_x - h * k_x * l_car
+            - h_sp * k_x * l_car,
+    );
     out('K', 0i32, 527usize, -k_tor);
     out(
         'K',
         0i32,
         528usize,
-        2.0 * d * d * k_y - (1.0 / 2.0) * g * h_cg * m_c + 2.0 * h * h * k_x + 2.0 * k_sp
-            + k_tor,
+        2.0 * d * d * k_y - (1.0 / 2.0) * g * h_cg * m_c + 4.0 * h * h_sp * k_x
+            + 2.0 * h * h * k_x + 2.0 * h_sp * h_sp * k_x + 2.0 * k_sp + k_tor,
     );
 }

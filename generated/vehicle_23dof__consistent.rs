@@ -286,6 +286,30 @@ pub const PARAMETERS: &[crate::model::Parameter] = &[
         description: "centre-plate yaw damping",
     },
     crate::model::Parameter {
+        name: "k_xl",
+        symbol: "k_XL",
+        unit: "lb/ft",
+        dim: [1i32, -1i32, 0i32],
+        rad: 0i32,
+        description: "wheelset interconnection shear stiffness",
+    },
+    crate::model::Parameter {
+        name: "k_theta_l",
+        symbol: "k_θL",
+        unit: "lb*ft/rad",
+        dim: [1i32, 1i32, 0i32],
+        rad: -1i32,
+        description: "wheelset interconnection bending stiffness",
+    },
+    crate::model::Parameter {
+        name: "d_theta_l",
+        symbol: "D_θL",
+        unit: "lb*ft*s/rad",
+        dim: [1i32, 1i32, 1i32],
+        rad: -1i32,
+        description: "wheelset interconnection bending damping",
+    },
+    crate::model::Parameter {
         name: "m_c",
         symbol: "m_C",
         unit: "slug",
@@ -546,6 +570,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
             },
             crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
+            },
+            crate::model::SetValue {
                 value: 1102.0,
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
             },
@@ -747,6 +783,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
             crate::model::SetValue {
                 value: 13733.0,
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
             },
             crate::model::SetValue {
                 value: 6282.0,
@@ -952,6 +1000,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
             },
             crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
+            },
+            crate::model::SetValue {
                 value: 6282.0,
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
             },
@@ -1153,6 +1213,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
             crate::model::SetValue {
                 value: 2409.0,
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
             },
             crate::model::SetValue {
                 value: 1102.0,
@@ -1358,6 +1430,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
             },
             crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
+            },
+            crate::model::SetValue {
                 value: 6282.0,
                 source: "Table 5.1, pp. 124-126: L & N 80 ton open hopper car, loaded, new wheels",
             },
@@ -1559,6 +1643,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
             crate::model::SetValue {
                 value: 3756.0,
                 source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, empty, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
             },
             crate::model::SetValue {
                 value: 1718.0,
@@ -1764,6 +1860,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
                 source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
             },
             crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
+            },
+            crate::model::SetValue {
                 value: 6358.0,
                 source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
             },
@@ -1967,6 +2075,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
                 source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
             },
             crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
+            },
+            crate::model::SetValue {
                 value: 6358.0,
                 source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
             },
@@ -2168,6 +2288,18 @@ pub const SETS: &[crate::model::ParamSet] = &[
             crate::model::SetValue {
                 value: 13898.0,
                 source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
             },
             crate::model::SetValue {
                 value: 6358.0,
@@ -2836,7 +2968,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 0usize,
             col: 0usize,
-            text: "2 f11/V + a1^2 d^2 D_Y/(2 a^2) + a1^2 D_SP/(2 a^2) + a1^2 D_X h_SP^2/(2 a^2) + 2 D_XP",
+            text: "2 f11/V + a1^2 d^2 D_Y/(2 a^2) + a1^2 D_SP/(2 a^2) + 2 D_XP",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2848,13 +2980,13 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 0usize,
             col: 3usize,
-            text: "a1^2 d^2 D_Y/(2 a^2) + a1^2 D_SP/(2 a^2) + a1^2 D_X h_SP^2/(2 a^2)",
+            text: "a1^2 d^2 D_Y/(2 a^2) + a1^2 D_SP/(2 a^2)",
         },
         crate::model::Element {
             matrix: 'C',
             row: 0usize,
             col: 6usize,
-            text: "2 f11/V + a1^2 d^2 D_Y/a^2 + a1^2 D_SP/a^2 + a1^2 D_X h_SP^2/a^2 + a1 D_X h_SP/a",
+            text: "2 f11/V + a1^2 d^2 D_Y/a^2 + a1^2 D_SP/a^2",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2871,20 +3003,8 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         crate::model::Element {
             matrix: 'C',
             row: 0usize,
-            col: 18usize,
-            text: "-a1 D_X h_SP/a",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 0usize,
-            col: 19usize,
-            text: "-a1 b0 D_X h_SP/a - a1 D_X h_SP L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 0usize,
             col: 21usize,
-            text: "-a1 d^2 D_Y/a - a1 D_SP/a - a1 D_X h h_SP/a",
+            text: "-a1 d^2 D_Y/a - a1 D_SP/a",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2896,13 +3016,19 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 1usize,
             col: 1usize,
-            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP",
+            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP + D_θL",
         },
         crate::model::Element {
             matrix: 'C',
             row: 1usize,
             col: 2usize,
             text: "a f33 r0/V",
+        },
+        crate::model::Element {
+            matrix: 'C',
+            row: 1usize,
+            col: 4usize,
+            text: "-D_θL",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2950,13 +3076,13 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 3usize,
             col: 0usize,
-            text: "a1^2 d^2 D_Y/(2 a^2) + a1^2 D_SP/(2 a^2) + a1^2 D_X h_SP^2/(2 a^2)",
+            text: "a1^2 d^2 D_Y/(2 a^2) + a1^2 D_SP/(2 a^2)",
         },
         crate::model::Element {
             matrix: 'C',
             row: 3usize,
             col: 3usize,
-            text: "2 f11/V + a1^2 d^2 D_Y/(2 a^2) + a1^2 D_SP/(2 a^2) + a1^2 D_X h_SP^2/(2 a^2) + 2 D_XP",
+            text: "2 f11/V + a1^2 d^2 D_Y/(2 a^2) + a1^2 D_SP/(2 a^2) + 2 D_XP",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2968,7 +3094,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 3usize,
             col: 6usize,
-            text: "2 f11/V + a1^2 d^2 D_Y/a^2 + a1^2 D_SP/a^2 + a1^2 D_X h_SP^2/a^2 + a1 D_X h_SP/a",
+            text: "2 f11/V + a1^2 d^2 D_Y/a^2 + a1^2 D_SP/a^2",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2985,20 +3111,14 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         crate::model::Element {
             matrix: 'C',
             row: 3usize,
-            col: 18usize,
-            text: "-a1 D_X h_SP/a",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 3usize,
-            col: 19usize,
-            text: "-a1 b0 D_X h_SP/a - a1 D_X h_SP L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 3usize,
             col: 21usize,
-            text: "-a1 d^2 D_Y/a - a1 D_SP/a - a1 D_X h h_SP/a",
+            text: "-a1 d^2 D_Y/a - a1 D_SP/a",
+        },
+        crate::model::Element {
+            matrix: 'C',
+            row: 4usize,
+            col: 1usize,
+            text: "-D_θL",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3010,7 +3130,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 4usize,
             col: 4usize,
-            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP",
+            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP + D_θL",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3064,7 +3184,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 6usize,
             col: 0usize,
-            text: "2 f11/V + a1^2 d^2 D_Y/a^2 + a1^2 D_SP/a^2 + a1^2 D_X h_SP^2/a^2 + a1 D_X h_SP/a",
+            text: "2 f11/V + a1^2 d^2 D_Y/a^2 + a1^2 D_SP/a^2",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3076,7 +3196,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 6usize,
             col: 3usize,
-            text: "2 f11/V + a1^2 d^2 D_Y/a^2 + a1^2 D_SP/a^2 + a1^2 D_X h_SP^2/a^2 + a1 D_X h_SP/a",
+            text: "2 f11/V + a1^2 d^2 D_Y/a^2 + a1^2 D_SP/a^2",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3088,7 +3208,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 6usize,
             col: 6usize,
-            text: "4 f11/V + 2 a1^2 d^2 D_Y/a^2 + 2 a1^2 D_SP/a^2 + 2 a1^2 D_X h_SP^2/a^2 + 4 a1 D_X h_SP/a + 2 D_X",
+            text: "4 f11/V + 2 a1^2 d^2 D_Y/a^2 + 2 a1^2 D_SP/a^2 + 2 D_X",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3106,19 +3226,19 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 6usize,
             col: 18usize,
-            text: "-2 a1 D_X h_SP/a - 2 D_X",
+            text: "-2 D_X",
         },
         crate::model::Element {
             matrix: 'C',
             row: 6usize,
             col: 19usize,
-            text: "-2 a1 b0 D_X h_SP/a - a1 D_X h_SP L/a - 2 b0 D_X - D_X L",
+            text: "-2 b0 D_X - D_X L",
         },
         crate::model::Element {
             matrix: 'C',
             row: 6usize,
             col: 21usize,
-            text: "-2 a1 d^2 D_Y/a - 2 a1 D_SP/a - 2 a1 D_X h h_SP/a - 2 D_X h",
+            text: "-2 a1 d^2 D_Y/a - 2 a1 D_SP/a - 2 D_X h - 2 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3256,7 +3376,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 9usize,
             col: 9usize,
-            text: "2 f11/V + a1^2 d^2 D_Y/(2 a^2) + a1^2 D_SP/(2 a^2) + a1^2 D_X h_SP^2/(2 a^2) + 2 D_XP",
+            text: "2 f11/V + a1^2 d^2 D_Y/(2 a^2) + a1^2 D_SP/(2 a^2) + 2 D_XP",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3268,13 +3388,13 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 9usize,
             col: 12usize,
-            text: "a1^2 d^2 D_Y/(2 a^2) + a1^2 D_SP/(2 a^2) + a1^2 D_X h_SP^2/(2 a^2)",
+            text: "a1^2 d^2 D_Y/(2 a^2) + a1^2 D_SP/(2 a^2)",
         },
         crate::model::Element {
             matrix: 'C',
             row: 9usize,
             col: 15usize,
-            text: "2 f11/V + a1^2 d^2 D_Y/a^2 + a1^2 D_SP/a^2 + a1^2 D_X h_SP^2/a^2 + a1 D_X h_SP/a",
+            text: "2 f11/V + a1^2 d^2 D_Y/a^2 + a1^2 D_SP/a^2",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3291,20 +3411,8 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         crate::model::Element {
             matrix: 'C',
             row: 9usize,
-            col: 18usize,
-            text: "-a1 D_X h_SP/a",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 9usize,
-            col: 19usize,
-            text: "a1 b0 D_X h_SP/a + a1 D_X h_SP L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 9usize,
             col: 22usize,
-            text: "-a1 d^2 D_Y/a - a1 D_SP/a - a1 D_X h h_SP/a",
+            text: "-a1 d^2 D_Y/a - a1 D_SP/a",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3316,13 +3424,19 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 10usize,
             col: 10usize,
-            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP",
+            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP + D_θL",
         },
         crate::model::Element {
             matrix: 'C',
             row: 10usize,
             col: 11usize,
             text: "a f33 r0/V",
+        },
+        crate::model::Element {
+            matrix: 'C',
+            row: 10usize,
+            col: 13usize,
+            text: "-D_θL",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3370,13 +3484,13 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 12usize,
             col: 9usize,
-            text: "a1^2 d^2 D_Y/(2 a^2) + a1^2 D_SP/(2 a^2) + a1^2 D_X h_SP^2/(2 a^2)",
+            text: "a1^2 d^2 D_Y/(2 a^2) + a1^2 D_SP/(2 a^2)",
         },
         crate::model::Element {
             matrix: 'C',
             row: 12usize,
             col: 12usize,
-            text: "2 f11/V + a1^2 d^2 D_Y/(2 a^2) + a1^2 D_SP/(2 a^2) + a1^2 D_X h_SP^2/(2 a^2) + 2 D_XP",
+            text: "2 f11/V + a1^2 d^2 D_Y/(2 a^2) + a1^2 D_SP/(2 a^2) + 2 D_XP",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3388,7 +3502,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 12usize,
             col: 15usize,
-            text: "2 f11/V + a1^2 d^2 D_Y/a^2 + a1^2 D_SP/a^2 + a1^2 D_X h_SP^2/a^2 + a1 D_X h_SP/a",
+            text: "2 f11/V + a1^2 d^2 D_Y/a^2 + a1^2 D_SP/a^2",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3405,20 +3519,14 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         crate::model::Element {
             matrix: 'C',
             row: 12usize,
-            col: 18usize,
-            text: "-a1 D_X h_SP/a",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 12usize,
-            col: 19usize,
-            text: "a1 b0 D_X h_SP/a + a1 D_X h_SP L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 12usize,
             col: 22usize,
-            text: "-a1 d^2 D_Y/a - a1 D_SP/a - a1 D_X h h_SP/a",
+            text: "-a1 d^2 D_Y/a - a1 D_SP/a",
+        },
+        crate::model::Element {
+            matrix: 'C',
+            row: 13usize,
+            col: 10usize,
+            text: "-D_θL",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3430,7 +3538,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 13usize,
             col: 13usize,
-            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP",
+            text: "2 a^2 f33/V + 2 f22/V + 2 d^2 D_ZP + D_θL",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3484,7 +3592,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 15usize,
             col: 9usize,
-            text: "2 f11/V + a1^2 d^2 D_Y/a^2 + a1^2 D_SP/a^2 + a1^2 D_X h_SP^2/a^2 + a1 D_X h_SP/a",
+            text: "2 f11/V + a1^2 d^2 D_Y/a^2 + a1^2 D_SP/a^2",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3496,7 +3604,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 15usize,
             col: 12usize,
-            text: "2 f11/V + a1^2 d^2 D_Y/a^2 + a1^2 D_SP/a^2 + a1^2 D_X h_SP^2/a^2 + a1 D_X h_SP/a",
+            text: "2 f11/V + a1^2 d^2 D_Y/a^2 + a1^2 D_SP/a^2",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3508,7 +3616,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 15usize,
             col: 15usize,
-            text: "4 f11/V + 2 a1^2 d^2 D_Y/a^2 + 2 a1^2 D_SP/a^2 + 2 a1^2 D_X h_SP^2/a^2 + 4 a1 D_X h_SP/a + 2 D_X",
+            text: "4 f11/V + 2 a1^2 d^2 D_Y/a^2 + 2 a1^2 D_SP/a^2 + 2 D_X",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3526,19 +3634,19 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 15usize,
             col: 18usize,
-            text: "-2 a1 D_X h_SP/a - 2 D_X",
+            text: "-2 D_X",
         },
         crate::model::Element {
             matrix: 'C',
             row: 15usize,
             col: 19usize,
-            text: "2 a1 b0 D_X h_SP/a + a1 D_X h_SP L/a + 2 b0 D_X + D_X L",
+            text: "2 b0 D_X + D_X L",
         },
         crate::model::Element {
             matrix: 'C',
             row: 15usize,
             col: 22usize,
-            text: "-2 a1 d^2 D_Y/a - 2 a1 D_SP/a - 2 a1 D_X h h_SP/a - 2 D_X h",
+            text: "-2 a1 d^2 D_Y/a - 2 a1 D_SP/a - 2 D_X h - 2 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3675,38 +3783,14 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         crate::model::Element {
             matrix: 'C',
             row: 18usize,
-            col: 0usize,
-            text: "-a1 D_X h_SP/a",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 18usize,
-            col: 3usize,
-            text: "-a1 D_X h_SP/a",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 18usize,
             col: 6usize,
-            text: "-2 a1 D_X h_SP/a - 2 D_X",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 18usize,
-            col: 9usize,
-            text: "-a1 D_X h_SP/a",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 18usize,
-            col: 12usize,
-            text: "-a1 D_X h_SP/a",
+            text: "-2 D_X",
         },
         crate::model::Element {
             matrix: 'C',
             row: 18usize,
             col: 15usize,
-            text: "-2 a1 D_X h_SP/a - 2 D_X",
+            text: "-2 D_X",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3718,31 +3802,19 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 18usize,
             col: 21usize,
-            text: "2 D_X h",
+            text: "2 D_X h + 2 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 18usize,
             col: 22usize,
-            text: "2 D_X h",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 19usize,
-            col: 0usize,
-            text: "-a1 b0 D_X h_SP/a - a1 D_X h_SP L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 19usize,
-            col: 3usize,
-            text: "-a1 b0 D_X h_SP/a - a1 D_X h_SP L/(2 a)",
+            text: "2 D_X h + 2 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 19usize,
             col: 6usize,
-            text: "-2 a1 b0 D_X h_SP/a - a1 D_X h_SP L/a - 2 b0 D_X - D_X L",
+            text: "-2 b0 D_X - D_X L",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3759,20 +3831,8 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         crate::model::Element {
             matrix: 'C',
             row: 19usize,
-            col: 9usize,
-            text: "a1 b0 D_X h_SP/a + a1 D_X h_SP L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 19usize,
-            col: 12usize,
-            text: "a1 b0 D_X h_SP/a + a1 D_X h_SP L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'C',
-            row: 19usize,
             col: 15usize,
-            text: "2 a1 b0 D_X h_SP/a + a1 D_X h_SP L/a + 2 b0 D_X + D_X L",
+            text: "2 b0 D_X + D_X L",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3796,13 +3856,13 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 19usize,
             col: 21usize,
-            text: "2 b0 D_X h + D_X h L",
+            text: "2 b0 D_X h + 2 b0 D_X h_SP + D_X h L + D_X h_SP L",
         },
         crate::model::Element {
             matrix: 'C',
             row: 19usize,
             col: 22usize,
-            text: "-2 b0 D_X h - D_X h L",
+            text: "-2 b0 D_X h - 2 b0 D_X h_SP - D_X h L - D_X h_SP L",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3838,37 +3898,37 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 21usize,
             col: 0usize,
-            text: "-a1 d^2 D_Y/a - a1 D_SP/a - a1 D_X h h_SP/a",
+            text: "-a1 d^2 D_Y/a - a1 D_SP/a",
         },
         crate::model::Element {
             matrix: 'C',
             row: 21usize,
             col: 3usize,
-            text: "-a1 d^2 D_Y/a - a1 D_SP/a - a1 D_X h h_SP/a",
+            text: "-a1 d^2 D_Y/a - a1 D_SP/a",
         },
         crate::model::Element {
             matrix: 'C',
             row: 21usize,
             col: 6usize,
-            text: "-2 a1 d^2 D_Y/a - 2 a1 D_SP/a - 2 a1 D_X h h_SP/a - 2 D_X h",
+            text: "-2 a1 d^2 D_Y/a - 2 a1 D_SP/a - 2 D_X h - 2 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 21usize,
             col: 18usize,
-            text: "2 D_X h",
+            text: "2 D_X h + 2 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 21usize,
             col: 19usize,
-            text: "2 b0 D_X h + D_X h L",
+            text: "2 b0 D_X h + 2 b0 D_X h_SP + D_X h L + D_X h_SP L",
         },
         crate::model::Element {
             matrix: 'C',
             row: 21usize,
             col: 21usize,
-            text: "2 d^2 D_Y + 2 D_SP + D_TOR + 2 D_X h^2",
+            text: "2 d^2 D_Y + 2 D_SP + D_TOR + 4 D_X h h_SP + 2 D_X h^2 + 2 D_X h_SP^2",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3880,31 +3940,31 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 22usize,
             col: 9usize,
-            text: "-a1 d^2 D_Y/a - a1 D_SP/a - a1 D_X h h_SP/a",
+            text: "-a1 d^2 D_Y/a - a1 D_SP/a",
         },
         crate::model::Element {
             matrix: 'C',
             row: 22usize,
             col: 12usize,
-            text: "-a1 d^2 D_Y/a - a1 D_SP/a - a1 D_X h h_SP/a",
+            text: "-a1 d^2 D_Y/a - a1 D_SP/a",
         },
         crate::model::Element {
             matrix: 'C',
             row: 22usize,
             col: 15usize,
-            text: "-2 a1 d^2 D_Y/a - 2 a1 D_SP/a - 2 a1 D_X h h_SP/a - 2 D_X h",
+            text: "-2 a1 d^2 D_Y/a - 2 a1 D_SP/a - 2 D_X h - 2 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 22usize,
             col: 18usize,
-            text: "2 D_X h",
+            text: "2 D_X h + 2 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 22usize,
             col: 19usize,
-            text: "-2 b0 D_X h - D_X h L",
+            text: "-2 b0 D_X h - 2 b0 D_X h_SP - D_X h L - D_X h_SP L",
         },
         crate::model::Element {
             matrix: 'C',
@@ -3916,31 +3976,37 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 22usize,
             col: 22usize,
-            text: "2 d^2 D_Y + 2 D_SP + D_TOR + 2 D_X h^2",
+            text: "2 d^2 D_Y + 2 D_SP + D_TOR + 4 D_X h h_SP + 2 D_X h^2 + 2 D_X h_SP^2",
         },
         crate::model::Element {
             matrix: 'K',
             row: 0usize,
             col: 0usize,
-            text: "a1^2 d^2 k_Y/(2 a^2) + a1^2 h_SP^2 k_X/(2 a^2) + a1^2 k_SP/(2 a^2) + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + 2 k_XP",
+            text: "a1^2 d^2 k_Y/(2 a^2) + a1^2 k_SP/(2 a^2) + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + k_XL + 2 k_XP",
         },
         crate::model::Element {
             matrix: 'K',
             row: 0usize,
             col: 1usize,
-            text: "-2 f11",
+            text: "-2 f11 - k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 0usize,
             col: 3usize,
-            text: "a1^2 d^2 k_Y/(2 a^2) + a1^2 h_SP^2 k_X/(2 a^2) + a1^2 k_SP/(2 a^2)",
+            text: "a1^2 d^2 k_Y/(2 a^2) + a1^2 k_SP/(2 a^2) - k_XL",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 0usize,
+            col: 4usize,
+            text: "-k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 0usize,
             col: 6usize,
-            text: "a1^2 d^2 k_Y/a^2 + a1^2 h_SP^2 k_X/a^2 + a1^2 k_SP/a^2 + a1 h_SP k_X/a + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a",
+            text: "a1^2 d^2 k_Y/a^2 + a1^2 k_SP/a^2 + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a",
         },
         crate::model::Element {
             matrix: 'K',
@@ -3952,37 +4018,37 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 0usize,
             col: 8usize,
-            text: "-2 f11",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 0usize,
-            col: 18usize,
-            text: "-a1 h_SP k_X/a",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 0usize,
-            col: 19usize,
-            text: "-a1 b0 h_SP k_X/a - a1 h_SP k_X L/(2 a)",
+            text: "-2 f11 - 2 k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 0usize,
             col: 21usize,
-            text: "-a1 d^2 k_Y/a - a1 h h_SP k_X/a - a1 k_SP/a",
+            text: "-a1 d^2 k_Y/a - a1 k_SP/a",
         },
         crate::model::Element {
             matrix: 'K',
             row: 1usize,
             col: 0usize,
-            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0",
+            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0 - k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 1usize,
             col: 1usize,
-            text: "2 d^2 k_ZP + 2 f12",
+            text: "2 d^2 k_ZP + 2 f12 + k_θL + k_XL ℓ^2",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 1usize,
+            col: 3usize,
+            text: "k_XL ℓ",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 1usize,
+            col: 4usize,
+            text: "-k_θL + k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4000,7 +4066,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 1usize,
             col: 8usize,
-            text: "2 f12",
+            text: "2 f12 + 2 k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4030,25 +4096,31 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 3usize,
             col: 0usize,
-            text: "a1^2 d^2 k_Y/(2 a^2) + a1^2 h_SP^2 k_X/(2 a^2) + a1^2 k_SP/(2 a^2)",
+            text: "a1^2 d^2 k_Y/(2 a^2) + a1^2 k_SP/(2 a^2) - k_XL",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 3usize,
+            col: 1usize,
+            text: "k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 3usize,
             col: 3usize,
-            text: "a1^2 d^2 k_Y/(2 a^2) + a1^2 h_SP^2 k_X/(2 a^2) + a1^2 k_SP/(2 a^2) + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + 2 k_XP",
+            text: "a1^2 d^2 k_Y/(2 a^2) + a1^2 k_SP/(2 a^2) + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + k_XL + 2 k_XP",
         },
         crate::model::Element {
             matrix: 'K',
             row: 3usize,
             col: 4usize,
-            text: "-2 f11",
+            text: "-2 f11 + k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 3usize,
             col: 6usize,
-            text: "a1^2 d^2 k_Y/a^2 + a1^2 h_SP^2 k_X/a^2 + a1^2 k_SP/a^2 + a1 h_SP k_X/a + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a",
+            text: "a1^2 d^2 k_Y/a^2 + a1^2 k_SP/a^2 + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4060,37 +4132,37 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 3usize,
             col: 8usize,
-            text: "-2 f11",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 3usize,
-            col: 18usize,
-            text: "-a1 h_SP k_X/a",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 3usize,
-            col: 19usize,
-            text: "-a1 b0 h_SP k_X/a - a1 h_SP k_X L/(2 a)",
+            text: "-2 f11 + 2 k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 3usize,
             col: 21usize,
-            text: "-a1 d^2 k_Y/a - a1 h h_SP k_X/a - a1 k_SP/a",
+            text: "-a1 d^2 k_Y/a - a1 k_SP/a",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 4usize,
+            col: 0usize,
+            text: "-k_XL ℓ",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 4usize,
+            col: 1usize,
+            text: "-k_θL + k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
             row: 4usize,
             col: 3usize,
-            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0",
+            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0 + k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 4usize,
             col: 4usize,
-            text: "2 d^2 k_ZP + 2 f12",
+            text: "2 d^2 k_ZP + 2 f12 + k_θL + k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4108,7 +4180,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 4usize,
             col: 8usize,
-            text: "2 f12",
+            text: "2 f12 + 2 k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4138,7 +4210,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 6usize,
             col: 0usize,
-            text: "a1^2 d^2 k_Y/a^2 + a1^2 h_SP^2 k_X/a^2 + a1^2 k_SP/a^2 + a1 h_SP k_X/a + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a",
+            text: "a1^2 d^2 k_Y/a^2 + a1^2 k_SP/a^2 + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4150,7 +4222,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 6usize,
             col: 3usize,
-            text: "a1^2 d^2 k_Y/a^2 + a1^2 h_SP^2 k_X/a^2 + a1^2 k_SP/a^2 + a1 h_SP k_X/a + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a",
+            text: "a1^2 d^2 k_Y/a^2 + a1^2 k_SP/a^2 + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4162,7 +4234,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 6usize,
             col: 6usize,
-            text: "2 a1^2 d^2 k_Y/a^2 + 2 a1^2 h_SP^2 k_X/a^2 + 2 a1^2 k_SP/a^2 + 4 a1 h_SP k_X/a + 2 a1 W_APP/a - 4 Δ1 f12/(a r0) + 2 Δ1 W_APP/a + 2 k_X",
+            text: "2 a1^2 d^2 k_Y/a^2 + 2 a1^2 k_SP/a^2 + 2 a1 W_APP/a - 4 Δ1 f12/(a r0) + 2 Δ1 W_APP/a + 2 k_X",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4180,19 +4252,19 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 6usize,
             col: 18usize,
-            text: "-2 a1 h_SP k_X/a - 2 k_X",
+            text: "-2 k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 6usize,
             col: 19usize,
-            text: "-2 a1 b0 h_SP k_X/a - a1 h_SP k_X L/a - 2 b0 k_X - k_X L",
+            text: "-2 b0 k_X - k_X L",
         },
         crate::model::Element {
             matrix: 'K',
             row: 6usize,
             col: 21usize,
-            text: "-2 a1 d^2 k_Y/a - 2 a1 h h_SP k_X/a - 2 a1 k_SP/a - 2 h k_X",
+            text: "-2 a1 d^2 k_Y/a - 2 a1 k_SP/a - 2 h k_X - 2 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4252,25 +4324,25 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 8usize,
             col: 0usize,
-            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0",
+            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0 - 2 k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 8usize,
             col: 1usize,
-            text: "2 f12",
+            text: "2 f12 + 2 k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
             row: 8usize,
             col: 3usize,
-            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0",
+            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0 + 2 k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 8usize,
             col: 4usize,
-            text: "2 f12",
+            text: "2 f12 + 2 k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4288,7 +4360,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 8usize,
             col: 8usize,
-            text: "4 f12 + k_ψCP + k_θW",
+            text: "4 f12 + k_ψCP + k_θW + 4 k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4306,25 +4378,31 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 9usize,
             col: 9usize,
-            text: "a1^2 d^2 k_Y/(2 a^2) + a1^2 h_SP^2 k_X/(2 a^2) + a1^2 k_SP/(2 a^2) + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + 2 k_XP",
+            text: "a1^2 d^2 k_Y/(2 a^2) + a1^2 k_SP/(2 a^2) + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + k_XL + 2 k_XP",
         },
         crate::model::Element {
             matrix: 'K',
             row: 9usize,
             col: 10usize,
-            text: "-2 f11",
+            text: "-2 f11 - k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 9usize,
             col: 12usize,
-            text: "a1^2 d^2 k_Y/(2 a^2) + a1^2 h_SP^2 k_X/(2 a^2) + a1^2 k_SP/(2 a^2)",
+            text: "a1^2 d^2 k_Y/(2 a^2) + a1^2 k_SP/(2 a^2) - k_XL",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 9usize,
+            col: 13usize,
+            text: "-k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 9usize,
             col: 15usize,
-            text: "a1^2 d^2 k_Y/a^2 + a1^2 h_SP^2 k_X/a^2 + a1^2 k_SP/a^2 + a1 h_SP k_X/a + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a",
+            text: "a1^2 d^2 k_Y/a^2 + a1^2 k_SP/a^2 + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4336,37 +4414,37 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 9usize,
             col: 17usize,
-            text: "-2 f11",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 9usize,
-            col: 18usize,
-            text: "-a1 h_SP k_X/a",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 9usize,
-            col: 19usize,
-            text: "a1 b0 h_SP k_X/a + a1 h_SP k_X L/(2 a)",
+            text: "-2 f11 - 2 k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 9usize,
             col: 22usize,
-            text: "-a1 d^2 k_Y/a - a1 h h_SP k_X/a - a1 k_SP/a",
+            text: "-a1 d^2 k_Y/a - a1 k_SP/a",
         },
         crate::model::Element {
             matrix: 'K',
             row: 10usize,
             col: 9usize,
-            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0",
+            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0 - k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 10usize,
             col: 10usize,
-            text: "2 d^2 k_ZP + 2 f12",
+            text: "2 d^2 k_ZP + 2 f12 + k_θL + k_XL ℓ^2",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 10usize,
+            col: 12usize,
+            text: "k_XL ℓ",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 10usize,
+            col: 13usize,
+            text: "-k_θL + k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4384,7 +4462,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 10usize,
             col: 17usize,
-            text: "2 f12",
+            text: "2 f12 + 2 k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4414,25 +4492,31 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 12usize,
             col: 9usize,
-            text: "a1^2 d^2 k_Y/(2 a^2) + a1^2 h_SP^2 k_X/(2 a^2) + a1^2 k_SP/(2 a^2)",
+            text: "a1^2 d^2 k_Y/(2 a^2) + a1^2 k_SP/(2 a^2) - k_XL",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 12usize,
+            col: 10usize,
+            text: "k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 12usize,
             col: 12usize,
-            text: "a1^2 d^2 k_Y/(2 a^2) + a1^2 h_SP^2 k_X/(2 a^2) + a1^2 k_SP/(2 a^2) + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + 2 k_XP",
+            text: "a1^2 d^2 k_Y/(2 a^2) + a1^2 k_SP/(2 a^2) + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a + k_XL + 2 k_XP",
         },
         crate::model::Element {
             matrix: 'K',
             row: 12usize,
             col: 13usize,
-            text: "-2 f11",
+            text: "-2 f11 + k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 12usize,
             col: 15usize,
-            text: "a1^2 d^2 k_Y/a^2 + a1^2 h_SP^2 k_X/a^2 + a1^2 k_SP/a^2 + a1 h_SP k_X/a + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a",
+            text: "a1^2 d^2 k_Y/a^2 + a1^2 k_SP/a^2 + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4444,37 +4528,37 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 12usize,
             col: 17usize,
-            text: "-2 f11",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 12usize,
-            col: 18usize,
-            text: "-a1 h_SP k_X/a",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 12usize,
-            col: 19usize,
-            text: "a1 b0 h_SP k_X/a + a1 h_SP k_X L/(2 a)",
+            text: "-2 f11 + 2 k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 12usize,
             col: 22usize,
-            text: "-a1 d^2 k_Y/a - a1 h h_SP k_X/a - a1 k_SP/a",
+            text: "-a1 d^2 k_Y/a - a1 k_SP/a",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 13usize,
+            col: 9usize,
+            text: "-k_XL ℓ",
+        },
+        crate::model::Element {
+            matrix: 'K',
+            row: 13usize,
+            col: 10usize,
+            text: "-k_θL + k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
             row: 13usize,
             col: 12usize,
-            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0",
+            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0 + k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 13usize,
             col: 13usize,
-            text: "2 d^2 k_ZP + 2 f12",
+            text: "2 d^2 k_ZP + 2 f12 + k_θL + k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4492,7 +4576,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 13usize,
             col: 17usize,
-            text: "2 f12",
+            text: "2 f12 + 2 k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4522,7 +4606,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 15usize,
             col: 9usize,
-            text: "a1^2 d^2 k_Y/a^2 + a1^2 h_SP^2 k_X/a^2 + a1^2 k_SP/a^2 + a1 h_SP k_X/a + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a",
+            text: "a1^2 d^2 k_Y/a^2 + a1^2 k_SP/a^2 + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4534,7 +4618,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 15usize,
             col: 12usize,
-            text: "a1^2 d^2 k_Y/a^2 + a1^2 h_SP^2 k_X/a^2 + a1^2 k_SP/a^2 + a1 h_SP k_X/a + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a",
+            text: "a1^2 d^2 k_Y/a^2 + a1^2 k_SP/a^2 + a1 W_APP/a - 2 Δ1 f12/(a r0) + Δ1 W_APP/a",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4546,7 +4630,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 15usize,
             col: 15usize,
-            text: "2 a1^2 d^2 k_Y/a^2 + 2 a1^2 h_SP^2 k_X/a^2 + 2 a1^2 k_SP/a^2 + 4 a1 h_SP k_X/a + 2 a1 W_APP/a - 4 Δ1 f12/(a r0) + 2 Δ1 W_APP/a + 2 k_X",
+            text: "2 a1^2 d^2 k_Y/a^2 + 2 a1^2 k_SP/a^2 + 2 a1 W_APP/a - 4 Δ1 f12/(a r0) + 2 Δ1 W_APP/a + 2 k_X",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4564,19 +4648,19 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 15usize,
             col: 18usize,
-            text: "-2 a1 h_SP k_X/a - 2 k_X",
+            text: "-2 k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 15usize,
             col: 19usize,
-            text: "2 a1 b0 h_SP k_X/a + a1 h_SP k_X L/a + 2 b0 k_X + k_X L",
+            text: "2 b0 k_X + k_X L",
         },
         crate::model::Element {
             matrix: 'K',
             row: 15usize,
             col: 22usize,
-            text: "-2 a1 d^2 k_Y/a - 2 a1 h h_SP k_X/a - 2 a1 k_SP/a - 2 h k_X",
+            text: "-2 a1 d^2 k_Y/a - 2 a1 k_SP/a - 2 h k_X - 2 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4636,25 +4720,25 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 17usize,
             col: 9usize,
-            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0",
+            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0 - 2 k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 17usize,
             col: 10usize,
-            text: "2 f12",
+            text: "2 f12 + 2 k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
             row: 17usize,
             col: 12usize,
-            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0",
+            text: "-2 Δ1 f22/(a r0) + 2 a f33 λ1/r0 + 2 k_XL ℓ",
         },
         crate::model::Element {
             matrix: 'K',
             row: 17usize,
             col: 13usize,
-            text: "2 f12",
+            text: "2 f12 + 2 k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4672,7 +4756,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 17usize,
             col: 17usize,
-            text: "4 f12 + k_ψCP + k_θW",
+            text: "4 f12 + k_ψCP + k_θW + 4 k_XL ℓ^2",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4689,38 +4773,14 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         crate::model::Element {
             matrix: 'K',
             row: 18usize,
-            col: 0usize,
-            text: "-a1 h_SP k_X/a",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 18usize,
-            col: 3usize,
-            text: "-a1 h_SP k_X/a",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 18usize,
             col: 6usize,
-            text: "-2 a1 h_SP k_X/a - 2 k_X",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 18usize,
-            col: 9usize,
-            text: "-a1 h_SP k_X/a",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 18usize,
-            col: 12usize,
-            text: "-a1 h_SP k_X/a",
+            text: "-2 k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 18usize,
             col: 15usize,
-            text: "-2 a1 h_SP k_X/a - 2 k_X",
+            text: "-2 k_X",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4732,31 +4792,19 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 18usize,
             col: 21usize,
-            text: "2 h k_X",
+            text: "2 h k_X + 2 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 18usize,
             col: 22usize,
-            text: "2 h k_X",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 19usize,
-            col: 0usize,
-            text: "-a1 b0 h_SP k_X/a - a1 h_SP k_X L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 19usize,
-            col: 3usize,
-            text: "-a1 b0 h_SP k_X/a - a1 h_SP k_X L/(2 a)",
+            text: "2 h k_X + 2 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 19usize,
             col: 6usize,
-            text: "-2 a1 b0 h_SP k_X/a - a1 h_SP k_X L/a - 2 b0 k_X - k_X L",
+            text: "-2 b0 k_X - k_X L",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4773,20 +4821,8 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         crate::model::Element {
             matrix: 'K',
             row: 19usize,
-            col: 9usize,
-            text: "a1 b0 h_SP k_X/a + a1 h_SP k_X L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 19usize,
-            col: 12usize,
-            text: "a1 b0 h_SP k_X/a + a1 h_SP k_X L/(2 a)",
-        },
-        crate::model::Element {
-            matrix: 'K',
-            row: 19usize,
             col: 15usize,
-            text: "2 a1 b0 h_SP k_X/a + a1 h_SP k_X L/a + 2 b0 k_X + k_X L",
+            text: "2 b0 k_X + k_X L",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4810,13 +4846,13 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 19usize,
             col: 21usize,
-            text: "2 b0 h k_X + h k_X L",
+            text: "2 b0 h k_X + 2 b0 h_SP k_X + h k_X L + h_SP k_X L",
         },
         crate::model::Element {
             matrix: 'K',
             row: 19usize,
             col: 22usize,
-            text: "-2 b0 h k_X - h k_X L",
+            text: "-2 b0 h k_X - 2 b0 h_SP k_X - h k_X L - h_SP k_X L",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4852,37 +4888,37 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 21usize,
             col: 0usize,
-            text: "-a1 d^2 k_Y/a - a1 h h_SP k_X/a - a1 k_SP/a",
+            text: "-a1 d^2 k_Y/a - a1 k_SP/a",
         },
         crate::model::Element {
             matrix: 'K',
             row: 21usize,
             col: 3usize,
-            text: "-a1 d^2 k_Y/a - a1 h h_SP k_X/a - a1 k_SP/a",
+            text: "-a1 d^2 k_Y/a - a1 k_SP/a",
         },
         crate::model::Element {
             matrix: 'K',
             row: 21usize,
             col: 6usize,
-            text: "-2 a1 d^2 k_Y/a - 2 a1 h h_SP k_X/a - 2 a1 k_SP/a - 2 h k_X",
+            text: "-2 a1 d^2 k_Y/a - 2 a1 k_SP/a - 2 h k_X - 2 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 21usize,
             col: 18usize,
-            text: "2 h k_X",
+            text: "2 h k_X + 2 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 21usize,
             col: 19usize,
-            text: "2 b0 h k_X + h k_X L",
+            text: "2 b0 h k_X + 2 b0 h_SP k_X + h k_X L + h_SP k_X L",
         },
         crate::model::Element {
             matrix: 'K',
             row: 21usize,
             col: 21usize,
-            text: "2 d^2 k_Y - g h_CG m_C/2 + 2 h^2 k_X + 2 k_SP + k_TOR",
+            text: "2 d^2 k_Y - g h_CG m_C/2 + 4 h h_SP k_X + 2 h^2 k_X + 2 h_SP^2 k_X + 2 k_SP + k_TOR",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4894,31 +4930,31 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 22usize,
             col: 9usize,
-            text: "-a1 d^2 k_Y/a - a1 h h_SP k_X/a - a1 k_SP/a",
+            text: "-a1 d^2 k_Y/a - a1 k_SP/a",
         },
         crate::model::Element {
             matrix: 'K',
             row: 22usize,
             col: 12usize,
-            text: "-a1 d^2 k_Y/a - a1 h h_SP k_X/a - a1 k_SP/a",
+            text: "-a1 d^2 k_Y/a - a1 k_SP/a",
         },
         crate::model::Element {
             matrix: 'K',
             row: 22usize,
             col: 15usize,
-            text: "-2 a1 d^2 k_Y/a - 2 a1 h h_SP k_X/a - 2 a1 k_SP/a - 2 h k_X",
+            text: "-2 a1 d^2 k_Y/a - 2 a1 k_SP/a - 2 h k_X - 2 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 22usize,
             col: 18usize,
-            text: "2 h k_X",
+            text: "2 h k_X + 2 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 22usize,
             col: 19usize,
-            text: "-2 b0 h k_X - h k_X L",
+            text: "-2 b0 h k_X - 2 b0 h_SP k_X - h k_X L - h_SP k_X L",
         },
         crate::model::Element {
             matrix: 'K',
@@ -4930,7 +4966,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 22usize,
             col: 22usize,
-            text: "2 d^2 k_Y - g h_CG m_C/2 + 2 h^2 k_X + 2 k_SP + k_TOR",
+            text: "2 d^2 k_Y - g h_CG m_C/2 + 4 h h_SP k_X + 2 h^2 k_X + 2 h_SP^2 k_X + 2 k_SP + k_TOR",
         },
     ],
     listing: LISTING,
@@ -4950,7 +4986,7 @@ fn check_0(params: &[f64]) -> f64 {
     let m_s = params[17usize];
     let m_b = params[19usize];
     let g = params[24usize];
-    let m_c = params[35usize];
+    let m_c = params[38usize];
     (1.0 / 2.0) * g * m_b + (1.0 / 4.0) * g * m_c + g * m_s + g * m_w
 }
 /// Fills M, C and K (row-major, n × n, every element written) for the
@@ -4963,7 +4999,7 @@ pub fn assemble(
     k_out: &mut [f64],
 ) {
     assert!(
-        params.len() == 49usize && m_out.len() == 23usize * 23usize && c_out.len() ==
+        params.len() == 52usize && m_out.len() == 23usize * 23usize && c_out.len() ==
         23usize * 23usize && k_out.len() == 23usize * 23usize,
         "assemble: wrong buffer sizes"
     );
@@ -5002,20 +5038,23 @@ pub fn assemble(
     let d_theta_w = params[32usize];
     let k_psi_cp = params[33usize];
     let d_psi_cp = params[34usize];
-    let m_c = params[35usize];
-    let i_c2 = params[36usize];
-    let i_c3 = params[37usize];
-    let h = params[38usize];
-    let h_cg = params[39usize];
-    let h_sp = params[40usize];
-    let b0 = params[41usize];
-    let l_car = params[42usize];
-    let k_flex = params[43usize];
-    let d_flex = params[44usize];
-    let k_tor = params[45usize];
-    let d_tor = params[46usize];
-    let k_sp = params[47usize];
-    let d_sp = params[48usize];
+    let k_xl = params[35usize];
+    let k_theta_l = params[36usize];
+    let d_theta_l = params[37usize];
+    let m_c = params[38usize];
+    let i_c2 = params[39usize];
+    let i_c3 = params[40usize];
+    let h = params[41usize];
+    let h_cg = params[42usize];
+    let h_sp = params[43usize];
+    let b0 = params[44usize];
+    let l_car = params[45usize];
+    let k_flex = params[46usize];
+    let d_flex = params[47usize];
+    let k_tor = params[48usize];
+    let d_tor = params[49usize];
+    let k_sp = params[50usize];
+    let d_sp = params[51usize];
     m_out.fill(0.0);
     c_out.fill(0.0);
     k_out.fill(0.0);
@@ -5112,25 +5151,21 @@ pub fn assemble(
     m_out[528usize] = -h * h_cg * m_c + h * h * m_b + (1.0 / 2.0) * h * h * m_c
         + (1.0 / 2.0) * h_cg * h_cg * m_c + i_b3 + (1.0 / 2.0) * i_c3;
     c_out[0usize] = 2.0 * f11 / speed + (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a) + 2.0 * d_xp;
+        + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a) + 2.0 * d_xp;
     c_out[1usize] = 2.0 * f12 / speed - speed * a1 * i_w1 / (a * r0);
     c_out[3usize] = (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a);
+        + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a);
     c_out[6usize] = 2.0 * f11 / speed + a1 * a1 * d * d * d_y / (a * a)
-        + a1 * a1 * d_sp / (a * a) + a1 * a1 * d_x * h_sp * h_sp / (a * a)
-        + a1 * d_x * h_sp / a;
+        + a1 * a1 * d_sp / (a * a);
     c_out[7usize] = 2.0 * f11 * l / speed + 2.0 * f12 / speed
         - speed * a1 * i_w1 / (a * r0);
     c_out[8usize] = 2.0 * f12 / speed - speed * a1 * i_w1 / (a * r0);
-    c_out[18usize] = -a1 * d_x * h_sp / a;
-    c_out[19usize] = -a1 * b0 * d_x * h_sp / a
-        - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a;
-    c_out[21usize] = -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a;
+    c_out[21usize] = -a1 * d * d * d_y / a - a1 * d_sp / a;
     c_out[23usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
-    c_out[24usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp;
+    c_out[24usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp
+        + d_theta_l;
     c_out[25usize] = a * f33 * r0 / speed;
+    c_out[27usize] = -d_theta_l;
     c_out[29usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
     c_out[30usize] = 2.0 * a * a * f33 / speed - 2.0 * f12 * l / speed
         + 2.0 * f22 / speed + speed * a1 * i_w1 * l / (a * r0);
@@ -5140,24 +5175,20 @@ pub fn assemble(
     c_out[53usize] = a * f33 * r0 / speed;
     c_out[54usize] = a * f33 * r0 / speed;
     c_out[69usize] = (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a);
+        + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a);
     c_out[72usize] = 2.0 * f11 / speed + (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a) + 2.0 * d_xp;
+        + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a) + 2.0 * d_xp;
     c_out[73usize] = 2.0 * f12 / speed - speed * a1 * i_w1 / (a * r0);
     c_out[75usize] = 2.0 * f11 / speed + a1 * a1 * d * d * d_y / (a * a)
-        + a1 * a1 * d_sp / (a * a) + a1 * a1 * d_x * h_sp * h_sp / (a * a)
-        + a1 * d_x * h_sp / a;
+        + a1 * a1 * d_sp / (a * a);
     c_out[76usize] = -2.0 * f11 * l / speed + 2.0 * f12 / speed
         - speed * a1 * i_w1 / (a * r0);
     c_out[77usize] = 2.0 * f12 / speed - speed * a1 * i_w1 / (a * r0);
-    c_out[87usize] = -a1 * d_x * h_sp / a;
-    c_out[88usize] = -a1 * b0 * d_x * h_sp / a
-        - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a;
-    c_out[90usize] = -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a;
+    c_out[90usize] = -a1 * d * d * d_y / a - a1 * d_sp / a;
+    c_out[93usize] = -d_theta_l;
     c_out[95usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
-    c_out[96usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp;
+    c_out[96usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp
+        + d_theta_l;
     c_out[97usize] = a * f33 * r0 / speed;
     c_out[98usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
     c_out[99usize] = 2.0 * a * a * f33 / speed + 2.0 * f12 * l / speed
@@ -5168,23 +5199,19 @@ pub fn assemble(
     c_out[122usize] = a * f33 * r0 / speed;
     c_out[123usize] = a * f33 * r0 / speed;
     c_out[138usize] = 2.0 * f11 / speed + a1 * a1 * d * d * d_y / (a * a)
-        + a1 * a1 * d_sp / (a * a) + a1 * a1 * d_x * h_sp * h_sp / (a * a)
-        + a1 * d_x * h_sp / a;
+        + a1 * a1 * d_sp / (a * a);
     c_out[139usize] = 2.0 * f12 / speed - speed * a1 * i_w1 / (a * r0);
     c_out[141usize] = 2.0 * f11 / speed + a1 * a1 * d * d * d_y / (a * a)
-        + a1 * a1 * d_sp / (a * a) + a1 * a1 * d_x * h_sp * h_sp / (a * a)
-        + a1 * d_x * h_sp / a;
+        + a1 * a1 * d_sp / (a * a);
     c_out[142usize] = 2.0 * f12 / speed - speed * a1 * i_w1 / (a * r0);
     c_out[144usize] = 4.0 * f11 / speed + 2.0 * a1 * a1 * d * d * d_y / (a * a)
-        + 2.0 * a1 * a1 * d_sp / (a * a) + 2.0 * a1 * a1 * d_x * h_sp * h_sp / (a * a)
-        + 4.0 * a1 * d_x * h_sp / a + 2.0 * d_x;
+        + 2.0 * a1 * a1 * d_sp / (a * a) + 2.0 * d_x;
     c_out[145usize] = 4.0 * f12 / speed - 2.0 * speed * a1 * i_w1 / (a * r0);
     c_out[146usize] = 4.0 * f12 / speed - 2.0 * speed * a1 * i_w1 / (a * r0);
-    c_out[156usize] = -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x;
-    c_out[157usize] = -2.0 * a1 * b0 * d_x * h_sp / a - a1 * d_x * h_sp * l_car / a
-        - 2.0 * b0 * d_x - d_x * l_car;
-    c_out[159usize] = -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a
-        - 2.0 * a1 * d_x * h * h_sp / a - 2.0 * d_x * h;
+    c_out[156usize] = -2.0 * d_x;
+    c_out[157usize] = -2.0 * b0 * d_x - d_x * l_car;
+    c_out[159usize] = -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * d_x * h
+        - 2.0 * d_x * h_sp;
     c_out[161usize] = 2.0 * f11 * l / speed - 2.0 * f12 / speed
         + speed * a1 * i_w1 / (a * r0);
     c_out[162usize] = 2.0 * a * a * f33 / speed + 2.0 * f12 * l / speed
@@ -5214,25 +5241,21 @@ pub fn assemble(
     c_out[203usize] = -d_psi_cp;
     c_out[204usize] = d_psi_cp;
     c_out[216usize] = 2.0 * f11 / speed + (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a) + 2.0 * d_xp;
+        + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a) + 2.0 * d_xp;
     c_out[217usize] = 2.0 * f12 / speed - speed * a1 * i_w1 / (a * r0);
     c_out[219usize] = (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a);
+        + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a);
     c_out[222usize] = 2.0 * f11 / speed + a1 * a1 * d * d * d_y / (a * a)
-        + a1 * a1 * d_sp / (a * a) + a1 * a1 * d_x * h_sp * h_sp / (a * a)
-        + a1 * d_x * h_sp / a;
+        + a1 * a1 * d_sp / (a * a);
     c_out[223usize] = 2.0 * f11 * l / speed + 2.0 * f12 / speed
         - speed * a1 * i_w1 / (a * r0);
     c_out[224usize] = 2.0 * f12 / speed - speed * a1 * i_w1 / (a * r0);
-    c_out[225usize] = -a1 * d_x * h_sp / a;
-    c_out[226usize] = a1 * b0 * d_x * h_sp / a
-        + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a;
-    c_out[229usize] = -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a;
+    c_out[229usize] = -a1 * d * d * d_y / a - a1 * d_sp / a;
     c_out[239usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
-    c_out[240usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp;
+    c_out[240usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp
+        + d_theta_l;
     c_out[241usize] = a * f33 * r0 / speed;
+    c_out[243usize] = -d_theta_l;
     c_out[245usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
     c_out[246usize] = 2.0 * a * a * f33 / speed - 2.0 * f12 * l / speed
         + 2.0 * f22 / speed + speed * a1 * i_w1 * l / (a * r0);
@@ -5242,24 +5265,20 @@ pub fn assemble(
     c_out[269usize] = a * f33 * r0 / speed;
     c_out[270usize] = a * f33 * r0 / speed;
     c_out[285usize] = (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a);
+        + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a);
     c_out[288usize] = 2.0 * f11 / speed + (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a) + 2.0 * d_xp;
+        + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a) + 2.0 * d_xp;
     c_out[289usize] = 2.0 * f12 / speed - speed * a1 * i_w1 / (a * r0);
     c_out[291usize] = 2.0 * f11 / speed + a1 * a1 * d * d * d_y / (a * a)
-        + a1 * a1 * d_sp / (a * a) + a1 * a1 * d_x * h_sp * h_sp / (a * a)
-        + a1 * d_x * h_sp / a;
+        + a1 * a1 * d_sp / (a * a);
     c_out[292usize] = -2.0 * f11 * l / speed + 2.0 * f12 / speed
         - speed * a1 * i_w1 / (a * r0);
     c_out[293usize] = 2.0 * f12 / speed - speed * a1 * i_w1 / (a * r0);
-    c_out[294usize] = -a1 * d_x * h_sp / a;
-    c_out[295usize] = a1 * b0 * d_x * h_sp / a
-        + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a;
-    c_out[298usize] = -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a;
+    c_out[298usize] = -a1 * d * d * d_y / a - a1 * d_sp / a;
+    c_out[309usize] = -d_theta_l;
     c_out[311usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
-    c_out[312usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp;
+    c_out[312usize] = 2.0 * a * a * f33 / speed + 2.0 * f22 / speed + 2.0 * d * d * d_zp
+        + d_theta_l;
     c_out[313usize] = a * f33 * r0 / speed;
     c_out[314usize] = -2.0 * f12 / speed + speed * a1 * i_w1 / (a * r0);
     c_out[315usize] = 2.0 * a * a * f33 / speed + 2.0 * f12 * l / speed
@@ -5270,23 +5289,19 @@ pub fn assemble(
     c_out[338usize] = a * f33 * r0 / speed;
     c_out[339usize] = a * f33 * r0 / speed;
     c_out[354usize] = 2.0 * f11 / speed + a1 * a1 * d * d * d_y / (a * a)
-        + a1 * a1 * d_sp / (a * a) + a1 * a1 * d_x * h_sp * h_sp / (a * a)
-        + a1 * d_x * h_sp / a;
+        + a1 * a1 * d_sp / (a * a);
     c_out[355usize] = 2.0 * f12 / speed - speed * a1 * i_w1 / (a * r0);
     c_out[357usize] = 2.0 * f11 / speed + a1 * a1 * d * d * d_y / (a * a)
-        + a1 * a1 * d_sp / (a * a) + a1 * a1 * d_x * h_sp * h_sp / (a * a)
-        + a1 * d_x * h_sp / a;
+        + a1 * a1 * d_sp / (a * a);
     c_out[358usize] = 2.0 * f12 / speed - speed * a1 * i_w1 / (a * r0);
     c_out[360usize] = 4.0 * f11 / speed + 2.0 * a1 * a1 * d * d * d_y / (a * a)
-        + 2.0 * a1 * a1 * d_sp / (a * a) + 2.0 * a1 * a1 * d_x * h_sp * h_sp / (a * a)
-        + 4.0 * a1 * d_x * h_sp / a + 2.0 * d_x;
+        + 2.0 * a1 * a1 * d_sp / (a * a) + 2.0 * d_x;
     c_out[361usize] = 4.0 * f12 / speed - 2.0 * speed * a1 * i_w1 / (a * r0);
     c_out[362usize] = 4.0 * f12 / speed - 2.0 * speed * a1 * i_w1 / (a * r0);
-    c_out[363usize] = -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x;
-    c_out[364usize] = 2.0 * a1 * b0 * d_x * h_sp / a + a1 * d_x * h_sp * l_car / a
-        + 2.0 * b0 * d_x + d_x * l_car;
-    c_out[367usize] = -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a
-        - 2.0 * a1 * d_x * h * h_sp / a - 2.0 * d_x * h;
+    c_out[363usize] = -2.0 * d_x;
+    c_out[364usize] = 2.0 * b0 * d_x + d_x * l_car;
+    c_out[367usize] = -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * d_x * h
+        - 2.0 * d_x * h_sp;
     c_out[377usize] = 2.0 * f11 * l / speed - 2.0 * f12 / speed
         + speed * a1 * i_w1 / (a * r0);
     c_out[378usize] = 2.0 * a * a * f33 / speed + 2.0 * f12 * l / speed
@@ -5315,135 +5330,115 @@ pub fn assemble(
         + d_theta_w;
     c_out[410usize] = -d_psi_cp;
     c_out[411usize] = -d_psi_cp;
-    c_out[414usize] = -a1 * d_x * h_sp / a;
-    c_out[417usize] = -a1 * d_x * h_sp / a;
-    c_out[420usize] = -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x;
-    c_out[423usize] = -a1 * d_x * h_sp / a;
-    c_out[426usize] = -a1 * d_x * h_sp / a;
-    c_out[429usize] = -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x;
+    c_out[420usize] = -2.0 * d_x;
+    c_out[429usize] = -2.0 * d_x;
     c_out[432usize] = 4.0 * d_x;
-    c_out[435usize] = 2.0 * d_x * h;
-    c_out[436usize] = 2.0 * d_x * h;
-    c_out[437usize] = -a1 * b0 * d_x * h_sp / a
-        - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a;
-    c_out[440usize] = -a1 * b0 * d_x * h_sp / a
-        - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a;
-    c_out[443usize] = -2.0 * a1 * b0 * d_x * h_sp / a - a1 * d_x * h_sp * l_car / a
-        - 2.0 * b0 * d_x - d_x * l_car;
+    c_out[435usize] = 2.0 * d_x * h + 2.0 * d_x * h_sp;
+    c_out[436usize] = 2.0 * d_x * h + 2.0 * d_x * h_sp;
+    c_out[443usize] = -2.0 * b0 * d_x - d_x * l_car;
     c_out[444usize] = -d_psi_cp;
     c_out[445usize] = -d_psi_cp;
-    c_out[446usize] = a1 * b0 * d_x * h_sp / a
-        + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a;
-    c_out[449usize] = a1 * b0 * d_x * h_sp / a
-        + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a;
-    c_out[452usize] = 2.0 * a1 * b0 * d_x * h_sp / a + a1 * d_x * h_sp * l_car / a
-        + 2.0 * b0 * d_x + d_x * l_car;
+    c_out[452usize] = 2.0 * b0 * d_x + d_x * l_car;
     c_out[453usize] = -d_psi_cp;
     c_out[454usize] = -d_psi_cp;
     c_out[456usize] = 4.0 * b0 * d_x * l_car + 4.0 * b0 * b0 * d_x + 2.0 * d_psi_cp
         + d_x * l_car * l_car;
-    c_out[458usize] = 2.0 * b0 * d_x * h + d_x * h * l_car;
-    c_out[459usize] = -2.0 * b0 * d_x * h - d_x * h * l_car;
+    c_out[458usize] = 2.0 * b0 * d_x * h + 2.0 * b0 * d_x * h_sp + d_x * h * l_car
+        + d_x * h_sp * l_car;
+    c_out[459usize] = -2.0 * b0 * d_x * h - 2.0 * b0 * d_x * h_sp - d_x * h * l_car
+        - d_x * h_sp * l_car;
     c_out[467usize] = d_psi_cp;
     c_out[468usize] = d_psi_cp;
     c_out[476usize] = -d_psi_cp;
     c_out[477usize] = -d_psi_cp;
     c_out[480usize] = 4.0 * d_flex + 2.0 * d_psi_cp;
-    c_out[483usize] = -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a;
-    c_out[486usize] = -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a;
-    c_out[489usize] = -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a
-        - 2.0 * a1 * d_x * h * h_sp / a - 2.0 * d_x * h;
-    c_out[501usize] = 2.0 * d_x * h;
-    c_out[502usize] = 2.0 * b0 * d_x * h + d_x * h * l_car;
-    c_out[504usize] = 2.0 * d * d * d_y + 2.0 * d_sp + d_tor + 2.0 * d_x * h * h;
+    c_out[483usize] = -a1 * d * d * d_y / a - a1 * d_sp / a;
+    c_out[486usize] = -a1 * d * d * d_y / a - a1 * d_sp / a;
+    c_out[489usize] = -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * d_x * h
+        - 2.0 * d_x * h_sp;
+    c_out[501usize] = 2.0 * d_x * h + 2.0 * d_x * h_sp;
+    c_out[502usize] = 2.0 * b0 * d_x * h + 2.0 * b0 * d_x * h_sp + d_x * h * l_car
+        + d_x * h_sp * l_car;
+    c_out[504usize] = 2.0 * d * d * d_y + 2.0 * d_sp + d_tor + 4.0 * d_x * h * h_sp
+        + 2.0 * d_x * h * h + 2.0 * d_x * h_sp * h_sp;
     c_out[505usize] = -d_tor;
-    c_out[515usize] = -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a;
-    c_out[518usize] = -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a;
-    c_out[521usize] = -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a
-        - 2.0 * a1 * d_x * h * h_sp / a - 2.0 * d_x * h;
-    c_out[524usize] = 2.0 * d_x * h;
-    c_out[525usize] = -2.0 * b0 * d_x * h - d_x * h * l_car;
+    c_out[515usize] = -a1 * d * d * d_y / a - a1 * d_sp / a;
+    c_out[518usize] = -a1 * d * d * d_y / a - a1 * d_sp / a;
+    c_out[521usize] = -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * d_x * h
+        - 2.0 * d_x * h_sp;
+    c_out[524usize] = 2.0 * d_x * h + 2.0 * d_x * h_sp;
+    c_out[525usize] = -2.0 * b0 * d_x * h - 2.0 * b0 * d_x * h_sp - d_x * h * l_car
+        - d_x * h_sp * l_car;
     c_out[527usize] = -d_tor;
-    c_out[528usize] = 2.0 * d * d * d_y + 2.0 * d_sp + d_tor + 2.0 * d_x * h * h;
+    c_out[528usize] = 2.0 * d * d * d_y + 2.0 * d_sp + d_tor + 4.0 * d_x * h * h_sp
+        + 2.0 * d_x * h * h + 2.0 * d_x * h_sp * h_sp;
     k_out[0usize] = (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
         + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) + a1 * w_app / a
-        - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp;
-    k_out[1usize] = -2.0 * f11;
+        - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + k_xl + 2.0 * k_xp;
+    k_out[1usize] = -2.0 * f11 - k_xl * l;
     k_out[3usize] = (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a);
-    k_out[6usize] = a1 * a1 * d * d * k_y / (a * a)
-        + a1 * a1 * h_sp * h_sp * k_x / (a * a) + a1 * a1 * k_sp / (a * a)
-        + a1 * h_sp * k_x / a + a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0)
-        + delta1 * w_app / a;
+        + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) - k_xl;
+    k_out[4usize] = -k_xl * l;
+    k_out[6usize] = a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * k_sp / (a * a)
+        + a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a;
     k_out[7usize] = a1 * l * w_app / a - 2.0 * delta1 * f12 * l / (a * r0)
         + delta1 * l * w_app / a - 2.0 * f11;
-    k_out[8usize] = -2.0 * f11;
-    k_out[18usize] = -a1 * h_sp * k_x / a;
-    k_out[19usize] = -a1 * b0 * h_sp * k_x / a
-        - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a;
-    k_out[21usize] = -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a;
-    k_out[23usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
-    k_out[24usize] = 2.0 * d * d * k_zp + 2.0 * f12;
+    k_out[8usize] = -2.0 * f11 - 2.0 * k_xl * l;
+    k_out[21usize] = -a1 * d * d * k_y / a - a1 * k_sp / a;
+    k_out[23usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0
+        - k_xl * l;
+    k_out[24usize] = 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l;
+    k_out[26usize] = k_xl * l;
+    k_out[27usize] = -k_theta_l + k_xl * l * l;
     k_out[29usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
     k_out[30usize] = -2.0 * delta1 * f22 * l / (a * r0)
         + 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12;
-    k_out[31usize] = 2.0 * f12;
+    k_out[31usize] = 2.0 * f12 + 2.0 * k_xl * l * l;
     k_out[46usize] = f33 * lambda1;
     k_out[48usize] = k_ax;
     k_out[52usize] = f33 * lambda1;
     k_out[53usize] = f33 * l * lambda1;
     k_out[69usize] = (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a);
+        + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) - k_xl;
+    k_out[70usize] = k_xl * l;
     k_out[72usize] = (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
         + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) + a1 * w_app / a
-        - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp;
-    k_out[73usize] = -2.0 * f11;
-    k_out[75usize] = a1 * a1 * d * d * k_y / (a * a)
-        + a1 * a1 * h_sp * h_sp * k_x / (a * a) + a1 * a1 * k_sp / (a * a)
-        + a1 * h_sp * k_x / a + a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0)
-        + delta1 * w_app / a;
+        - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + k_xl + 2.0 * k_xp;
+    k_out[73usize] = -2.0 * f11 + k_xl * l;
+    k_out[75usize] = a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * k_sp / (a * a)
+        + a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a;
     k_out[76usize] = -a1 * l * w_app / a + 2.0 * delta1 * f12 * l / (a * r0)
         - delta1 * l * w_app / a - 2.0 * f11;
-    k_out[77usize] = -2.0 * f11;
-    k_out[87usize] = -a1 * h_sp * k_x / a;
-    k_out[88usize] = -a1 * b0 * h_sp * k_x / a
-        - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a;
-    k_out[90usize] = -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a;
-    k_out[95usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
-    k_out[96usize] = 2.0 * d * d * k_zp + 2.0 * f12;
+    k_out[77usize] = -2.0 * f11 + 2.0 * k_xl * l;
+    k_out[90usize] = -a1 * d * d * k_y / a - a1 * k_sp / a;
+    k_out[92usize] = -k_xl * l;
+    k_out[93usize] = -k_theta_l + k_xl * l * l;
+    k_out[95usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0
+        + k_xl * l;
+    k_out[96usize] = 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l;
     k_out[98usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
     k_out[99usize] = 2.0 * delta1 * f22 * l / (a * r0) - 2.0 * a * f33 * l * lambda1 / r0
         + 2.0 * f12;
-    k_out[100usize] = 2.0 * f12;
+    k_out[100usize] = 2.0 * f12 + 2.0 * k_xl * l * l;
     k_out[118usize] = f33 * lambda1;
     k_out[120usize] = k_ax;
     k_out[121usize] = f33 * lambda1;
     k_out[122usize] = -f33 * l * lambda1;
-    k_out[138usize] = a1 * a1 * d * d * k_y / (a * a)
-        + a1 * a1 * h_sp * h_sp * k_x / (a * a) + a1 * a1 * k_sp / (a * a)
-        + a1 * h_sp * k_x / a + a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0)
-        + delta1 * w_app / a;
+    k_out[138usize] = a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * k_sp / (a * a)
+        + a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a;
     k_out[139usize] = -2.0 * f11;
-    k_out[141usize] = a1 * a1 * d * d * k_y / (a * a)
-        + a1 * a1 * h_sp * h_sp * k_x / (a * a) + a1 * a1 * k_sp / (a * a)
-        + a1 * h_sp * k_x / a + a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0)
-        + delta1 * w_app / a;
+    k_out[141usize] = a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * k_sp / (a * a)
+        + a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a;
     k_out[142usize] = -2.0 * f11;
     k_out[144usize] = 2.0 * a1 * a1 * d * d * k_y / (a * a)
-        + 2.0 * a1 * a1 * h_sp * h_sp * k_x / (a * a) + 2.0 * a1 * a1 * k_sp / (a * a)
-        + 4.0 * a1 * h_sp * k_x / a + 2.0 * a1 * w_app / a
+        + 2.0 * a1 * a1 * k_sp / (a * a) + 2.0 * a1 * w_app / a
         - 4.0 * delta1 * f12 / (a * r0) + 2.0 * delta1 * w_app / a + 2.0 * k_x;
     k_out[145usize] = -4.0 * f11;
     k_out[146usize] = -4.0 * f11;
-    k_out[156usize] = -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x;
-    k_out[157usize] = -2.0 * a1 * b0 * h_sp * k_x / a - a1 * h_sp * k_x * l_car / a
-        - 2.0 * b0 * k_x - k_x * l_car;
-    k_out[159usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a
-        - 2.0 * a1 * k_sp / a - 2.0 * h * k_x;
+    k_out[156usize] = -2.0 * k_x;
+    k_out[157usize] = -2.0 * b0 * k_x - k_x * l_car;
+    k_out[159usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * k_sp / a - 2.0 * h * k_x
+        - 2.0 * h_sp * k_x;
     k_out[161usize] = a1 * l * w_app / a - 2.0 * delta1 * f12 * l / (a * r0)
         - 2.0 * delta1 * f22 / (a * r0) + delta1 * l * w_app / a
         + 2.0 * a * f33 * lambda1 / r0;
@@ -5459,94 +5454,84 @@ pub fn assemble(
     k_out[169usize] = 4.0 * f12 + k_psi_cp;
     k_out[180usize] = -k_psi_cp;
     k_out[181usize] = k_psi_cp;
-    k_out[184usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
-    k_out[185usize] = 2.0 * f12;
-    k_out[187usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
-    k_out[188usize] = 2.0 * f12;
+    k_out[184usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0
+        - 2.0 * k_xl * l;
+    k_out[185usize] = 2.0 * f12 + 2.0 * k_xl * l * l;
+    k_out[187usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0
+        + 2.0 * k_xl * l;
+    k_out[188usize] = 2.0 * f12 + 2.0 * k_xl * l * l;
     k_out[190usize] = -4.0 * delta1 * f22 / (a * r0) + 4.0 * a * f33 * lambda1 / r0;
     k_out[191usize] = 4.0 * f12 + k_psi_cp;
-    k_out[192usize] = 4.0 * f12 + k_psi_cp + k_theta_w;
+    k_out[192usize] = 4.0 * f12 + k_psi_cp + k_theta_w + 4.0 * k_xl * l * l;
     k_out[203usize] = -k_psi_cp;
     k_out[204usize] = k_psi_cp;
     k_out[216usize] = (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
         + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) + a1 * w_app / a
-        - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp;
-    k_out[217usize] = -2.0 * f11;
+        - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + k_xl + 2.0 * k_xp;
+    k_out[217usize] = -2.0 * f11 - k_xl * l;
     k_out[219usize] = (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a);
-    k_out[222usize] = a1 * a1 * d * d * k_y / (a * a)
-        + a1 * a1 * h_sp * h_sp * k_x / (a * a) + a1 * a1 * k_sp / (a * a)
-        + a1 * h_sp * k_x / a + a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0)
-        + delta1 * w_app / a;
+        + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) - k_xl;
+    k_out[220usize] = -k_xl * l;
+    k_out[222usize] = a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * k_sp / (a * a)
+        + a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a;
     k_out[223usize] = a1 * l * w_app / a - 2.0 * delta1 * f12 * l / (a * r0)
         + delta1 * l * w_app / a - 2.0 * f11;
-    k_out[224usize] = -2.0 * f11;
-    k_out[225usize] = -a1 * h_sp * k_x / a;
-    k_out[226usize] = a1 * b0 * h_sp * k_x / a
-        + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a;
-    k_out[229usize] = -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a;
-    k_out[239usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
-    k_out[240usize] = 2.0 * d * d * k_zp + 2.0 * f12;
+    k_out[224usize] = -2.0 * f11 - 2.0 * k_xl * l;
+    k_out[229usize] = -a1 * d * d * k_y / a - a1 * k_sp / a;
+    k_out[239usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0
+        - k_xl * l;
+    k_out[240usize] = 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l;
+    k_out[242usize] = k_xl * l;
+    k_out[243usize] = -k_theta_l + k_xl * l * l;
     k_out[245usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
     k_out[246usize] = -2.0 * delta1 * f22 * l / (a * r0)
         + 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12;
-    k_out[247usize] = 2.0 * f12;
+    k_out[247usize] = 2.0 * f12 + 2.0 * k_xl * l * l;
     k_out[262usize] = f33 * lambda1;
     k_out[264usize] = k_ax;
     k_out[268usize] = f33 * lambda1;
     k_out[269usize] = f33 * l * lambda1;
     k_out[285usize] = (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a);
+        + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) - k_xl;
+    k_out[286usize] = k_xl * l;
     k_out[288usize] = (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
-        + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
         + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) + a1 * w_app / a
-        - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp;
-    k_out[289usize] = -2.0 * f11;
-    k_out[291usize] = a1 * a1 * d * d * k_y / (a * a)
-        + a1 * a1 * h_sp * h_sp * k_x / (a * a) + a1 * a1 * k_sp / (a * a)
-        + a1 * h_sp * k_x / a + a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0)
-        + delta1 * w_app / a;
+        - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + k_xl + 2.0 * k_xp;
+    k_out[289usize] = -2.0 * f11 + k_xl * l;
+    k_out[291usize] = a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * k_sp / (a * a)
+        + a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a;
     k_out[292usize] = -a1 * l * w_app / a + 2.0 * delta1 * f12 * l / (a * r0)
         - delta1 * l * w_app / a - 2.0 * f11;
-    k_out[293usize] = -2.0 * f11;
-    k_out[294usize] = -a1 * h_sp * k_x / a;
-    k_out[295usize] = a1 * b0 * h_sp * k_x / a
-        + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a;
-    k_out[298usize] = -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a;
-    k_out[311usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
-    k_out[312usize] = 2.0 * d * d * k_zp + 2.0 * f12;
+    k_out[293usize] = -2.0 * f11 + 2.0 * k_xl * l;
+    k_out[298usize] = -a1 * d * d * k_y / a - a1 * k_sp / a;
+    k_out[308usize] = -k_xl * l;
+    k_out[309usize] = -k_theta_l + k_xl * l * l;
+    k_out[311usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0
+        + k_xl * l;
+    k_out[312usize] = 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l;
     k_out[314usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
     k_out[315usize] = 2.0 * delta1 * f22 * l / (a * r0)
         - 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12;
-    k_out[316usize] = 2.0 * f12;
+    k_out[316usize] = 2.0 * f12 + 2.0 * k_xl * l * l;
     k_out[334usize] = f33 * lambda1;
     k_out[336usize] = k_ax;
     k_out[337usize] = f33 * lambda1;
     k_out[338usize] = -f33 * l * lambda1;
-    k_out[354usize] = a1 * a1 * d * d * k_y / (a * a)
-        + a1 * a1 * h_sp * h_sp * k_x / (a * a) + a1 * a1 * k_sp / (a * a)
-        + a1 * h_sp * k_x / a + a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0)
-        + delta1 * w_app / a;
+    k_out[354usize] = a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * k_sp / (a * a)
+        + a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a;
     k_out[355usize] = -2.0 * f11;
-    k_out[357usize] = a1 * a1 * d * d * k_y / (a * a)
-        + a1 * a1 * h_sp * h_sp * k_x / (a * a) + a1 * a1 * k_sp / (a * a)
-        + a1 * h_sp * k_x / a + a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0)
-        + delta1 * w_app / a;
+    k_out[357usize] = a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * k_sp / (a * a)
+        + a1 * w_app / a - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a;
     k_out[358usize] = -2.0 * f11;
     k_out[360usize] = 2.0 * a1 * a1 * d * d * k_y / (a * a)
-        + 2.0 * a1 * a1 * h_sp * h_sp * k_x / (a * a) + 2.0 * a1 * a1 * k_sp / (a * a)
-        + 4.0 * a1 * h_sp * k_x / a + 2.0 * a1 * w_app / a
+        + 2.0 * a1 * a1 * k_sp / (a * a) + 2.0 * a1 * w_app / a
         - 4.0 * delta1 * f12 / (a * r0) + 2.0 * delta1 * w_app / a + 2.0 * k_x;
     k_out[361usize] = -4.0 * f11;
     k_out[362usize] = -4.0 * f11;
-    k_out[363usize] = -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x;
-    k_out[364usize] = 2.0 * a1 * b0 * h_sp * k_x / a + a1 * h_sp * k_x * l_car / a
-        + 2.0 * b0 * k_x + k_x * l_car;
-    k_out[367usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a
-        - 2.0 * a1 * k_sp / a - 2.0 * h * k_x;
+    k_out[363usize] = -2.0 * k_x;
+    k_out[364usize] = 2.0 * b0 * k_x + k_x * l_car;
+    k_out[367usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * k_sp / a - 2.0 * h * k_x
+        - 2.0 * h_sp * k_x;
     k_out[377usize] = a1 * l * w_app / a - 2.0 * delta1 * f12 * l / (a * r0)
         - 2.0 * delta1 * f22 / (a * r0) + delta1 * l * w_app / a
         + 2.0 * a * f33 * lambda1 / r0;
@@ -5562,73 +5547,67 @@ pub fn assemble(
     k_out[385usize] = 4.0 * f12 + k_psi_cp;
     k_out[387usize] = -k_psi_cp;
     k_out[388usize] = -k_psi_cp;
-    k_out[400usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
-    k_out[401usize] = 2.0 * f12;
-    k_out[403usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0;
-    k_out[404usize] = 2.0 * f12;
+    k_out[400usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0
+        - 2.0 * k_xl * l;
+    k_out[401usize] = 2.0 * f12 + 2.0 * k_xl * l * l;
+    k_out[403usize] = -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0
+        + 2.0 * k_xl * l;
+    k_out[404usize] = 2.0 * f12 + 2.0 * k_xl * l * l;
     k_out[406usize] = -4.0 * delta1 * f22 / (a * r0) + 4.0 * a * f33 * lambda1 / r0;
     k_out[407usize] = 4.0 * f12 + k_psi_cp;
-    k_out[408usize] = 4.0 * f12 + k_psi_cp + k_theta_w;
+    k_out[408usize] = 4.0 * f12 + k_psi_cp + k_theta_w + 4.0 * k_xl * l * l;
     k_out[410usize] = -k_psi_cp;
     k_out[411usize] = -k_psi_cp;
-    k_out[414usize] = -a1 * h_sp * k_x / a;
-    k_out[417usize] = -a1 * h_sp * k_x / a;
-    k_out[420usize] = -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x;
-    k_out[423usize] = -a1 * h_sp * k_x / a;
-    k_out[426usize] = -a1 * h_sp * k_x / a;
-    k_out[429usize] = -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x;
+    k_out[420usize] = -2.0 * k_x;
+    k_out[429usize] = -2.0 * k_x;
     k_out[432usize] = 4.0 * k_x;
-    k_out[435usize] = 2.0 * h * k_x;
-    k_out[436usize] = 2.0 * h * k_x;
-    k_out[437usize] = -a1 * b0 * h_sp * k_x / a
-        - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a;
-    k_out[440usize] = -a1 * b0 * h_sp * k_x / a
-        - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a;
-    k_out[443usize] = -2.0 * a1 * b0 * h_sp * k_x / a - a1 * h_sp * k_x * l_car / a
-        - 2.0 * b0 * k_x - k_x * l_car;
+    k_out[435usize] = 2.0 * h * k_x + 2.0 * h_sp * k_x;
+    k_out[436usize] = 2.0 * h * k_x + 2.0 * h_sp * k_x;
+    k_out[443usize] = -2.0 * b0 * k_x - k_x * l_car;
     k_out[444usize] = -k_psi_cp;
     k_out[445usize] = -k_psi_cp;
-    k_out[446usize] = a1 * b0 * h_sp * k_x / a
-        + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a;
-    k_out[449usize] = a1 * b0 * h_sp * k_x / a
-        + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a;
-    k_out[452usize] = 2.0 * a1 * b0 * h_sp * k_x / a + a1 * h_sp * k_x * l_car / a
-        + 2.0 * b0 * k_x + k_x * l_car;
+    k_out[452usize] = 2.0 * b0 * k_x + k_x * l_car;
     k_out[453usize] = -k_psi_cp;
     k_out[454usize] = -k_psi_cp;
     k_out[456usize] = 4.0 * b0 * k_x * l_car + 4.0 * b0 * b0 * k_x + 2.0 * k_psi_cp
         + k_x * l_car * l_car;
-    k_out[458usize] = 2.0 * b0 * h * k_x + h * k_x * l_car;
-    k_out[459usize] = -2.0 * b0 * h * k_x - h * k_x * l_car;
+    k_out[458usize] = 2.0 * b0 * h * k_x + 2.0 * b0 * h_sp * k_x + h * k_x * l_car
+        + h_sp * k_x * l_car;
+    k_out[459usize] = -2.0 * b0 * h * k_x - 2.0 * b0 * h_sp * k_x - h * k_x * l_car
+        - h_sp * k_x * l_car;
     k_out[467usize] = k_psi_cp;
     k_out[468usize] = k_psi_cp;
     k_out[476usize] = -k_psi_cp;
     k_out[477usize] = -k_psi_cp;
     k_out[480usize] = 4.0 * k_flex + 2.0 * k_psi_cp;
-    k_out[483usize] = -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a;
-    k_out[486usize] = -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a;
-    k_out[489usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a
-        - 2.0 * a1 * k_sp / a - 2.0 * h * k_x;
-    k_out[501usize] = 2.0 * h * k_x;
-    k_out[502usize] = 2.0 * b0 * h * k_x + h * k_x * l_car;
+    k_out[483usize] = -a1 * d * d * k_y / a - a1 * k_sp / a;
+    k_out[486usize] = -a1 * d * d * k_y / a - a1 * k_sp / a;
+    k_out[489usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * k_sp / a - 2.0 * h * k_x
+        - 2.0 * h_sp * k_x;
+    k_out[501usize] = 2.0 * h * k_x + 2.0 * h_sp * k_x;
+    k_out[502usize] = 2.0 * b0 * h * k_x + 2.0 * b0 * h_sp * k_x + h * k_x * l_car
+        + h_sp * k_x * l_car;
     k_out[504usize] = 2.0 * d * d * k_y - (1.0 / 2.0) * g * h_cg * m_c
-        + 2.0 * h * h * k_x + 2.0 * k_sp + k_tor;
+        + 4.0 * h * h_sp * k_x + 2.0 * h * h * k_x + 2.0 * h_sp * h_sp * k_x + 2.0 * k_sp
+        + k_tor;
     k_out[505usize] = -k_tor;
-    k_out[515usize] = -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a;
-    k_out[518usize] = -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a;
-    k_out[521usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a
-        - 2.0 * a1 * k_sp / a - 2.0 * h * k_x;
-    k_out[524usize] = 2.0 * h * k_x;
-    k_out[525usize] = -2.0 * b0 * h * k_x - h * k_x * l_car;
+    k_out[515usize] = -a1 * d * d * k_y / a - a1 * k_sp / a;
+    k_out[518usize] = -a1 * d * d * k_y / a - a1 * k_sp / a;
+    k_out[521usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * k_sp / a - 2.0 * h * k_x
+        - 2.0 * h_sp * k_x;
+    k_out[524usize] = 2.0 * h * k_x + 2.0 * h_sp * k_x;
+    k_out[525usize] = -2.0 * b0 * h * k_x - 2.0 * b0 * h_sp * k_x - h * k_x * l_car
+        - h_sp * k_x * l_car;
     k_out[527usize] = -k_tor;
     k_out[528usize] = 2.0 * d * d * k_y - (1.0 / 2.0) * g * h_cg * m_c
-        + 2.0 * h * h * k_x + 2.0 * k_sp + k_tor;
+        + 4.0 * h * h_sp * k_x + 2.0 * h * h * k_x + 2.0 * h_sp * h_sp * k_x + 2.0 * k_sp
+        + k_tor;
 }
 /// The matrices split by powers of the speed V (ft/s): calls
 /// `out(matrix, power, index, value)` for every non-zero part, so that
 /// M = Σ_p V^p M_p, and likewise C and K (row-major, n × n indices).
 pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)) {
-    assert!(params.len() == 49usize, "assemble_split: wrong parameter count");
+    assert!(params.len() == 52usize, "assemble_split: wrong parameter count");
     let m_w = params[0usize];
     let i_w1 = params[1usize];
     let i_w2 = params[2usize];
@@ -5664,20 +5643,23 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
     let d_theta_w = params[32usize];
     let k_psi_cp = params[33usize];
     let d_psi_cp = params[34usize];
-    let m_c = params[35usize];
-    let i_c2 = params[36usize];
-    let i_c3 = params[37usize];
-    let h = params[38usize];
-    let h_cg = params[39usize];
-    let h_sp = params[40usize];
-    let b0 = params[41usize];
-    let l_car = params[42usize];
-    let k_flex = params[43usize];
-    let d_flex = params[44usize];
-    let k_tor = params[45usize];
-    let d_tor = params[46usize];
-    let k_sp = params[47usize];
-    let d_sp = params[48usize];
+    let k_xl = params[35usize];
+    let k_theta_l = params[36usize];
+    let d_theta_l = params[37usize];
+    let m_c = params[38usize];
+    let i_c2 = params[39usize];
+    let i_c3 = params[40usize];
+    let h = params[41usize];
+    let h_cg = params[42usize];
+    let h_sp = params[43usize];
+    let b0 = params[44usize];
+    let l_car = params[45usize];
+    let k_flex = params[46usize];
+    let d_flex = params[47usize];
+    let k_tor = params[48usize];
+    let d_tor = params[49usize];
+    let k_sp = params[50usize];
+    let d_sp = params[51usize];
     out(
         'M',
         0i32,
@@ -5887,8 +5869,7 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         0i32,
         0usize,
         (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a) + 2.0 * d_xp,
+            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a) + 2.0 * d_xp,
     );
     out('C', -1i32, 1usize, 2.0 * f12);
     out('C', 1i32, 1usize, -a1 * i_w1 / (a * r0));
@@ -5897,39 +5878,21 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         0i32,
         3usize,
         (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a),
+            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a),
     );
     out('C', -1i32, 6usize, 2.0 * f11);
-    out(
-        'C',
-        0i32,
-        6usize,
-        a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a)
-            + a1 * a1 * d_x * h_sp * h_sp / (a * a) + a1 * d_x * h_sp / a,
-    );
+    out('C', 0i32, 6usize, a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a));
     out('C', -1i32, 7usize, 2.0 * f11 * l + 2.0 * f12);
     out('C', 1i32, 7usize, -a1 * i_w1 / (a * r0));
     out('C', -1i32, 8usize, 2.0 * f12);
     out('C', 1i32, 8usize, -a1 * i_w1 / (a * r0));
-    out('C', 0i32, 18usize, -a1 * d_x * h_sp / a);
-    out(
-        'C',
-        0i32,
-        19usize,
-        -a1 * b0 * d_x * h_sp / a - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
-    );
-    out(
-        'C',
-        0i32,
-        21usize,
-        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
-    );
+    out('C', 0i32, 21usize, -a1 * d * d * d_y / a - a1 * d_sp / a);
     out('C', -1i32, 23usize, -2.0 * f12);
     out('C', 1i32, 23usize, a1 * i_w1 / (a * r0));
     out('C', -1i32, 24usize, 2.0 * a * a * f33 + 2.0 * f22);
-    out('C', 0i32, 24usize, 2.0 * d * d * d_zp);
+    out('C', 0i32, 24usize, 2.0 * d * d * d_zp + d_theta_l);
     out('C', -1i32, 25usize, a * f33 * r0);
+    out('C', 0i32, 27usize, -d_theta_l);
     out('C', -1i32, 29usize, -2.0 * f12);
     out('C', 1i32, 29usize, a1 * i_w1 / (a * r0));
     out('C', -1i32, 30usize, 2.0 * a * a * f33 - 2.0 * f12 * l + 2.0 * f22);
@@ -5945,8 +5908,7 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         0i32,
         69usize,
         (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a),
+            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a),
     );
     out('C', -1i32, 72usize, 2.0 * f11);
     out(
@@ -5954,40 +5916,22 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         0i32,
         72usize,
         (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a) + 2.0 * d_xp,
+            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a) + 2.0 * d_xp,
     );
     out('C', -1i32, 73usize, 2.0 * f12);
     out('C', 1i32, 73usize, -a1 * i_w1 / (a * r0));
     out('C', -1i32, 75usize, 2.0 * f11);
-    out(
-        'C',
-        0i32,
-        75usize,
-        a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a)
-            + a1 * a1 * d_x * h_sp * h_sp / (a * a) + a1 * d_x * h_sp / a,
-    );
+    out('C', 0i32, 75usize, a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a));
     out('C', -1i32, 76usize, -2.0 * f11 * l + 2.0 * f12);
     out('C', 1i32, 76usize, -a1 * i_w1 / (a * r0));
     out('C', -1i32, 77usize, 2.0 * f12);
     out('C', 1i32, 77usize, -a1 * i_w1 / (a * r0));
-    out('C', 0i32, 87usize, -a1 * d_x * h_sp / a);
-    out(
-        'C',
-        0i32,
-        88usize,
-        -a1 * b0 * d_x * h_sp / a - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
-    );
-    out(
-        'C',
-        0i32,
-        90usize,
-        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
-    );
+    out('C', 0i32, 90usize, -a1 * d * d * d_y / a - a1 * d_sp / a);
+    out('C', 0i32, 93usize, -d_theta_l);
     out('C', -1i32, 95usize, -2.0 * f12);
     out('C', 1i32, 95usize, a1 * i_w1 / (a * r0));
     out('C', -1i32, 96usize, 2.0 * a * a * f33 + 2.0 * f22);
-    out('C', 0i32, 96usize, 2.0 * d * d * d_zp);
+    out('C', 0i32, 96usize, 2.0 * d * d * d_zp + d_theta_l);
     out('C', -1i32, 97usize, a * f33 * r0);
     out('C', -1i32, 98usize, -2.0 * f12);
     out('C', 1i32, 98usize, a1 * i_w1 / (a * r0));
@@ -6000,23 +5944,11 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
     out('C', -1i32, 122usize, a * f33 * r0);
     out('C', -1i32, 123usize, a * f33 * r0);
     out('C', -1i32, 138usize, 2.0 * f11);
-    out(
-        'C',
-        0i32,
-        138usize,
-        a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a)
-            + a1 * a1 * d_x * h_sp * h_sp / (a * a) + a1 * d_x * h_sp / a,
-    );
+    out('C', 0i32, 138usize, a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a));
     out('C', -1i32, 139usize, 2.0 * f12);
     out('C', 1i32, 139usize, -a1 * i_w1 / (a * r0));
     out('C', -1i32, 141usize, 2.0 * f11);
-    out(
-        'C',
-        0i32,
-        141usize,
-        a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a)
-            + a1 * a1 * d_x * h_sp * h_sp / (a * a) + a1 * d_x * h_sp / a,
-    );
+    out('C', 0i32, 141usize, a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a));
     out('C', -1i32, 142usize, 2.0 * f12);
     out('C', 1i32, 142usize, -a1 * i_w1 / (a * r0));
     out('C', -1i32, 144usize, 4.0 * f11);
@@ -6025,27 +5957,20 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         0i32,
         144usize,
         2.0 * a1 * a1 * d * d * d_y / (a * a) + 2.0 * a1 * a1 * d_sp / (a * a)
-            + 2.0 * a1 * a1 * d_x * h_sp * h_sp / (a * a) + 4.0 * a1 * d_x * h_sp / a
             + 2.0 * d_x,
     );
     out('C', -1i32, 145usize, 4.0 * f12);
     out('C', 1i32, 145usize, -2.0 * a1 * i_w1 / (a * r0));
     out('C', -1i32, 146usize, 4.0 * f12);
     out('C', 1i32, 146usize, -2.0 * a1 * i_w1 / (a * r0));
-    out('C', 0i32, 156usize, -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x);
-    out(
-        'C',
-        0i32,
-        157usize,
-        -2.0 * a1 * b0 * d_x * h_sp / a - a1 * d_x * h_sp * l_car / a - 2.0 * b0 * d_x
-            - d_x * l_car,
-    );
+    out('C', 0i32, 156usize, -2.0 * d_x);
+    out('C', 0i32, 157usize, -2.0 * b0 * d_x - d_x * l_car);
     out(
         'C',
         0i32,
         159usize,
-        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * a1 * d_x * h * h_sp / a
-            - 2.0 * d_x * h,
+        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * d_x * h
+            - 2.0 * d_x * h_sp,
     );
     out('C', -1i32, 161usize, 2.0 * f11 * l - 2.0 * f12);
     out('C', 1i32, 161usize, a1 * i_w1 / (a * r0));
@@ -6087,8 +6012,7 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         0i32,
         216usize,
         (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a) + 2.0 * d_xp,
+            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a) + 2.0 * d_xp,
     );
     out('C', -1i32, 217usize, 2.0 * f12);
     out('C', 1i32, 217usize, -a1 * i_w1 / (a * r0));
@@ -6097,39 +6021,21 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         0i32,
         219usize,
         (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a),
+            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a),
     );
     out('C', -1i32, 222usize, 2.0 * f11);
-    out(
-        'C',
-        0i32,
-        222usize,
-        a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a)
-            + a1 * a1 * d_x * h_sp * h_sp / (a * a) + a1 * d_x * h_sp / a,
-    );
+    out('C', 0i32, 222usize, a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a));
     out('C', -1i32, 223usize, 2.0 * f11 * l + 2.0 * f12);
     out('C', 1i32, 223usize, -a1 * i_w1 / (a * r0));
     out('C', -1i32, 224usize, 2.0 * f12);
     out('C', 1i32, 224usize, -a1 * i_w1 / (a * r0));
-    out('C', 0i32, 225usize, -a1 * d_x * h_sp / a);
-    out(
-        'C',
-        0i32,
-        226usize,
-        a1 * b0 * d_x * h_sp / a + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
-    );
-    out(
-        'C',
-        0i32,
-        229usize,
-        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
-    );
+    out('C', 0i32, 229usize, -a1 * d * d * d_y / a - a1 * d_sp / a);
     out('C', -1i32, 239usize, -2.0 * f12);
     out('C', 1i32, 239usize, a1 * i_w1 / (a * r0));
     out('C', -1i32, 240usize, 2.0 * a * a * f33 + 2.0 * f22);
-    out('C', 0i32, 240usize, 2.0 * d * d * d_zp);
+    out('C', 0i32, 240usize, 2.0 * d * d * d_zp + d_theta_l);
     out('C', -1i32, 241usize, a * f33 * r0);
+    out('C', 0i32, 243usize, -d_theta_l);
     out('C', -1i32, 245usize, -2.0 * f12);
     out('C', 1i32, 245usize, a1 * i_w1 / (a * r0));
     out('C', -1i32, 246usize, 2.0 * a * a * f33 - 2.0 * f12 * l + 2.0 * f22);
@@ -6145,8 +6051,7 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         0i32,
         285usize,
         (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a),
+            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a),
     );
     out('C', -1i32, 288usize, 2.0 * f11);
     out(
@@ -6154,40 +6059,22 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         0i32,
         288usize,
         (1.0 / 2.0) * a1 * a1 * d * d * d_y / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * d_x * h_sp * h_sp / (a * a) + 2.0 * d_xp,
+            + (1.0 / 2.0) * a1 * a1 * d_sp / (a * a) + 2.0 * d_xp,
     );
     out('C', -1i32, 289usize, 2.0 * f12);
     out('C', 1i32, 289usize, -a1 * i_w1 / (a * r0));
     out('C', -1i32, 291usize, 2.0 * f11);
-    out(
-        'C',
-        0i32,
-        291usize,
-        a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a)
-            + a1 * a1 * d_x * h_sp * h_sp / (a * a) + a1 * d_x * h_sp / a,
-    );
+    out('C', 0i32, 291usize, a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a));
     out('C', -1i32, 292usize, -2.0 * f11 * l + 2.0 * f12);
     out('C', 1i32, 292usize, -a1 * i_w1 / (a * r0));
     out('C', -1i32, 293usize, 2.0 * f12);
     out('C', 1i32, 293usize, -a1 * i_w1 / (a * r0));
-    out('C', 0i32, 294usize, -a1 * d_x * h_sp / a);
-    out(
-        'C',
-        0i32,
-        295usize,
-        a1 * b0 * d_x * h_sp / a + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
-    );
-    out(
-        'C',
-        0i32,
-        298usize,
-        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
-    );
+    out('C', 0i32, 298usize, -a1 * d * d * d_y / a - a1 * d_sp / a);
+    out('C', 0i32, 309usize, -d_theta_l);
     out('C', -1i32, 311usize, -2.0 * f12);
     out('C', 1i32, 311usize, a1 * i_w1 / (a * r0));
     out('C', -1i32, 312usize, 2.0 * a * a * f33 + 2.0 * f22);
-    out('C', 0i32, 312usize, 2.0 * d * d * d_zp);
+    out('C', 0i32, 312usize, 2.0 * d * d * d_zp + d_theta_l);
     out('C', -1i32, 313usize, a * f33 * r0);
     out('C', -1i32, 314usize, -2.0 * f12);
     out('C', 1i32, 314usize, a1 * i_w1 / (a * r0));
@@ -6200,23 +6087,11 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
     out('C', -1i32, 338usize, a * f33 * r0);
     out('C', -1i32, 339usize, a * f33 * r0);
     out('C', -1i32, 354usize, 2.0 * f11);
-    out(
-        'C',
-        0i32,
-        354usize,
-        a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a)
-            + a1 * a1 * d_x * h_sp * h_sp / (a * a) + a1 * d_x * h_sp / a,
-    );
+    out('C', 0i32, 354usize, a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a));
     out('C', -1i32, 355usize, 2.0 * f12);
     out('C', 1i32, 355usize, -a1 * i_w1 / (a * r0));
     out('C', -1i32, 357usize, 2.0 * f11);
-    out(
-        'C',
-        0i32,
-        357usize,
-        a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a)
-            + a1 * a1 * d_x * h_sp * h_sp / (a * a) + a1 * d_x * h_sp / a,
-    );
+    out('C', 0i32, 357usize, a1 * a1 * d * d * d_y / (a * a) + a1 * a1 * d_sp / (a * a));
     out('C', -1i32, 358usize, 2.0 * f12);
     out('C', 1i32, 358usize, -a1 * i_w1 / (a * r0));
     out('C', -1i32, 360usize, 4.0 * f11);
@@ -6225,27 +6100,20 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         0i32,
         360usize,
         2.0 * a1 * a1 * d * d * d_y / (a * a) + 2.0 * a1 * a1 * d_sp / (a * a)
-            + 2.0 * a1 * a1 * d_x * h_sp * h_sp / (a * a) + 4.0 * a1 * d_x * h_sp / a
             + 2.0 * d_x,
     );
     out('C', -1i32, 361usize, 4.0 * f12);
     out('C', 1i32, 361usize, -2.0 * a1 * i_w1 / (a * r0));
     out('C', -1i32, 362usize, 4.0 * f12);
     out('C', 1i32, 362usize, -2.0 * a1 * i_w1 / (a * r0));
-    out('C', 0i32, 363usize, -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x);
-    out(
-        'C',
-        0i32,
-        364usize,
-        2.0 * a1 * b0 * d_x * h_sp / a + a1 * d_x * h_sp * l_car / a + 2.0 * b0 * d_x
-            + d_x * l_car,
-    );
+    out('C', 0i32, 363usize, -2.0 * d_x);
+    out('C', 0i32, 364usize, 2.0 * b0 * d_x + d_x * l_car);
     out(
         'C',
         0i32,
         367usize,
-        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * a1 * d_x * h * h_sp / a
-            - 2.0 * d_x * h,
+        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * d_x * h
+            - 2.0 * d_x * h_sp,
     );
     out('C', -1i32, 377usize, 2.0 * f11 * l - 2.0 * f12);
     out('C', 1i32, 377usize, a1 * i_w1 / (a * r0));
@@ -6281,55 +6149,15 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
     out('C', 0i32, 408usize, d_psi_cp + d_theta_w);
     out('C', 0i32, 410usize, -d_psi_cp);
     out('C', 0i32, 411usize, -d_psi_cp);
-    out('C', 0i32, 414usize, -a1 * d_x * h_sp / a);
-    out('C', 0i32, 417usize, -a1 * d_x * h_sp / a);
-    out('C', 0i32, 420usize, -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x);
-    out('C', 0i32, 423usize, -a1 * d_x * h_sp / a);
-    out('C', 0i32, 426usize, -a1 * d_x * h_sp / a);
-    out('C', 0i32, 429usize, -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x);
+    out('C', 0i32, 420usize, -2.0 * d_x);
+    out('C', 0i32, 429usize, -2.0 * d_x);
     out('C', 0i32, 432usize, 4.0 * d_x);
-    out('C', 0i32, 435usize, 2.0 * d_x * h);
-    out('C', 0i32, 436usize, 2.0 * d_x * h);
-    out(
-        'C',
-        0i32,
-        437usize,
-        -a1 * b0 * d_x * h_sp / a - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
-    );
-    out(
-        'C',
-        0i32,
-        440usize,
-        -a1 * b0 * d_x * h_sp / a - (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
-    );
-    out(
-        'C',
-        0i32,
-        443usize,
-        -2.0 * a1 * b0 * d_x * h_sp / a - a1 * d_x * h_sp * l_car / a - 2.0 * b0 * d_x
-            - d_x * l_car,
-    );
+    out('C', 0i32, 435usize, 2.0 * d_x * h + 2.0 * d_x * h_sp);
+    out('C', 0i32, 436usize, 2.0 * d_x * h + 2.0 * d_x * h_sp);
+    out('C', 0i32, 443usize, -2.0 * b0 * d_x - d_x * l_car);
     out('C', 0i32, 444usize, -d_psi_cp);
     out('C', 0i32, 445usize, -d_psi_cp);
-    out(
-        'C',
-        0i32,
-        446usize,
-        a1 * b0 * d_x * h_sp / a + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
-    );
-    out(
-        'C',
-        0i32,
-        449usize,
-        a1 * b0 * d_x * h_sp / a + (1.0 / 2.0) * a1 * d_x * h_sp * l_car / a,
-    );
-    out(
-        'C',
-        0i32,
-        452usize,
-        2.0 * a1 * b0 * d_x * h_sp / a + a1 * d_x * h_sp * l_car / a + 2.0 * b0 * d_x
-            + d_x * l_car,
-    );
+    out('C', 0i32, 452usize, 2.0 * b0 * d_x + d_x * l_car);
     out('C', 0i32, 453usize, -d_psi_cp);
     out('C', 0i32, 454usize, -d_psi_cp);
     out(
@@ -6339,83 +6167,95 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         4.0 * b0 * d_x * l_car + 4.0 * b0 * b0 * d_x + 2.0 * d_psi_cp
             + d_x * l_car * l_car,
     );
-    out('C', 0i32, 458usize, 2.0 * b0 * d_x * h + d_x * h * l_car);
-    out('C', 0i32, 459usize, -2.0 * b0 * d_x * h - d_x * h * l_car);
+    out(
+        'C',
+        0i32,
+        458usize,
+        2.0 * b0 * d_x * h + 2.0 * b0 * d_x * h_sp + d_x * h * l_car + d_x * h_sp * l_car,
+    );
+    out(
+        'C',
+        0i32,
+        459usize,
+        -2.0 * b0 * d_x * h - 2.0 * b0 * d_x * h_sp - d_x * h * l_car
+            - d_x * h_sp * l_car,
+    );
     out('C', 0i32, 467usize, d_psi_cp);
     out('C', 0i32, 468usize, d_psi_cp);
     out('C', 0i32, 476usize, -d_psi_cp);
     out('C', 0i32, 477usize, -d_psi_cp);
     out('C', 0i32, 480usize, 4.0 * d_flex + 2.0 * d_psi_cp);
-    out(
-        'C',
-        0i32,
-        483usize,
-        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
-    );
-    out(
-        'C',
-        0i32,
-        486usize,
-        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
-    );
+    out('C', 0i32, 483usize, -a1 * d * d * d_y / a - a1 * d_sp / a);
+    out('C', 0i32, 486usize, -a1 * d * d * d_y / a - a1 * d_sp / a);
     out(
         'C',
         0i32,
         489usize,
-        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * a1 * d_x * h * h_sp / a
-            - 2.0 * d_x * h,
+        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * d_x * h
+            - 2.0 * d_x * h_sp,
     );
-    out('C', 0i32, 501usize, 2.0 * d_x * h);
-    out('C', 0i32, 502usize, 2.0 * b0 * d_x * h + d_x * h * l_car);
-    out('C', 0i32, 504usize, 2.0 * d * d * d_y + 2.0 * d_sp + d_tor + 2.0 * d_x * h * h);
+    out('C', 0i32, 501usize, 2.0 * d_x * h + 2.0 * d_x * h_sp);
+    out(
+        'C',
+        0i32,
+        502usize,
+        2.0 * b0 * d_x * h + 2.0 * b0 * d_x * h_sp + d_x * h * l_car + d_x * h_sp * l_car,
+    );
+    out(
+        'C',
+        0i32,
+        504usize,
+        2.0 * d * d * d_y + 2.0 * d_sp + d_tor + 4.0 * d_x * h * h_sp + 2.0 * d_x * h * h
+            + 2.0 * d_x * h_sp * h_sp,
+    );
     out('C', 0i32, 505usize, -d_tor);
-    out(
-        'C',
-        0i32,
-        515usize,
-        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
-    );
-    out(
-        'C',
-        0i32,
-        518usize,
-        -a1 * d * d * d_y / a - a1 * d_sp / a - a1 * d_x * h * h_sp / a,
-    );
+    out('C', 0i32, 515usize, -a1 * d * d * d_y / a - a1 * d_sp / a);
+    out('C', 0i32, 518usize, -a1 * d * d * d_y / a - a1 * d_sp / a);
     out(
         'C',
         0i32,
         521usize,
-        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * a1 * d_x * h * h_sp / a
-            - 2.0 * d_x * h,
+        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * d_x * h
+            - 2.0 * d_x * h_sp,
     );
-    out('C', 0i32, 524usize, 2.0 * d_x * h);
-    out('C', 0i32, 525usize, -2.0 * b0 * d_x * h - d_x * h * l_car);
+    out('C', 0i32, 524usize, 2.0 * d_x * h + 2.0 * d_x * h_sp);
+    out(
+        'C',
+        0i32,
+        525usize,
+        -2.0 * b0 * d_x * h - 2.0 * b0 * d_x * h_sp - d_x * h * l_car
+            - d_x * h_sp * l_car,
+    );
     out('C', 0i32, 527usize, -d_tor);
-    out('C', 0i32, 528usize, 2.0 * d * d * d_y + 2.0 * d_sp + d_tor + 2.0 * d_x * h * h);
+    out(
+        'C',
+        0i32,
+        528usize,
+        2.0 * d * d * d_y + 2.0 * d_sp + d_tor + 4.0 * d_x * h * h_sp + 2.0 * d_x * h * h
+            + 2.0 * d_x * h_sp * h_sp,
+    );
     out(
         'K',
         0i32,
         0usize,
         (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
             + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) + a1 * w_app / a
-            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp,
+            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + k_xl + 2.0 * k_xp,
     );
-    out('K', 0i32, 1usize, -2.0 * f11);
+    out('K', 0i32, 1usize, -2.0 * f11 - k_xl * l);
     out(
         'K',
         0i32,
         3usize,
         (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a),
+            + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) - k_xl,
     );
+    out('K', 0i32, 4usize, -k_xl * l);
     out(
         'K',
         0i32,
         6usize,
-        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * h_sp * h_sp * k_x / (a * a)
-            + a1 * a1 * k_sp / (a * a) + a1 * h_sp * k_x / a + a1 * w_app / a
+        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * k_sp / (a * a) + a1 * w_app / a
             - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
     );
     out(
@@ -6425,27 +6265,17 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         a1 * l * w_app / a - 2.0 * delta1 * f12 * l / (a * r0) + delta1 * l * w_app / a
             - 2.0 * f11,
     );
-    out('K', 0i32, 8usize, -2.0 * f11);
-    out('K', 0i32, 18usize, -a1 * h_sp * k_x / a);
-    out(
-        'K',
-        0i32,
-        19usize,
-        -a1 * b0 * h_sp * k_x / a - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
-    );
-    out(
-        'K',
-        0i32,
-        21usize,
-        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
-    );
+    out('K', 0i32, 8usize, -2.0 * f11 - 2.0 * k_xl * l);
+    out('K', 0i32, 21usize, -a1 * d * d * k_y / a - a1 * k_sp / a);
     out(
         'K',
         0i32,
         23usize,
-        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0 - k_xl * l,
     );
-    out('K', 0i32, 24usize, 2.0 * d * d * k_zp + 2.0 * f12);
+    out('K', 0i32, 24usize, 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l);
+    out('K', 0i32, 26usize, k_xl * l);
+    out('K', 0i32, 27usize, -k_theta_l + k_xl * l * l);
     out(
         'K',
         0i32,
@@ -6458,7 +6288,7 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         30usize,
         -2.0 * delta1 * f22 * l / (a * r0) + 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12,
     );
-    out('K', 0i32, 31usize, 2.0 * f12);
+    out('K', 0i32, 31usize, 2.0 * f12 + 2.0 * k_xl * l * l);
     out('K', 0i32, 46usize, f33 * lambda1);
     out('K', 0i32, 48usize, k_ax);
     out('K', 0i32, 52usize, f33 * lambda1);
@@ -6468,25 +6298,23 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         0i32,
         69usize,
         (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a),
+            + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) - k_xl,
     );
+    out('K', 0i32, 70usize, k_xl * l);
     out(
         'K',
         0i32,
         72usize,
         (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
             + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) + a1 * w_app / a
-            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp,
+            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + k_xl + 2.0 * k_xp,
     );
-    out('K', 0i32, 73usize, -2.0 * f11);
+    out('K', 0i32, 73usize, -2.0 * f11 + k_xl * l);
     out(
         'K',
         0i32,
         75usize,
-        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * h_sp * h_sp * k_x / (a * a)
-            + a1 * a1 * k_sp / (a * a) + a1 * h_sp * k_x / a + a1 * w_app / a
+        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * k_sp / (a * a) + a1 * w_app / a
             - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
     );
     out(
@@ -6496,27 +6324,17 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         -a1 * l * w_app / a + 2.0 * delta1 * f12 * l / (a * r0) - delta1 * l * w_app / a
             - 2.0 * f11,
     );
-    out('K', 0i32, 77usize, -2.0 * f11);
-    out('K', 0i32, 87usize, -a1 * h_sp * k_x / a);
-    out(
-        'K',
-        0i32,
-        88usize,
-        -a1 * b0 * h_sp * k_x / a - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
-    );
-    out(
-        'K',
-        0i32,
-        90usize,
-        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
-    );
+    out('K', 0i32, 77usize, -2.0 * f11 + 2.0 * k_xl * l);
+    out('K', 0i32, 90usize, -a1 * d * d * k_y / a - a1 * k_sp / a);
+    out('K', 0i32, 92usize, -k_xl * l);
+    out('K', 0i32, 93usize, -k_theta_l + k_xl * l * l);
     out(
         'K',
         0i32,
         95usize,
-        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0 + k_xl * l,
     );
-    out('K', 0i32, 96usize, 2.0 * d * d * k_zp + 2.0 * f12);
+    out('K', 0i32, 96usize, 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l);
     out(
         'K',
         0i32,
@@ -6529,7 +6347,7 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         99usize,
         2.0 * delta1 * f22 * l / (a * r0) - 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12,
     );
-    out('K', 0i32, 100usize, 2.0 * f12);
+    out('K', 0i32, 100usize, 2.0 * f12 + 2.0 * k_xl * l * l);
     out('K', 0i32, 118usize, f33 * lambda1);
     out('K', 0i32, 120usize, k_ax);
     out('K', 0i32, 121usize, f33 * lambda1);
@@ -6538,8 +6356,7 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         'K',
         0i32,
         138usize,
-        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * h_sp * h_sp * k_x / (a * a)
-            + a1 * a1 * k_sp / (a * a) + a1 * h_sp * k_x / a + a1 * w_app / a
+        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * k_sp / (a * a) + a1 * w_app / a
             - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
     );
     out('K', 0i32, 139usize, -2.0 * f11);
@@ -6547,8 +6364,7 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         'K',
         0i32,
         141usize,
-        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * h_sp * h_sp * k_x / (a * a)
-            + a1 * a1 * k_sp / (a * a) + a1 * h_sp * k_x / a + a1 * w_app / a
+        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * k_sp / (a * a) + a1 * w_app / a
             - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
     );
     out('K', 0i32, 142usize, -2.0 * f11);
@@ -6556,28 +6372,20 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         'K',
         0i32,
         144usize,
-        2.0 * a1 * a1 * d * d * k_y / (a * a)
-            + 2.0 * a1 * a1 * h_sp * h_sp * k_x / (a * a)
-            + 2.0 * a1 * a1 * k_sp / (a * a) + 4.0 * a1 * h_sp * k_x / a
+        2.0 * a1 * a1 * d * d * k_y / (a * a) + 2.0 * a1 * a1 * k_sp / (a * a)
             + 2.0 * a1 * w_app / a - 4.0 * delta1 * f12 / (a * r0)
             + 2.0 * delta1 * w_app / a + 2.0 * k_x,
     );
     out('K', 0i32, 145usize, -4.0 * f11);
     out('K', 0i32, 146usize, -4.0 * f11);
-    out('K', 0i32, 156usize, -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x);
-    out(
-        'K',
-        0i32,
-        157usize,
-        -2.0 * a1 * b0 * h_sp * k_x / a - a1 * h_sp * k_x * l_car / a - 2.0 * b0 * k_x
-            - k_x * l_car,
-    );
+    out('K', 0i32, 156usize, -2.0 * k_x);
+    out('K', 0i32, 157usize, -2.0 * b0 * k_x - k_x * l_car);
     out(
         'K',
         0i32,
         159usize,
-        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a - 2.0 * a1 * k_sp / a
-            - 2.0 * h * k_x,
+        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * k_sp / a - 2.0 * h * k_x
+            - 2.0 * h_sp * k_x,
     );
     out(
         'K',
@@ -6617,16 +6425,16 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         'K',
         0i32,
         184usize,
-        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0 - 2.0 * k_xl * l,
     );
-    out('K', 0i32, 185usize, 2.0 * f12);
+    out('K', 0i32, 185usize, 2.0 * f12 + 2.0 * k_xl * l * l);
     out(
         'K',
         0i32,
         187usize,
-        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0 + 2.0 * k_xl * l,
     );
-    out('K', 0i32, 188usize, 2.0 * f12);
+    out('K', 0i32, 188usize, 2.0 * f12 + 2.0 * k_xl * l * l);
     out(
         'K',
         0i32,
@@ -6634,7 +6442,7 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         -4.0 * delta1 * f22 / (a * r0) + 4.0 * a * f33 * lambda1 / r0,
     );
     out('K', 0i32, 191usize, 4.0 * f12 + k_psi_cp);
-    out('K', 0i32, 192usize, 4.0 * f12 + k_psi_cp + k_theta_w);
+    out('K', 0i32, 192usize, 4.0 * f12 + k_psi_cp + k_theta_w + 4.0 * k_xl * l * l);
     out('K', 0i32, 203usize, -k_psi_cp);
     out('K', 0i32, 204usize, k_psi_cp);
     out(
@@ -6642,25 +6450,23 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         0i32,
         216usize,
         (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
             + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) + a1 * w_app / a
-            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp,
+            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + k_xl + 2.0 * k_xp,
     );
-    out('K', 0i32, 217usize, -2.0 * f11);
+    out('K', 0i32, 217usize, -2.0 * f11 - k_xl * l);
     out(
         'K',
         0i32,
         219usize,
         (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a),
+            + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) - k_xl,
     );
+    out('K', 0i32, 220usize, -k_xl * l);
     out(
         'K',
         0i32,
         222usize,
-        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * h_sp * h_sp * k_x / (a * a)
-            + a1 * a1 * k_sp / (a * a) + a1 * h_sp * k_x / a + a1 * w_app / a
+        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * k_sp / (a * a) + a1 * w_app / a
             - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
     );
     out(
@@ -6670,27 +6476,17 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         a1 * l * w_app / a - 2.0 * delta1 * f12 * l / (a * r0) + delta1 * l * w_app / a
             - 2.0 * f11,
     );
-    out('K', 0i32, 224usize, -2.0 * f11);
-    out('K', 0i32, 225usize, -a1 * h_sp * k_x / a);
-    out(
-        'K',
-        0i32,
-        226usize,
-        a1 * b0 * h_sp * k_x / a + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
-    );
-    out(
-        'K',
-        0i32,
-        229usize,
-        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
-    );
+    out('K', 0i32, 224usize, -2.0 * f11 - 2.0 * k_xl * l);
+    out('K', 0i32, 229usize, -a1 * d * d * k_y / a - a1 * k_sp / a);
     out(
         'K',
         0i32,
         239usize,
-        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0 - k_xl * l,
     );
-    out('K', 0i32, 240usize, 2.0 * d * d * k_zp + 2.0 * f12);
+    out('K', 0i32, 240usize, 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l);
+    out('K', 0i32, 242usize, k_xl * l);
+    out('K', 0i32, 243usize, -k_theta_l + k_xl * l * l);
     out(
         'K',
         0i32,
@@ -6703,7 +6499,7 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         246usize,
         -2.0 * delta1 * f22 * l / (a * r0) + 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12,
     );
-    out('K', 0i32, 247usize, 2.0 * f12);
+    out('K', 0i32, 247usize, 2.0 * f12 + 2.0 * k_xl * l * l);
     out('K', 0i32, 262usize, f33 * lambda1);
     out('K', 0i32, 264usize, k_ax);
     out('K', 0i32, 268usize, f33 * lambda1);
@@ -6713,25 +6509,23 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         0i32,
         285usize,
         (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a),
+            + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) - k_xl,
     );
+    out('K', 0i32, 286usize, k_xl * l);
     out(
         'K',
         0i32,
         288usize,
         (1.0 / 2.0) * a1 * a1 * d * d * k_y / (a * a)
-            + (1.0 / 2.0) * a1 * a1 * h_sp * h_sp * k_x / (a * a)
             + (1.0 / 2.0) * a1 * a1 * k_sp / (a * a) + a1 * w_app / a
-            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + 2.0 * k_xp,
+            - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a + k_xl + 2.0 * k_xp,
     );
-    out('K', 0i32, 289usize, -2.0 * f11);
+    out('K', 0i32, 289usize, -2.0 * f11 + k_xl * l);
     out(
         'K',
         0i32,
         291usize,
-        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * h_sp * h_sp * k_x / (a * a)
-            + a1 * a1 * k_sp / (a * a) + a1 * h_sp * k_x / a + a1 * w_app / a
+        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * k_sp / (a * a) + a1 * w_app / a
             - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
     );
     out(
@@ -6741,27 +6535,17 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         -a1 * l * w_app / a + 2.0 * delta1 * f12 * l / (a * r0) - delta1 * l * w_app / a
             - 2.0 * f11,
     );
-    out('K', 0i32, 293usize, -2.0 * f11);
-    out('K', 0i32, 294usize, -a1 * h_sp * k_x / a);
-    out(
-        'K',
-        0i32,
-        295usize,
-        a1 * b0 * h_sp * k_x / a + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
-    );
-    out(
-        'K',
-        0i32,
-        298usize,
-        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
-    );
+    out('K', 0i32, 293usize, -2.0 * f11 + 2.0 * k_xl * l);
+    out('K', 0i32, 298usize, -a1 * d * d * k_y / a - a1 * k_sp / a);
+    out('K', 0i32, 308usize, -k_xl * l);
+    out('K', 0i32, 309usize, -k_theta_l + k_xl * l * l);
     out(
         'K',
         0i32,
         311usize,
-        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0 + k_xl * l,
     );
-    out('K', 0i32, 312usize, 2.0 * d * d * k_zp + 2.0 * f12);
+    out('K', 0i32, 312usize, 2.0 * d * d * k_zp + 2.0 * f12 + k_theta_l + k_xl * l * l);
     out(
         'K',
         0i32,
@@ -6774,7 +6558,7 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         315usize,
         2.0 * delta1 * f22 * l / (a * r0) - 2.0 * a * f33 * l * lambda1 / r0 + 2.0 * f12,
     );
-    out('K', 0i32, 316usize, 2.0 * f12);
+    out('K', 0i32, 316usize, 2.0 * f12 + 2.0 * k_xl * l * l);
     out('K', 0i32, 334usize, f33 * lambda1);
     out('K', 0i32, 336usize, k_ax);
     out('K', 0i32, 337usize, f33 * lambda1);
@@ -6783,8 +6567,7 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         'K',
         0i32,
         354usize,
-        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * h_sp * h_sp * k_x / (a * a)
-            + a1 * a1 * k_sp / (a * a) + a1 * h_sp * k_x / a + a1 * w_app / a
+        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * k_sp / (a * a) + a1 * w_app / a
             - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
     );
     out('K', 0i32, 355usize, -2.0 * f11);
@@ -6792,8 +6575,7 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         'K',
         0i32,
         357usize,
-        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * h_sp * h_sp * k_x / (a * a)
-            + a1 * a1 * k_sp / (a * a) + a1 * h_sp * k_x / a + a1 * w_app / a
+        a1 * a1 * d * d * k_y / (a * a) + a1 * a1 * k_sp / (a * a) + a1 * w_app / a
             - 2.0 * delta1 * f12 / (a * r0) + delta1 * w_app / a,
     );
     out('K', 0i32, 358usize, -2.0 * f11);
@@ -6801,28 +6583,20 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         'K',
         0i32,
         360usize,
-        2.0 * a1 * a1 * d * d * k_y / (a * a)
-            + 2.0 * a1 * a1 * h_sp * h_sp * k_x / (a * a)
-            + 2.0 * a1 * a1 * k_sp / (a * a) + 4.0 * a1 * h_sp * k_x / a
+        2.0 * a1 * a1 * d * d * k_y / (a * a) + 2.0 * a1 * a1 * k_sp / (a * a)
             + 2.0 * a1 * w_app / a - 4.0 * delta1 * f12 / (a * r0)
             + 2.0 * delta1 * w_app / a + 2.0 * k_x,
     );
     out('K', 0i32, 361usize, -4.0 * f11);
     out('K', 0i32, 362usize, -4.0 * f11);
-    out('K', 0i32, 363usize, -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x);
-    out(
-        'K',
-        0i32,
-        364usize,
-        2.0 * a1 * b0 * h_sp * k_x / a + a1 * h_sp * k_x * l_car / a + 2.0 * b0 * k_x
-            + k_x * l_car,
-    );
+    out('K', 0i32, 363usize, -2.0 * k_x);
+    out('K', 0i32, 364usize, 2.0 * b0 * k_x + k_x * l_car);
     out(
         'K',
         0i32,
         367usize,
-        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a - 2.0 * a1 * k_sp / a
-            - 2.0 * h * k_x,
+        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * k_sp / a - 2.0 * h * k_x
+            - 2.0 * h_sp * k_x,
     );
     out(
         'K',
@@ -6862,16 +6636,16 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         'K',
         0i32,
         400usize,
-        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0 - 2.0 * k_xl * l,
     );
-    out('K', 0i32, 401usize, 2.0 * f12);
+    out('K', 0i32, 401usize, 2.0 * f12 + 2.0 * k_xl * l * l);
     out(
         'K',
         0i32,
         403usize,
-        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
+        -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0 + 2.0 * k_xl * l,
     );
-    out('K', 0i32, 404usize, 2.0 * f12);
+    out('K', 0i32, 404usize, 2.0 * f12 + 2.0 * k_xl * l * l);
     out(
         'K',
         0i32,
@@ -6879,58 +6653,18 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         -4.0 * delta1 * f22 / (a * r0) + 4.0 * a * f33 * lambda1 / r0,
     );
     out('K', 0i32, 407usize, 4.0 * f12 + k_psi_cp);
-    out('K', 0i32, 408usize, 4.0 * f12 + k_psi_cp + k_theta_w);
+    out('K', 0i32, 408usize, 4.0 * f12 + k_psi_cp + k_theta_w + 4.0 * k_xl * l * l);
     out('K', 0i32, 410usize, -k_psi_cp);
     out('K', 0i32, 411usize, -k_psi_cp);
-    out('K', 0i32, 414usize, -a1 * h_sp * k_x / a);
-    out('K', 0i32, 417usize, -a1 * h_sp * k_x / a);
-    out('K', 0i32, 420usize, -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x);
-    out('K', 0i32, 423usize, -a1 * h_sp * k_x / a);
-    out('K', 0i32, 426usize, -a1 * h_sp * k_x / a);
-    out('K', 0i32, 429usize, -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x);
+    out('K', 0i32, 420usize, -2.0 * k_x);
+    out('K', 0i32, 429usize, -2.0 * k_x);
     out('K', 0i32, 432usize, 4.0 * k_x);
-    out('K', 0i32, 435usize, 2.0 * h * k_x);
-    out('K', 0i32, 436usize, 2.0 * h * k_x);
-    out(
-        'K',
-        0i32,
-        437usize,
-        -a1 * b0 * h_sp * k_x / a - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
-    );
-    out(
-        'K',
-        0i32,
-        440usize,
-        -a1 * b0 * h_sp * k_x / a - (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
-    );
-    out(
-        'K',
-        0i32,
-        443usize,
-        -2.0 * a1 * b0 * h_sp * k_x / a - a1 * h_sp * k_x * l_car / a - 2.0 * b0 * k_x
-            - k_x * l_car,
-    );
+    out('K', 0i32, 435usize, 2.0 * h * k_x + 2.0 * h_sp * k_x);
+    out('K', 0i32, 436usize, 2.0 * h * k_x + 2.0 * h_sp * k_x);
+    out('K', 0i32, 443usize, -2.0 * b0 * k_x - k_x * l_car);
     out('K', 0i32, 444usize, -k_psi_cp);
     out('K', 0i32, 445usize, -k_psi_cp);
-    out(
-        'K',
-        0i32,
-        446usize,
-        a1 * b0 * h_sp * k_x / a + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
-    );
-    out(
-        'K',
-        0i32,
-        449usize,
-        a1 * b0 * h_sp * k_x / a + (1.0 / 2.0) * a1 * h_sp * k_x * l_car / a,
-    );
-    out(
-        'K',
-        0i32,
-        452usize,
-        2.0 * a1 * b0 * h_sp * k_x / a + a1 * h_sp * k_x * l_car / a + 2.0 * b0 * k_x
-            + k_x * l_car,
-    );
+    out('K', 0i32, 452usize, 2.0 * b0 * k_x + k_x * l_car);
     out('K', 0i32, 453usize, -k_psi_cp);
     out('K', 0i32, 454usize, -k_psi_cp);
     out(
@@ -6940,69 +6674,71 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         4.0 * b0 * k_x * l_car + 4.0 * b0 * b0 * k_x + 2.0 * k_psi_cp
             + k_x * l_car * l_car,
     );
-    out('K', 0i32, 458usize, 2.0 * b0 * h * k_x + h * k_x * l_car);
-    out('K', 0i32, 459usize, -2.0 * b0 * h * k_x - h * k_x * l_car);
+    out(
+        'K',
+        0i32,
+        458usize,
+        2.0 * b0 * h * k_x + 2.0 * b0 * h_sp * k_x + h * k_x * l_car + h_sp * k_x * l_car,
+    );
+    out(
+        'K',
+        0i32,
+        459usize,
+        -2.0 * b0 * h * k_x - 2.0 * b0 * h_sp * k_x - h * k_x * l_car
+            - h_sp * k_x * l_car,
+    );
     out('K', 0i32, 467usize, k_psi_cp);
     out('K', 0i32, 468usize, k_psi_cp);
     out('K', 0i32, 476usize, -k_psi_cp);
     out('K', 0i32, 477usize, -k_psi_cp);
     out('K', 0i32, 480usize, 4.0 * k_flex + 2.0 * k_psi_cp);
-    out(
-        'K',
-        0i32,
-        483usize,
-        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
-    );
-    out(
-        'K',
-        0i32,
-        486usize,
-        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
-    );
+    out('K', 0i32, 483usize, -a1 * d * d * k_y / a - a1 * k_sp / a);
+    out('K', 0i32, 486usize, -a1 * d * d * k_y / a - a1 * k_sp / a);
     out(
         'K',
         0i32,
         489usize,
-        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a - 2.0 * a1 * k_sp / a
-            - 2.0 * h * k_x,
+        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * k_sp / a - 2.0 * h * k_x
+            - 2.0 * h_sp * k_x,
     );
-    out('K', 0i32, 501usize, 2.0 * h * k_x);
-    out('K', 0i32, 502usize, 2.0 * b0 * h * k_x + h * k_x * l_car);
+    out('K', 0i32, 501usize, 2.0 * h * k_x + 2.0 * h_sp * k_x);
+    out(
+        'K',
+        0i32,
+        502usize,
+        2.0 * b0 * h * k_x + 2.0 * b0 * h_sp * k_x + h * k_x * l_car + h_sp * k_x * l_car,
+    );
     out(
         'K',
         0i32,
         504usize,
-        2.0 * d * d * k_y - (1.0 / 2.0) * g * h_cg * m_c + 2.0 * h * h * k_x + 2.0 * k_sp
-            + k_tor,
+        2.0 * d * d * k_y - (1.0 / 2.0) * g * h_cg * m_c + 4.0 * h * h_sp * k_x
+            + 2.0 * h * h * k_x + 2.0 * h_sp * h_sp * k_x + 2.0 * k_sp + k_tor,
     );
     out('K', 0i32, 505usize, -k_tor);
-    out(
-        'K',
-        0i32,
-        515usize,
-        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
-    );
-    out(
-        'K',
-        0i32,
-        518usize,
-        -a1 * d * d * k_y / a - a1 * h * h_sp * k_x / a - a1 * k_sp / a,
-    );
+    out('K', 0i32, 515usize, -a1 * d * d * k_y / a - a1 * k_sp / a);
+    out('K', 0i32, 518usize, -a1 * d * d * k_y / a - a1 * k_sp / a);
     out(
         'K',
         0i32,
         521usize,
-        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a - 2.0 * a1 * k_sp / a
-            - 2.0 * h * k_x,
+        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * k_sp / a - 2.0 * h * k_x
+            - 2.0 * h_sp * k_x,
     );
-    out('K', 0i32, 524usize, 2.0 * h * k_x);
-    out('K', 0i32, 525usize, -2.0 * b0 * h * k_x - h * k_x * l_car);
+    out('K', 0i32, 524usize, 2.0 * h * k_x + 2.0 * h_sp * k_x);
+    out(
+        'K',
+        0i32,
+        525usize,
+        -2.0 * b0 * h * k_x - 2.0 * b0 * h_sp * k_x - h * k_x * l_car
+            - h_sp * k_x * l_car,
+    );
     out('K', 0i32, 527usize, -k_tor);
     out(
         'K',
         0i32,
         528usize,
-        2.0 * d * d * k_y - (1.0 / 2.0) * g * h_cg * m_c + 2.0 * h * h * k_x + 2.0 * k_sp
-            + k_tor,
+        2.0 * d * d * k_y - (1.0 / 2.0) * g * h_cg * m_c + 4.0 * h * h_sp * k_x
+            + 2.0 * h * h * k_x + 2.0 * h_sp * h_sp * k_x + 2.0 * k_sp + k_tor,
     );
 }

@@ -1954,7 +1954,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 0usize,
             col: 0usize,
-            text: "4 f11/V + 2 a1^2 d^2 D_Y/a^2 + 2 a1^2 D_SP/a^2 + 2 a1^2 D_X h_SP^2/a^2 + 4 a1 D_X h_SP/a + 2 D_X",
+            text: "4 f11/V + 2 a1^2 d^2 D_Y/a^2 + 2 a1^2 D_SP/a^2 + 2 D_X",
         },
         crate::model::Element {
             matrix: 'C',
@@ -1972,19 +1972,19 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 0usize,
             col: 6usize,
-            text: "-2 a1 D_X h_SP/a - 2 D_X",
+            text: "-2 D_X",
         },
         crate::model::Element {
             matrix: 'C',
             row: 0usize,
             col: 7usize,
-            text: "-2 a1 b0 D_X h_SP/a - a1 D_X h_SP L/a - 2 b0 D_X - D_X L",
+            text: "-2 b0 D_X - D_X L",
         },
         crate::model::Element {
             matrix: 'C',
             row: 0usize,
             col: 8usize,
-            text: "-2 a1 d^2 D_Y/a - 2 a1 D_SP/a - 2 a1 D_X h h_SP/a - 2 D_X h",
+            text: "-2 a1 d^2 D_Y/a - 2 a1 D_SP/a - 2 D_X h - 2 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2038,7 +2038,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 3usize,
             col: 3usize,
-            text: "4 f11/V + 2 a1^2 d^2 D_Y/a^2 + 2 a1^2 D_SP/a^2 + 2 a1^2 D_X h_SP^2/a^2 + 4 a1 D_X h_SP/a + 2 D_X",
+            text: "4 f11/V + 2 a1^2 d^2 D_Y/a^2 + 2 a1^2 D_SP/a^2 + 2 D_X",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2056,19 +2056,19 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 3usize,
             col: 6usize,
-            text: "-2 a1 D_X h_SP/a - 2 D_X",
+            text: "-2 D_X",
         },
         crate::model::Element {
             matrix: 'C',
             row: 3usize,
             col: 7usize,
-            text: "2 a1 b0 D_X h_SP/a + a1 D_X h_SP L/a + 2 b0 D_X + D_X L",
+            text: "2 b0 D_X + D_X L",
         },
         crate::model::Element {
             matrix: 'C',
             row: 3usize,
             col: 8usize,
-            text: "-2 a1 d^2 D_Y/a - 2 a1 D_SP/a - 2 a1 D_X h h_SP/a - 2 D_X h",
+            text: "-2 a1 d^2 D_Y/a - 2 a1 D_SP/a - 2 D_X h - 2 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2122,13 +2122,13 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 6usize,
             col: 0usize,
-            text: "-2 a1 D_X h_SP/a - 2 D_X",
+            text: "-2 D_X",
         },
         crate::model::Element {
             matrix: 'C',
             row: 6usize,
             col: 3usize,
-            text: "-2 a1 D_X h_SP/a - 2 D_X",
+            text: "-2 D_X",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2140,13 +2140,13 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 6usize,
             col: 8usize,
-            text: "4 D_X h",
+            text: "4 D_X h + 4 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 7usize,
             col: 0usize,
-            text: "-2 a1 b0 D_X h_SP/a - a1 D_X h_SP L/a - 2 b0 D_X - D_X L",
+            text: "-2 b0 D_X - D_X L",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2164,7 +2164,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 7usize,
             col: 3usize,
-            text: "2 a1 b0 D_X h_SP/a + a1 D_X h_SP L/a + 2 b0 D_X + D_X L",
+            text: "2 b0 D_X + D_X L",
         },
         crate::model::Element {
             matrix: 'C',
@@ -2188,31 +2188,31 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'C',
             row: 8usize,
             col: 0usize,
-            text: "-2 a1 d^2 D_Y/a - 2 a1 D_SP/a - 2 a1 D_X h h_SP/a - 2 D_X h",
+            text: "-2 a1 d^2 D_Y/a - 2 a1 D_SP/a - 2 D_X h - 2 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 8usize,
             col: 3usize,
-            text: "-2 a1 d^2 D_Y/a - 2 a1 D_SP/a - 2 a1 D_X h h_SP/a - 2 D_X h",
+            text: "-2 a1 d^2 D_Y/a - 2 a1 D_SP/a - 2 D_X h - 2 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 8usize,
             col: 6usize,
-            text: "4 D_X h",
+            text: "4 D_X h + 4 D_X h_SP",
         },
         crate::model::Element {
             matrix: 'C',
             row: 8usize,
             col: 8usize,
-            text: "4 d^2 D_Y + 4 D_SP + 4 D_X h^2",
+            text: "4 d^2 D_Y + 4 D_SP + 8 D_X h h_SP + 4 D_X h^2 + 4 D_X h_SP^2",
         },
         crate::model::Element {
             matrix: 'K',
             row: 0usize,
             col: 0usize,
-            text: "2 a1^2 d^2 k_Y/a^2 + 2 a1^2 h_SP^2 k_X/a^2 + 2 a1^2 k_SP/a^2 + 4 a1 h_SP k_X/a + 2 a1 W_APP/a - 4 Δ1 f12/(a r0) + 2 Δ1 W_APP/a + 2 k_X",
+            text: "2 a1^2 d^2 k_Y/a^2 + 2 a1^2 k_SP/a^2 + 2 a1 W_APP/a - 4 Δ1 f12/(a r0) + 2 Δ1 W_APP/a + 2 k_X",
         },
         crate::model::Element {
             matrix: 'K',
@@ -2230,19 +2230,19 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 0usize,
             col: 6usize,
-            text: "-2 a1 h_SP k_X/a - 2 k_X",
+            text: "-2 k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 0usize,
             col: 7usize,
-            text: "-2 a1 b0 h_SP k_X/a - a1 h_SP k_X L/a - 2 b0 k_X - k_X L",
+            text: "-2 b0 k_X - k_X L",
         },
         crate::model::Element {
             matrix: 'K',
             row: 0usize,
             col: 8usize,
-            text: "-2 a1 d^2 k_Y/a - 2 a1 h h_SP k_X/a - 2 a1 k_SP/a - 2 h k_X",
+            text: "-2 a1 d^2 k_Y/a - 2 a1 k_SP/a - 2 h k_X - 2 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
@@ -2296,7 +2296,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 3usize,
             col: 3usize,
-            text: "2 a1^2 d^2 k_Y/a^2 + 2 a1^2 h_SP^2 k_X/a^2 + 2 a1^2 k_SP/a^2 + 4 a1 h_SP k_X/a + 2 a1 W_APP/a - 4 Δ1 f12/(a r0) + 2 Δ1 W_APP/a + 2 k_X",
+            text: "2 a1^2 d^2 k_Y/a^2 + 2 a1^2 k_SP/a^2 + 2 a1 W_APP/a - 4 Δ1 f12/(a r0) + 2 Δ1 W_APP/a + 2 k_X",
         },
         crate::model::Element {
             matrix: 'K',
@@ -2314,19 +2314,19 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 3usize,
             col: 6usize,
-            text: "-2 a1 h_SP k_X/a - 2 k_X",
+            text: "-2 k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 3usize,
             col: 7usize,
-            text: "2 a1 b0 h_SP k_X/a + a1 h_SP k_X L/a + 2 b0 k_X + k_X L",
+            text: "2 b0 k_X + k_X L",
         },
         crate::model::Element {
             matrix: 'K',
             row: 3usize,
             col: 8usize,
-            text: "-2 a1 d^2 k_Y/a - 2 a1 h h_SP k_X/a - 2 a1 k_SP/a - 2 h k_X",
+            text: "-2 a1 d^2 k_Y/a - 2 a1 k_SP/a - 2 h k_X - 2 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
@@ -2380,13 +2380,13 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 6usize,
             col: 0usize,
-            text: "-2 a1 h_SP k_X/a - 2 k_X",
+            text: "-2 k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 6usize,
             col: 3usize,
-            text: "-2 a1 h_SP k_X/a - 2 k_X",
+            text: "-2 k_X",
         },
         crate::model::Element {
             matrix: 'K',
@@ -2398,13 +2398,13 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 6usize,
             col: 8usize,
-            text: "4 h k_X",
+            text: "4 h k_X + 4 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 7usize,
             col: 0usize,
-            text: "-2 a1 b0 h_SP k_X/a - a1 h_SP k_X L/a - 2 b0 k_X - k_X L",
+            text: "-2 b0 k_X - k_X L",
         },
         crate::model::Element {
             matrix: 'K',
@@ -2422,7 +2422,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 7usize,
             col: 3usize,
-            text: "2 a1 b0 h_SP k_X/a + a1 h_SP k_X L/a + 2 b0 k_X + k_X L",
+            text: "2 b0 k_X + k_X L",
         },
         crate::model::Element {
             matrix: 'K',
@@ -2446,25 +2446,25 @@ pub static MODEL: crate::model::Model = crate::model::Model {
             matrix: 'K',
             row: 8usize,
             col: 0usize,
-            text: "-2 a1 d^2 k_Y/a - 2 a1 h h_SP k_X/a - 2 a1 k_SP/a - 2 h k_X",
+            text: "-2 a1 d^2 k_Y/a - 2 a1 k_SP/a - 2 h k_X - 2 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 8usize,
             col: 3usize,
-            text: "-2 a1 d^2 k_Y/a - 2 a1 h h_SP k_X/a - 2 a1 k_SP/a - 2 h k_X",
+            text: "-2 a1 d^2 k_Y/a - 2 a1 k_SP/a - 2 h k_X - 2 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 8usize,
             col: 6usize,
-            text: "4 h k_X",
+            text: "4 h k_X + 4 h_SP k_X",
         },
         crate::model::Element {
             matrix: 'K',
             row: 8usize,
             col: 8usize,
-            text: "4 d^2 k_Y - g h_CG m_C + 4 h^2 k_X + 4 k_SP",
+            text: "4 d^2 k_Y - g h_CG m_C + 8 h h_SP k_X + 4 h^2 k_X + 4 h_SP^2 k_X + 4 k_SP",
         },
     ],
     listing: LISTING,
@@ -2564,15 +2564,13 @@ pub fn assemble(
     m_out[80usize] = -2.0 * h * h_cg * m_c + 2.0 * h * h * m_b + h * h * m_c
         + h_cg * h_cg * m_c + 2.0 * i_b3 + i_c3;
     c_out[0usize] = 4.0 * f11 / speed + 2.0 * a1 * a1 * d * d * d_y / (a * a)
-        + 2.0 * a1 * a1 * d_sp / (a * a) + 2.0 * a1 * a1 * d_x * h_sp * h_sp / (a * a)
-        + 4.0 * a1 * d_x * h_sp / a + 2.0 * d_x;
+        + 2.0 * a1 * a1 * d_sp / (a * a) + 2.0 * d_x;
     c_out[1usize] = 4.0 * f12 / speed - 2.0 * speed * a1 * i_w1 / (a * r0);
     c_out[2usize] = 4.0 * f12 / speed - 2.0 * speed * a1 * i_w1 / (a * r0);
-    c_out[6usize] = -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x;
-    c_out[7usize] = -2.0 * a1 * b0 * d_x * h_sp / a - a1 * d_x * h_sp * l_car / a
-        - 2.0 * b0 * d_x - d_x * l_car;
-    c_out[8usize] = -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a
-        - 2.0 * a1 * d_x * h * h_sp / a - 2.0 * d_x * h;
+    c_out[6usize] = -2.0 * d_x;
+    c_out[7usize] = -2.0 * b0 * d_x - d_x * l_car;
+    c_out[8usize] = -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * d_x * h
+        - 2.0 * d_x * h_sp;
     c_out[9usize] = -4.0 * f12 / speed + 2.0 * speed * a1 * i_w1 / (a * r0);
     c_out[10usize] = 4.0 * a * a * f33 / speed + 4.0 * f11 * l * l / speed
         + 4.0 * f22 / speed + d_psi_cp;
@@ -2584,15 +2582,13 @@ pub fn assemble(
         + d_theta_w;
     c_out[25usize] = -d_psi_cp;
     c_out[30usize] = 4.0 * f11 / speed + 2.0 * a1 * a1 * d * d * d_y / (a * a)
-        + 2.0 * a1 * a1 * d_sp / (a * a) + 2.0 * a1 * a1 * d_x * h_sp * h_sp / (a * a)
-        + 4.0 * a1 * d_x * h_sp / a + 2.0 * d_x;
+        + 2.0 * a1 * a1 * d_sp / (a * a) + 2.0 * d_x;
     c_out[31usize] = 4.0 * f12 / speed - 2.0 * speed * a1 * i_w1 / (a * r0);
     c_out[32usize] = 4.0 * f12 / speed - 2.0 * speed * a1 * i_w1 / (a * r0);
-    c_out[33usize] = -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x;
-    c_out[34usize] = 2.0 * a1 * b0 * d_x * h_sp / a + a1 * d_x * h_sp * l_car / a
-        + 2.0 * b0 * d_x + d_x * l_car;
-    c_out[35usize] = -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a
-        - 2.0 * a1 * d_x * h * h_sp / a - 2.0 * d_x * h;
+    c_out[33usize] = -2.0 * d_x;
+    c_out[34usize] = 2.0 * b0 * d_x + d_x * l_car;
+    c_out[35usize] = -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * d_x * h
+        - 2.0 * d_x * h_sp;
     c_out[39usize] = -4.0 * f12 / speed + 2.0 * speed * a1 * i_w1 / (a * r0);
     c_out[40usize] = 4.0 * a * a * f33 / speed + 4.0 * f11 * l * l / speed
         + 4.0 * f22 / speed + d_psi_cp;
@@ -2603,37 +2599,34 @@ pub fn assemble(
     c_out[50usize] = 4.0 * a * a * f33 / speed + 4.0 * f22 / speed + d_psi_cp
         + d_theta_w;
     c_out[52usize] = -d_psi_cp;
-    c_out[54usize] = -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x;
-    c_out[57usize] = -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x;
+    c_out[54usize] = -2.0 * d_x;
+    c_out[57usize] = -2.0 * d_x;
     c_out[60usize] = 4.0 * d_x;
-    c_out[62usize] = 4.0 * d_x * h;
-    c_out[63usize] = -2.0 * a1 * b0 * d_x * h_sp / a - a1 * d_x * h_sp * l_car / a
-        - 2.0 * b0 * d_x - d_x * l_car;
+    c_out[62usize] = 4.0 * d_x * h + 4.0 * d_x * h_sp;
+    c_out[63usize] = -2.0 * b0 * d_x - d_x * l_car;
     c_out[64usize] = -d_psi_cp;
     c_out[65usize] = -d_psi_cp;
-    c_out[66usize] = 2.0 * a1 * b0 * d_x * h_sp / a + a1 * d_x * h_sp * l_car / a
-        + 2.0 * b0 * d_x + d_x * l_car;
+    c_out[66usize] = 2.0 * b0 * d_x + d_x * l_car;
     c_out[67usize] = -d_psi_cp;
     c_out[68usize] = -d_psi_cp;
     c_out[70usize] = 4.0 * b0 * d_x * l_car + 4.0 * b0 * b0 * d_x + 2.0 * d_psi_cp
         + d_x * l_car * l_car;
-    c_out[72usize] = -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a
-        - 2.0 * a1 * d_x * h * h_sp / a - 2.0 * d_x * h;
-    c_out[75usize] = -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a
-        - 2.0 * a1 * d_x * h * h_sp / a - 2.0 * d_x * h;
-    c_out[78usize] = 4.0 * d_x * h;
-    c_out[80usize] = 4.0 * d * d * d_y + 4.0 * d_sp + 4.0 * d_x * h * h;
+    c_out[72usize] = -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * d_x * h
+        - 2.0 * d_x * h_sp;
+    c_out[75usize] = -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * d_x * h
+        - 2.0 * d_x * h_sp;
+    c_out[78usize] = 4.0 * d_x * h + 4.0 * d_x * h_sp;
+    c_out[80usize] = 4.0 * d * d * d_y + 4.0 * d_sp + 8.0 * d_x * h * h_sp
+        + 4.0 * d_x * h * h + 4.0 * d_x * h_sp * h_sp;
     k_out[0usize] = 2.0 * a1 * a1 * d * d * k_y / (a * a)
-        + 2.0 * a1 * a1 * h_sp * h_sp * k_x / (a * a) + 2.0 * a1 * a1 * k_sp / (a * a)
-        + 4.0 * a1 * h_sp * k_x / a + 2.0 * a1 * w_app / a
+        + 2.0 * a1 * a1 * k_sp / (a * a) + 2.0 * a1 * w_app / a
         - 4.0 * delta1 * f12 / (a * r0) + 2.0 * delta1 * w_app / a + 2.0 * k_x;
     k_out[1usize] = -4.0 * f11;
     k_out[2usize] = -4.0 * f11;
-    k_out[6usize] = -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x;
-    k_out[7usize] = -2.0 * a1 * b0 * h_sp * k_x / a - a1 * h_sp * k_x * l_car / a
-        - 2.0 * b0 * k_x - k_x * l_car;
-    k_out[8usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a
-        - 2.0 * a1 * k_sp / a - 2.0 * h * k_x;
+    k_out[6usize] = -2.0 * k_x;
+    k_out[7usize] = -2.0 * b0 * k_x - k_x * l_car;
+    k_out[8usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * k_sp / a - 2.0 * h * k_x
+        - 2.0 * h_sp * k_x;
     k_out[9usize] = -4.0 * delta1 * f22 / (a * r0) + 4.0 * a * f33 * lambda1 / r0;
     k_out[10usize] = 2.0 * a1 * l * l * w_app / a - 4.0 * delta1 * f12 * l * l / (a * r0)
         + 2.0 * delta1 * l * l * w_app / a + 4.0 * f12 + k_psi_cp;
@@ -2644,16 +2637,14 @@ pub fn assemble(
     k_out[20usize] = 4.0 * f12 + k_psi_cp + k_theta_w;
     k_out[25usize] = -k_psi_cp;
     k_out[30usize] = 2.0 * a1 * a1 * d * d * k_y / (a * a)
-        + 2.0 * a1 * a1 * h_sp * h_sp * k_x / (a * a) + 2.0 * a1 * a1 * k_sp / (a * a)
-        + 4.0 * a1 * h_sp * k_x / a + 2.0 * a1 * w_app / a
+        + 2.0 * a1 * a1 * k_sp / (a * a) + 2.0 * a1 * w_app / a
         - 4.0 * delta1 * f12 / (a * r0) + 2.0 * delta1 * w_app / a + 2.0 * k_x;
     k_out[31usize] = -4.0 * f11;
     k_out[32usize] = -4.0 * f11;
-    k_out[33usize] = -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x;
-    k_out[34usize] = 2.0 * a1 * b0 * h_sp * k_x / a + a1 * h_sp * k_x * l_car / a
-        + 2.0 * b0 * k_x + k_x * l_car;
-    k_out[35usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a
-        - 2.0 * a1 * k_sp / a - 2.0 * h * k_x;
+    k_out[33usize] = -2.0 * k_x;
+    k_out[34usize] = 2.0 * b0 * k_x + k_x * l_car;
+    k_out[35usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * k_sp / a - 2.0 * h * k_x
+        - 2.0 * h_sp * k_x;
     k_out[39usize] = -4.0 * delta1 * f22 / (a * r0) + 4.0 * a * f33 * lambda1 / r0;
     k_out[40usize] = 2.0 * a1 * l * l * w_app / a - 4.0 * delta1 * f12 * l * l / (a * r0)
         + 2.0 * delta1 * l * l * w_app / a + 4.0 * f12 + k_psi_cp;
@@ -2663,26 +2654,25 @@ pub fn assemble(
     k_out[49usize] = 4.0 * f12 + k_psi_cp;
     k_out[50usize] = 4.0 * f12 + k_psi_cp + k_theta_w;
     k_out[52usize] = -k_psi_cp;
-    k_out[54usize] = -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x;
-    k_out[57usize] = -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x;
+    k_out[54usize] = -2.0 * k_x;
+    k_out[57usize] = -2.0 * k_x;
     k_out[60usize] = 4.0 * k_x;
-    k_out[62usize] = 4.0 * h * k_x;
-    k_out[63usize] = -2.0 * a1 * b0 * h_sp * k_x / a - a1 * h_sp * k_x * l_car / a
-        - 2.0 * b0 * k_x - k_x * l_car;
+    k_out[62usize] = 4.0 * h * k_x + 4.0 * h_sp * k_x;
+    k_out[63usize] = -2.0 * b0 * k_x - k_x * l_car;
     k_out[64usize] = -k_psi_cp;
     k_out[65usize] = -k_psi_cp;
-    k_out[66usize] = 2.0 * a1 * b0 * h_sp * k_x / a + a1 * h_sp * k_x * l_car / a
-        + 2.0 * b0 * k_x + k_x * l_car;
+    k_out[66usize] = 2.0 * b0 * k_x + k_x * l_car;
     k_out[67usize] = -k_psi_cp;
     k_out[68usize] = -k_psi_cp;
     k_out[70usize] = 4.0 * b0 * k_x * l_car + 4.0 * b0 * b0 * k_x + 2.0 * k_psi_cp
         + k_x * l_car * l_car;
-    k_out[72usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a
-        - 2.0 * a1 * k_sp / a - 2.0 * h * k_x;
-    k_out[75usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a
-        - 2.0 * a1 * k_sp / a - 2.0 * h * k_x;
-    k_out[78usize] = 4.0 * h * k_x;
-    k_out[80usize] = 4.0 * d * d * k_y - g * h_cg * m_c + 4.0 * h * h * k_x + 4.0 * k_sp;
+    k_out[72usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * k_sp / a - 2.0 * h * k_x
+        - 2.0 * h_sp * k_x;
+    k_out[75usize] = -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * k_sp / a - 2.0 * h * k_x
+        - 2.0 * h_sp * k_x;
+    k_out[78usize] = 4.0 * h * k_x + 4.0 * h_sp * k_x;
+    k_out[80usize] = 4.0 * d * d * k_y - g * h_cg * m_c + 8.0 * h * h_sp * k_x
+        + 4.0 * h * h * k_x + 4.0 * h_sp * h_sp * k_x + 4.0 * k_sp;
 }
 /// The matrices split by powers of the speed V (ft/s): calls
 /// `out(matrix, power, index, value)` for every non-zero part, so that
@@ -2785,27 +2775,20 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         0i32,
         0usize,
         2.0 * a1 * a1 * d * d * d_y / (a * a) + 2.0 * a1 * a1 * d_sp / (a * a)
-            + 2.0 * a1 * a1 * d_x * h_sp * h_sp / (a * a) + 4.0 * a1 * d_x * h_sp / a
             + 2.0 * d_x,
     );
     out('C', -1i32, 1usize, 4.0 * f12);
     out('C', 1i32, 1usize, -2.0 * a1 * i_w1 / (a * r0));
     out('C', -1i32, 2usize, 4.0 * f12);
     out('C', 1i32, 2usize, -2.0 * a1 * i_w1 / (a * r0));
-    out('C', 0i32, 6usize, -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x);
-    out(
-        'C',
-        0i32,
-        7usize,
-        -2.0 * a1 * b0 * d_x * h_sp / a - a1 * d_x * h_sp * l_car / a - 2.0 * b0 * d_x
-            - d_x * l_car,
-    );
+    out('C', 0i32, 6usize, -2.0 * d_x);
+    out('C', 0i32, 7usize, -2.0 * b0 * d_x - d_x * l_car);
     out(
         'C',
         0i32,
         8usize,
-        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * a1 * d_x * h * h_sp / a
-            - 2.0 * d_x * h,
+        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * d_x * h
+            - 2.0 * d_x * h_sp,
     );
     out('C', -1i32, 9usize, -4.0 * f12);
     out('C', 1i32, 9usize, 2.0 * a1 * i_w1 / (a * r0));
@@ -2827,27 +2810,20 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         0i32,
         30usize,
         2.0 * a1 * a1 * d * d * d_y / (a * a) + 2.0 * a1 * a1 * d_sp / (a * a)
-            + 2.0 * a1 * a1 * d_x * h_sp * h_sp / (a * a) + 4.0 * a1 * d_x * h_sp / a
             + 2.0 * d_x,
     );
     out('C', -1i32, 31usize, 4.0 * f12);
     out('C', 1i32, 31usize, -2.0 * a1 * i_w1 / (a * r0));
     out('C', -1i32, 32usize, 4.0 * f12);
     out('C', 1i32, 32usize, -2.0 * a1 * i_w1 / (a * r0));
-    out('C', 0i32, 33usize, -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x);
-    out(
-        'C',
-        0i32,
-        34usize,
-        2.0 * a1 * b0 * d_x * h_sp / a + a1 * d_x * h_sp * l_car / a + 2.0 * b0 * d_x
-            + d_x * l_car,
-    );
+    out('C', 0i32, 33usize, -2.0 * d_x);
+    out('C', 0i32, 34usize, 2.0 * b0 * d_x + d_x * l_car);
     out(
         'C',
         0i32,
         35usize,
-        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * a1 * d_x * h * h_sp / a
-            - 2.0 * d_x * h,
+        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * d_x * h
+            - 2.0 * d_x * h_sp,
     );
     out('C', -1i32, 39usize, -4.0 * f12);
     out('C', 1i32, 39usize, 2.0 * a1 * i_w1 / (a * r0));
@@ -2863,26 +2839,14 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
     out('C', -1i32, 50usize, 4.0 * a * a * f33 + 4.0 * f22);
     out('C', 0i32, 50usize, d_psi_cp + d_theta_w);
     out('C', 0i32, 52usize, -d_psi_cp);
-    out('C', 0i32, 54usize, -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x);
-    out('C', 0i32, 57usize, -2.0 * a1 * d_x * h_sp / a - 2.0 * d_x);
+    out('C', 0i32, 54usize, -2.0 * d_x);
+    out('C', 0i32, 57usize, -2.0 * d_x);
     out('C', 0i32, 60usize, 4.0 * d_x);
-    out('C', 0i32, 62usize, 4.0 * d_x * h);
-    out(
-        'C',
-        0i32,
-        63usize,
-        -2.0 * a1 * b0 * d_x * h_sp / a - a1 * d_x * h_sp * l_car / a - 2.0 * b0 * d_x
-            - d_x * l_car,
-    );
+    out('C', 0i32, 62usize, 4.0 * d_x * h + 4.0 * d_x * h_sp);
+    out('C', 0i32, 63usize, -2.0 * b0 * d_x - d_x * l_car);
     out('C', 0i32, 64usize, -d_psi_cp);
     out('C', 0i32, 65usize, -d_psi_cp);
-    out(
-        'C',
-        0i32,
-        66usize,
-        2.0 * a1 * b0 * d_x * h_sp / a + a1 * d_x * h_sp * l_car / a + 2.0 * b0 * d_x
-            + d_x * l_car,
-    );
+    out('C', 0i32, 66usize, 2.0 * b0 * d_x + d_x * l_car);
     out('C', 0i32, 67usize, -d_psi_cp);
     out('C', 0i32, 68usize, -d_psi_cp);
     out(
@@ -2896,44 +2860,42 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         'C',
         0i32,
         72usize,
-        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * a1 * d_x * h * h_sp / a
-            - 2.0 * d_x * h,
+        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * d_x * h
+            - 2.0 * d_x * h_sp,
     );
     out(
         'C',
         0i32,
         75usize,
-        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * a1 * d_x * h * h_sp / a
-            - 2.0 * d_x * h,
+        -2.0 * a1 * d * d * d_y / a - 2.0 * a1 * d_sp / a - 2.0 * d_x * h
+            - 2.0 * d_x * h_sp,
     );
-    out('C', 0i32, 78usize, 4.0 * d_x * h);
-    out('C', 0i32, 80usize, 4.0 * d * d * d_y + 4.0 * d_sp + 4.0 * d_x * h * h);
+    out('C', 0i32, 78usize, 4.0 * d_x * h + 4.0 * d_x * h_sp);
+    out(
+        'C',
+        0i32,
+        80usize,
+        4.0 * d * d * d_y + 4.0 * d_sp + 8.0 * d_x * h * h_sp + 4.0 * d_x * h * h
+            + 4.0 * d_x * h_sp * h_sp,
+    );
     out(
         'K',
         0i32,
         0usize,
-        2.0 * a1 * a1 * d * d * k_y / (a * a)
-            + 2.0 * a1 * a1 * h_sp * h_sp * k_x / (a * a)
-            + 2.0 * a1 * a1 * k_sp / (a * a) + 4.0 * a1 * h_sp * k_x / a
+        2.0 * a1 * a1 * d * d * k_y / (a * a) + 2.0 * a1 * a1 * k_sp / (a * a)
             + 2.0 * a1 * w_app / a - 4.0 * delta1 * f12 / (a * r0)
             + 2.0 * delta1 * w_app / a + 2.0 * k_x,
     );
     out('K', 0i32, 1usize, -4.0 * f11);
     out('K', 0i32, 2usize, -4.0 * f11);
-    out('K', 0i32, 6usize, -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x);
-    out(
-        'K',
-        0i32,
-        7usize,
-        -2.0 * a1 * b0 * h_sp * k_x / a - a1 * h_sp * k_x * l_car / a - 2.0 * b0 * k_x
-            - k_x * l_car,
-    );
+    out('K', 0i32, 6usize, -2.0 * k_x);
+    out('K', 0i32, 7usize, -2.0 * b0 * k_x - k_x * l_car);
     out(
         'K',
         0i32,
         8usize,
-        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a - 2.0 * a1 * k_sp / a
-            - 2.0 * h * k_x,
+        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * k_sp / a - 2.0 * h * k_x
+            - 2.0 * h_sp * k_x,
     );
     out(
         'K',
@@ -2963,28 +2925,20 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         'K',
         0i32,
         30usize,
-        2.0 * a1 * a1 * d * d * k_y / (a * a)
-            + 2.0 * a1 * a1 * h_sp * h_sp * k_x / (a * a)
-            + 2.0 * a1 * a1 * k_sp / (a * a) + 4.0 * a1 * h_sp * k_x / a
+        2.0 * a1 * a1 * d * d * k_y / (a * a) + 2.0 * a1 * a1 * k_sp / (a * a)
             + 2.0 * a1 * w_app / a - 4.0 * delta1 * f12 / (a * r0)
             + 2.0 * delta1 * w_app / a + 2.0 * k_x,
     );
     out('K', 0i32, 31usize, -4.0 * f11);
     out('K', 0i32, 32usize, -4.0 * f11);
-    out('K', 0i32, 33usize, -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x);
-    out(
-        'K',
-        0i32,
-        34usize,
-        2.0 * a1 * b0 * h_sp * k_x / a + a1 * h_sp * k_x * l_car / a + 2.0 * b0 * k_x
-            + k_x * l_car,
-    );
+    out('K', 0i32, 33usize, -2.0 * k_x);
+    out('K', 0i32, 34usize, 2.0 * b0 * k_x + k_x * l_car);
     out(
         'K',
         0i32,
         35usize,
-        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a - 2.0 * a1 * k_sp / a
-            - 2.0 * h * k_x,
+        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * k_sp / a - 2.0 * h * k_x
+            - 2.0 * h_sp * k_x,
     );
     out(
         'K',
@@ -3010,26 +2964,14 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
     out('K', 0i32, 49usize, 4.0 * f12 + k_psi_cp);
     out('K', 0i32, 50usize, 4.0 * f12 + k_psi_cp + k_theta_w);
     out('K', 0i32, 52usize, -k_psi_cp);
-    out('K', 0i32, 54usize, -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x);
-    out('K', 0i32, 57usize, -2.0 * a1 * h_sp * k_x / a - 2.0 * k_x);
+    out('K', 0i32, 54usize, -2.0 * k_x);
+    out('K', 0i32, 57usize, -2.0 * k_x);
     out('K', 0i32, 60usize, 4.0 * k_x);
-    out('K', 0i32, 62usize, 4.0 * h * k_x);
-    out(
-        'K',
-        0i32,
-        63usize,
-        -2.0 * a1 * b0 * h_sp * k_x / a - a1 * h_sp * k_x * l_car / a - 2.0 * b0 * k_x
-            - k_x * l_car,
-    );
+    out('K', 0i32, 62usize, 4.0 * h * k_x + 4.0 * h_sp * k_x);
+    out('K', 0i32, 63usize, -2.0 * b0 * k_x - k_x * l_car);
     out('K', 0i32, 64usize, -k_psi_cp);
     out('K', 0i32, 65usize, -k_psi_cp);
-    out(
-        'K',
-        0i32,
-        66usize,
-        2.0 * a1 * b0 * h_sp * k_x / a + a1 * h_sp * k_x * l_car / a + 2.0 * b0 * k_x
-            + k_x * l_car,
-    );
+    out('K', 0i32, 66usize, 2.0 * b0 * k_x + k_x * l_car);
     out('K', 0i32, 67usize, -k_psi_cp);
     out('K', 0i32, 68usize, -k_psi_cp);
     out(
@@ -3043,21 +2985,22 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         'K',
         0i32,
         72usize,
-        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a - 2.0 * a1 * k_sp / a
-            - 2.0 * h * k_x,
+        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * k_sp / a - 2.0 * h * k_x
+            - 2.0 * h_sp * k_x,
     );
     out(
         'K',
         0i32,
         75usize,
-        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * h * h_sp * k_x / a - 2.0 * a1 * k_sp / a
-            - 2.0 * h * k_x,
+        -2.0 * a1 * d * d * k_y / a - 2.0 * a1 * k_sp / a - 2.0 * h * k_x
+            - 2.0 * h_sp * k_x,
     );
-    out('K', 0i32, 78usize, 4.0 * h * k_x);
+    out('K', 0i32, 78usize, 4.0 * h * k_x + 4.0 * h_sp * k_x);
     out(
         'K',
         0i32,
         80usize,
-        4.0 * d * d * k_y - g * h_cg * m_c + 4.0 * h * h * k_x + 4.0 * k_sp,
+        4.0 * d * d * k_y - g * h_cg * m_c + 8.0 * h * h_sp * k_x + 4.0 * h * h * k_x
+            + 4.0 * h_sp * h_sp * k_x + 4.0 * k_sp,
     );
 }

@@ -4,6 +4,7 @@
 
 use crate::Error;
 use crate::eigen;
+use crate::hopf;
 use crate::model::Model;
 use crate::params::Values;
 use crate::speed::{fps_to_mph, mph_to_fps};
@@ -264,6 +265,46 @@ impl Stability {
     }
 }
 
+/// How crossing speeds are found.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Method {
+    /// A coarse eigenvalue scan ([`HOPF_SCAN_STEP_MPH`]) brackets each crossing;
+    /// bisection narrows the bracket to [`HOPF_BRACKET_MPH`] and Newton's method on
+    /// the Hopf condition (`hopf::newton`) finds the crossing itself. Where an
+    /// eigenvalue moves between two coarse points by more than its distance from
+    /// the axis (so that it could have crossed and come back), that stretch is
+    /// scanned at [`SCAN_STEP_MPH`] as the plain method does.
+    #[default]
+    Hopf,
+    /// A scan every [`SCAN_STEP_MPH`] and bisection to [`CROSSING_TOL_MPH`]
+    /// (full eigenvalue solves only): the reference method.
+    Bisection,
+}
+
+impl Method {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Method::Hopf => "hopf",
+            Method::Bisection => "bisection",
+        }
+    }
+
+    pub fn parse(text: &str) -> Result<Method, Error> {
+        match text {
+            "hopf" => Ok(Method::Hopf),
+            "bisection" | "bisect" => Ok(Method::Bisection),
+            _ => Err(Error::new(format!(
+                "unknown method `{text}` (expected hopf or bisection)"
+            ))),
+        }
+    }
+}
+
+/// Spacing of the coarse scan of [`Method::Hopf`].
+pub const HOPF_SCAN_STEP_MPH: f64 = 5.0;
+/// Bracket width at which [`Method::Hopf`] hands over to Newton's method.
+pub const HOPF_BRACKET_MPH: f64 = 1.0;
+
 /// Resolution of a crossing speed.
 pub const CROSSING_TOL_MPH: f64 = 0.01;
 /// Spacing of the first scan; crossings are then refined by bisection.
@@ -271,21 +312,110 @@ pub const SCAN_STEP_MPH: f64 = 0.5;
 /// The most scan steps one search may take (a 5000 mph wide range).
 pub const MAX_SCAN_STEPS: usize = 10_000;
 
-/// The eigenvalues with positive real part (each of a pair counted), beyond a
-/// rounding tolerance relative to the spectrum.
+/// The largest eigenvalue modulus (at least 1 s⁻¹): the scale of rounding errors.
+fn spectrum_scale(ev: &[(f64, f64)]) -> f64 {
+    ev.iter()
+        .map(|s| s.0.hypot(s.1))
+        .fold(0.0, f64::max)
+        .max(1.0)
+}
+
+/// A numerically zero eigenvalue: a neutral mode (cylindrical wheels, a free
+/// spin), never counted as unstable; its computed real part is rounding.
+fn is_neutral(s: (f64, f64), scale: f64) -> bool {
+    s.0.hypot(s.1) <= 1e-6 * scale
+}
+
+/// An unstable eigenvalue: not neutral, and negatively damped beyond rounding
+/// (Re s > 10⁻⁹ |s|, a damping ratio below −10⁻⁹). The test is relative to the
+/// eigenvalue itself, so a slow mode that grows slowly is still seen beside the
+/// fast creep-damped modes of a low speed.
+fn is_unstable(s: (f64, f64), scale: f64) -> bool {
+    !is_neutral(s, scale) && s.0 > 1e-9 * s.0.hypot(s.1)
+}
+
+/// The unstable eigenvalues (each of a pair counted).
 fn unstable_eigenvalues(model: &Model, values: &Values, v: f64) -> Result<Vec<(f64, f64)>, Error> {
     let mx = matrices(model, values, v);
     let ev = eigen::eigenvalues(mx.n, &mx.m, &mx.c, &mx.k).map_err(|e| eigen_error(model, v, e))?;
-    let scale = ev
-        .iter()
-        .map(|s| s.0.hypot(s.1))
-        .fold(0.0, f64::max)
-        .max(1.0);
-    Ok(ev.into_iter().filter(|s| s.0 > 1e-9 * scale).collect())
+    let scale = spectrum_scale(&ev);
+    Ok(ev.into_iter().filter(|s| is_unstable(*s, scale)).collect())
 }
 
 fn unstable_count(model: &Model, values: &Values, v: f64) -> Result<usize, Error> {
     Ok(unstable_eigenvalues(model, values, v)?.len())
+}
+
+/// One point of a scan: the speed, the number of unstable eigenvalues, and
+/// the eigenvalues that are not neutral (upper half-plane).
+#[derive(Clone, Debug)]
+struct Sample {
+    v: f64,
+    unstable: usize,
+    ev: Vec<(f64, f64)>,
+}
+
+fn sample(model: &Model, values: &Values, v: f64) -> Result<Sample, Error> {
+    let mx = matrices(model, values, v);
+    let ev = eigen::eigenvalues(mx.n, &mx.m, &mx.c, &mx.k).map_err(|e| eigen_error(model, v, e))?;
+    let scale = spectrum_scale(&ev);
+    let unstable = ev.iter().filter(|s| is_unstable(**s, scale)).count();
+    let ev = ev
+        .into_iter()
+        .filter(|s| s.1 >= 0.0 && !is_neutral(*s, scale))
+        .collect();
+    Ok(Sample { v, unstable, ev })
+}
+
+/// Whether an eigenvalue could have crossed the axis and come back between two
+/// scan points with the same unstable count: some eigenvalue at one end and its
+/// nearest at the other (a complex pair) lie on opposite sides of the axis, or
+/// the nearer of them is closer to it than half the change of real part over
+/// the step (min |Re s| < ½ |Re s(b) − Re s(a)|), so that curvature within the
+/// step could take it across and back.
+fn may_cross_between(a: &Sample, b: &Sample) -> bool {
+    let near = |x: &Sample, y: &Sample| {
+        x.ev.iter().any(|s| {
+            let nearest =
+                y.ev.iter()
+                    .map(|t| (*t, (s.0 - t.0).hypot(s.1 - t.1)))
+                    .min_by(|p, q| p.1.total_cmp(&q.1));
+            match nearest {
+                // Real eigenvalues change the count where they cross; a pair
+                // is what can cross and return unseen.
+                Some((t, _)) if s.1 == 0.0 && t.1 == 0.0 => false,
+                Some((t, _)) => {
+                    s.0.signum() != t.0.signum()
+                        || s.0.abs().min(t.0.abs()) < 0.5 * (s.0 - t.0).abs()
+                }
+                None => false,
+            }
+        })
+    };
+    near(a, b) || near(b, a)
+}
+
+/// Every speed in [lo, hi] at which an eigenvalue's real part changes sign,
+/// by the default [`Method`].
+pub fn stability(
+    model: &Model,
+    values: &Values,
+    lo_fps: f64,
+    hi_fps: f64,
+) -> Result<Stability, Error> {
+    stability_with(model, values, lo_fps, hi_fps, Method::default())
+}
+
+fn scan_steps(step_mph: f64, lo_fps: f64, hi_fps: f64) -> Result<usize, Error> {
+    let steps = (fps_to_mph(hi_fps - lo_fps) / step_mph).ceil().max(1.0);
+    if steps > MAX_SCAN_STEPS as f64 {
+        return Err(Error::new(format!(
+            "speed range {:.2}..{:.2} mph is too wide ({steps:.0} scan steps of {step_mph} mph; at most {MAX_SCAN_STEPS})",
+            fps_to_mph(lo_fps),
+            fps_to_mph(hi_fps)
+        )));
+    }
+    Ok(steps as usize)
 }
 
 fn refine(
@@ -317,38 +447,138 @@ fn refine(
     refine(model, values, cm, b, out)
 }
 
+/// A plain scan of [a, b] at [`SCAN_STEP_MPH`] with bisection of each change.
+fn scan_and_bisect(
+    model: &Model,
+    values: &Values,
+    a: (f64, usize),
+    b: (f64, usize),
+    found: &mut Vec<(f64, f64, Direction)>,
+) -> Result<(), Error> {
+    let steps = scan_steps(SCAN_STEP_MPH, a.0, b.0)?;
+    let mut prev = a;
+    for i in 1..=steps {
+        let cur = if i == steps {
+            b
+        } else {
+            let v = a.0 + (b.0 - a.0) * i as f64 / steps as f64;
+            (v, unstable_count(model, values, v)?)
+        };
+        refine(model, values, prev, cur, found)?;
+        prev = cur;
+    }
+    Ok(())
+}
+
+/// Bisects a bracket with a change of the unstable count down to
+/// [`HOPF_BRACKET_MPH`]; each narrow bracket where one complex pair crosses is
+/// solved by Newton's method on the Hopf condition, any other (a real
+/// eigenvalue, coincident crossings, Newton not converging or leaving the
+/// bracket) by bisection to [`CROSSING_TOL_MPH`].
+fn refine_hopf(
+    model: &Model,
+    values: &Values,
+    split: &hopf::Split,
+    a: (f64, usize),
+    b: (f64, usize),
+    out: &mut Vec<(f64, f64, Direction, Option<f64>)>,
+) -> Result<(), Error> {
+    if a.1 == b.1 {
+        return Ok(());
+    }
+    if b.0 - a.0 > mph_to_fps(HOPF_BRACKET_MPH) {
+        let mid = 0.5 * (a.0 + b.0);
+        let cm = (mid, unstable_count(model, values, mid)?);
+        refine_hopf(model, values, split, a, cm, out)?;
+        return refine_hopf(model, values, split, cm, b, out);
+    }
+    let dir = if b.1 > a.1 {
+        Direction::Unstable
+    } else {
+        Direction::Stable
+    };
+    if a.1.abs_diff(b.1) == 2 {
+        // The crossing pair on the unstable side: the unstable eigenvalue nearest
+        // the axis (Im > 0) and its eigenvector start Newton's method.
+        let side = if dir == Direction::Unstable { b.0 } else { a.0 };
+        let mx = matrices(model, values, side);
+        let ev =
+            eigen::eigen(mx.n, &mx.m, &mx.c, &mx.k).map_err(|e| eigen_error(model, side, e))?;
+        let start = ev
+            .iter()
+            .filter(|e| e.re > 0.0 && e.im > 0.0)
+            .min_by(|x, y| x.re.total_cmp(&y.re));
+        if let Some(e) = start {
+            let slack = mph_to_fps(CROSSING_TOL_MPH);
+            if let Some(p) = hopf::newton(split, side, e.im, &e.vector)
+                && p.speed >= a.0 - slack
+                && p.speed <= b.0 + slack
+            {
+                out.push((a.0, b.0, dir, Some(p.speed)));
+                return Ok(());
+            }
+        }
+    }
+    let mut found = Vec::new();
+    refine(model, values, a, b, &mut found)?;
+    out.extend(found.into_iter().map(|(x, y, d)| (x, y, d, None)));
+    Ok(())
+}
+
 /// Every speed in [lo, hi] at which an eigenvalue's real part changes sign,
-/// refined to [`CROSSING_TOL_MPH`]; crossings closer together than the scan step
-/// that cancel in count can be missed.
-pub fn stability(
+/// refined to [`CROSSING_TOL_MPH`] or better; crossings closer together than the
+/// scan step that cancel in count can be missed.
+pub fn stability_with(
     model: &Model,
     values: &Values,
     lo_fps: f64,
     hi_fps: f64,
+    method: Method,
 ) -> Result<Stability, Error> {
     check_finite(model, values)?;
-    let steps = (fps_to_mph(hi_fps - lo_fps) / SCAN_STEP_MPH)
-        .ceil()
-        .max(1.0);
-    if steps > MAX_SCAN_STEPS as f64 {
-        return Err(Error::new(format!(
-            "speed range {:.2}..{:.2} mph is too wide ({steps:.0} scan steps of {SCAN_STEP_MPH} mph; at most {MAX_SCAN_STEPS})",
-            fps_to_mph(lo_fps),
-            fps_to_mph(hi_fps)
-        )));
-    }
-    let steps = steps as usize;
-    let mut prev = (lo_fps, unstable_count(model, values, lo_fps)?);
-    let unstable_at_lo = prev.1;
-    let mut found = Vec::new();
-    for i in 1..=steps {
-        let v = lo_fps + (hi_fps - lo_fps) * i as f64 / steps as f64;
-        let cur = (v, unstable_count(model, values, v)?);
-        refine(model, values, prev, cur, &mut found)?;
-        prev = cur;
+    // (bracket low, bracket high, direction, crossing speed if solved exactly)
+    let mut found: Vec<(f64, f64, Direction, Option<f64>)> = Vec::new();
+    let unstable_at_lo;
+    match method {
+        Method::Bisection => {
+            let a = (lo_fps, unstable_count(model, values, lo_fps)?);
+            unstable_at_lo = a.1;
+            let b = (hi_fps, unstable_count(model, values, hi_fps)?);
+            let mut plain = Vec::new();
+            scan_and_bisect(model, values, a, b, &mut plain)?;
+            found.extend(plain.into_iter().map(|(x, y, d)| (x, y, d, None)));
+        }
+        Method::Hopf => {
+            scan_steps(SCAN_STEP_MPH, lo_fps, hi_fps)?;
+            let steps = scan_steps(HOPF_SCAN_STEP_MPH, lo_fps, hi_fps)?;
+            let mut pts = Vec::with_capacity(steps + 1);
+            for i in 0..=steps {
+                let v = lo_fps + (hi_fps - lo_fps) * i as f64 / steps as f64;
+                pts.push(sample(model, values, v)?);
+            }
+            unstable_at_lo = pts[0].unstable;
+            let parts = split_matrices(model, values);
+            let split = hopf::Split {
+                n: model.n(),
+                parts: &parts,
+            };
+            for w in pts.windows(2) {
+                let (p, q) = (&w[0], &w[1]);
+                let (a, b) = ((p.v, p.unstable), (q.v, q.unstable));
+                // Where an eigenvalue may have gone to the axis and back, the
+                // stretch is scanned as the plain method does.
+                if a.1 == b.1 && may_cross_between(p, q) {
+                    let mut plain = Vec::new();
+                    scan_and_bisect(model, values, a, b, &mut plain)?;
+                    found.extend(plain.into_iter().map(|(x, y, d)| (x, y, d, None)));
+                } else {
+                    refine_hopf(model, values, &split, a, b, &mut found)?;
+                }
+            }
+        }
     }
     let mut crossings = Vec::new();
-    for (a, b, direction) in found {
+    for (a, b, direction, exact) in found {
         // The crossing eigenvalue: on the unstable side of the bracket, the unstable
         // one nearest the axis; at the crossing, the mode nearest to it.
         let side = if direction == Direction::Unstable {
@@ -361,7 +591,7 @@ pub fn stability(
             .filter(|s| s.1 >= 0.0)
             .min_by(|x, y| x.0.total_cmp(&y.0))
             .unwrap_or((0.0, 0.0));
-        let v = 0.5 * (a + b);
+        let v = exact.unwrap_or(0.5 * (a + b));
         let ms = modes(model, values, v)?;
         let mode = ms
             .iter()

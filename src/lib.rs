@@ -6,7 +6,9 @@
 //! imaginary axis over a speed range, and the report's cases side by side.
 
 pub mod analysis;
+pub mod audit;
 pub mod eigen;
+pub mod hopf;
 pub mod model;
 pub mod params;
 pub mod reproduce;

@@ -11,7 +11,7 @@ use railstab::analysis::{self, ModeKind};
 use railstab::model::{self, Model};
 use railstab::params::{self, Override, Values};
 use railstab::speed::{self, fps_to_mph};
-use railstab::{Error, reproduce};
+use railstab::{Error, audit, reproduce};
 
 #[derive(Parser)]
 #[command(
@@ -85,6 +85,18 @@ enum Command {
         /// Speed range LO..HI (mph by default), e.g. 1..600mph.
         #[arg(long, default_value = "1..600mph", allow_hyphen_values = true)]
         speeds: String,
+        /// hopf: coarse scan, then Newton's method on the crossing itself;
+        /// bisection: a 0.5 mph scan and bisection (the reference).
+        #[arg(long, default_value = "hopf")]
+        method: String,
+        #[arg(long)]
+        json: bool,
+    },
+    /// The derived matrices against the report's Tables A.1, B.1 and C.1, element by
+    /// element: conventions found, counts, and (for one model) every non-match and why.
+    Audit {
+        /// A model with a transcribed table (default: all of them).
+        model: Option<String>,
         #[arg(long)]
         json: bool,
     },
@@ -121,6 +133,18 @@ fn si_of(unit: &str) -> Option<(f64, &'static str)> {
         ("lb*ft*s/rad", 1.355_817_948, "N*m*s/rad"),
     ];
     T.iter().find(|t| t.0 == unit).map(|t| (t.1, t.2))
+}
+
+fn cmd_audit(model: Option<&str>, json: bool) -> Result<String, Error> {
+    let audits = audit::select(model)?;
+    Ok(if json {
+        format!(
+            "{}\n",
+            serde_json::to_string_pretty(&audit::to_json(&audits)).expect("json")
+        )
+    } else {
+        audit::to_text(&audits, model.is_some())
+    })
 }
 
 fn cmd_models(json: bool) -> String {
@@ -406,10 +430,17 @@ fn cmd_eig(m: &Model, p: &ParamArgs, sp: &str, json: bool) -> Result<String, Err
     Ok(o)
 }
 
-fn cmd_critical(m: &Model, p: &ParamArgs, range: &str, json: bool) -> Result<String, Error> {
+fn cmd_critical(
+    m: &Model,
+    p: &ParamArgs,
+    range: &str,
+    method: &str,
+    json: bool,
+) -> Result<String, Error> {
     let v = values(m, p)?;
     let (lo, hi) = speed::parse_range(range)?;
-    let st = analysis::stability(m, &v, lo, hi)?;
+    let method = analysis::Method::parse(method)?;
+    let st = analysis::stability_with(m, &v, lo, hi, method)?;
     let crit = st.critical_fps();
     if json {
         let cr: Vec<Value> = st.crossings.iter().map(|c| json!({"speed_mph": fps_to_mph(c.speed_fps), "speed_fps": c.speed_fps, "frequency_hz": c.frequency_hz, "direction": c.direction.as_str(), "mode": mode_json(&c.mode)})).collect();
@@ -418,6 +449,7 @@ fn cmd_critical(m: &Model, p: &ParamArgs, range: &str, json: bool) -> Result<Str
             serde_json::to_string_pretty(&json!({
                 "model": m.name, "params": v.set, "overrides": v.overrides.iter().map(|o| o.describe()).collect::<Vec<_>>(),
                 "speed_range_mph": [fps_to_mph(lo), fps_to_mph(hi)],
+                "method": method.as_str(),
                 "unstable_at_lower_end": st.unstable_at_lo > 0,
                 "critical_speed_mph": crit.map(fps_to_mph), "critical_speed_fps": crit,
                 "frequency_hz": st.critical().map(|c| c.frequency_hz),
@@ -517,8 +549,10 @@ fn run(cli: Cli) -> Result<String, Error> {
             model,
             p,
             speeds,
+            method,
             json,
-        } => cmd_critical(model::find(&model)?, &p, &speeds, json),
+        } => cmd_critical(model::find(&model)?, &p, &speeds, &method, json),
+        Command::Audit { model, json } => cmd_audit(model.as_deref(), json),
         Command::Reproduce { json } => reproduce::run(json),
     }
 }
@@ -548,7 +582,7 @@ fn main() -> ExitCode {
                 }
                 clap::error::ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
                 | clap::error::ErrorKind::MissingSubcommand => {
-                    "a command is required (models, params, matrices, eig, critical, reproduce)"
+                    "a command is required (models, params, matrices, eig, critical, audit, reproduce)"
                         .to_string()
                 }
                 _ => first.to_string(),
@@ -559,8 +593,20 @@ fn main() -> ExitCode {
     };
     match run(cli) {
         Ok(out) => {
-            print!("{out}");
-            ExitCode::SUCCESS
+            // A closed pipe (`railstab … | head`) is the reader's choice, not an error.
+            use std::io::Write as _;
+            let mut stdout = std::io::stdout().lock();
+            match stdout
+                .write_all(out.as_bytes())
+                .and_then(|()| stdout.flush())
+            {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+                Err(e) => {
+                    eprintln!("error: cannot write the output: {e}");
+                    ExitCode::from(2)
+                }
+            }
         }
         Err(e) => {
             eprintln!("error: {e}");

@@ -944,6 +944,12 @@ pub fn chapter5() -> Result<Vec<Case>, Error> {
         .iter()
         .zip([87.0, 93.0, 73.0])
         .all(|(a, b)| (a - b).abs() <= 3.0);
+    // How far below the report's curve ours lies, per cent.
+    let low: Vec<f64> = heavy
+        .iter()
+        .zip([87.0, 93.0, 73.0])
+        .map(|(a, b)| 100.0 * (1.0 - a / b))
+        .collect();
     cases.push(Case {
         chapter: 5,
         id: "5.figure-5.9-heavy-flat",
@@ -959,11 +965,13 @@ pub fn chapter5() -> Result<Vec<Case>, Error> {
             result: format!("{:.1} mph at nominal", v("vehicle_23dof", "flat_loaded_new", &rigid_axle)?),
         }],
         note: format!(
-            "The shape follows the report's, an optimum near nominal torsional stiffness (ours relative to nominal {:.3} and {:.3}, the report's {:.3} and {:.3}), about 14 % low throughout. Table 5.1 lists no secondary vertical change for the loaded flat car, so Table 4.1's k_Y stands.",
+            "The shape follows the report's, an optimum near nominal torsional stiffness (ours relative to nominal {:.3} and {:.3}, the report's {:.3} and {:.3}), {:.0} to {:.0} % low throughout. Table 5.1 lists no secondary vertical change for the loaded flat car, so Table 4.1's k_Y stands.",
             heavy[0] / heavy[1],
             heavy[2] / heavy[1],
             87.0 / 93.0,
-            73.0 / 93.0
+            73.0 / 93.0,
+            low.iter().copied().fold(f64::INFINITY, f64::min),
+            low.iter().copied().fold(0.0, f64::max),
         ),
     });
     let light: Vec<f64> = [0.01, 10.0]

@@ -451,3 +451,107 @@ pub fn registry(derived: &[Derived]) -> String {
     let file: syn::File = syn::parse2(tokens).expect("modelgen emits valid Rust");
     format!("// {HEADER}\n\n{}", prettyplease::unparse(&file))
 }
+
+/// One model's audit, as `audit_module` emits it.
+pub struct AuditSource<'a> {
+    pub model: &'a Model,
+    pub derived: &'a Derived,
+    pub table: &'a crate::appendix::Table,
+    /// The transcription, relative to the repository root.
+    pub file: &'a str,
+    pub comparison: &'a crate::appendix::Comparison,
+}
+
+/// The audit data of every transcription (`crate::audit::AUDITS` at run time):
+/// each element's status, both expressions in the report's notation, and the
+/// known discrepancy's justification, so `railstab audit` runs no algebra.
+pub fn audit_module(audits: &[AuditSource]) -> String {
+    let opt = |s: Option<String>| match s {
+        Some(s) => {
+            let l = str_lit(&s);
+            quote!(Some(#l))
+        }
+        None => quote!(None),
+    };
+    let items: Vec<TokenStream> = audits
+        .iter()
+        .map(|a| {
+            let text = |e: &Expr| to_report_text(e, &|s| spell(a.model, s));
+            let model = str_lit(&a.derived.name);
+            let table = str_lit(&a.table.name);
+            let file = str_lit(a.file);
+            let scale: Vec<Literal> = a
+                .comparison
+                .row_scale
+                .iter()
+                .map(|r| f64_lit(r.to_f64()))
+                .collect();
+            let sign: Vec<Literal> = a
+                .comparison
+                .coordinate_sign
+                .iter()
+                .map(|s| Literal::i8_unsuffixed(*s))
+                .collect();
+            let lost: Vec<Literal> = a
+                .table
+                .lost
+                .iter()
+                .map(|(x, y)| {
+                    str_lit(&format!(
+                        "{} .. {}",
+                        element_name(x.0, x.1, x.2),
+                        element_name(y.0, y.1, y.2)
+                    ))
+                })
+                .collect();
+            let stale: Vec<Literal> = a.comparison.stale.iter().map(|s| str_lit(s)).collect();
+            let elements: Vec<TokenStream> = a
+                .comparison
+                .elements
+                .iter()
+                .map(|e| {
+                    let matrix = Literal::character(e.matrix);
+                    let (i, j) = (
+                        Literal::usize_unsuffixed(e.row + 1),
+                        Literal::usize_unsuffixed(e.col + 1),
+                    );
+                    let status = str_lit(e.status.as_str());
+                    let derived = str_lit(&text(&e.derived));
+                    let appendix = opt(e.appendix.as_ref().map(text));
+                    let difference = opt(e
+                        .appendix
+                        .as_ref()
+                        .filter(|_| e.status == crate::appendix::Status::Mismatch)
+                        .map(|x| text(&e.derived.sub(x))));
+                    let note = str_lit(&e.note);
+                    let why = opt(e.justification.clone());
+                    quote! {
+                        crate::audit::Element {
+                            matrix: #matrix, i: #i, j: #j, status: #status,
+                            derived: #derived, appendix: #appendix, difference: #difference,
+                            note: #note, justification: #why,
+                        }
+                    }
+                })
+                .collect();
+            quote! {
+                crate::audit::Audit {
+                    model: #model,
+                    table: #table,
+                    transcription: #file,
+                    row_scale: &[#(#scale),*],
+                    coordinate_sign: &[#(#sign),*],
+                    lost: &[#(#lost),*],
+                    stale: &[#(#stale),*],
+                    elements: &[#(#elements),*],
+                }
+            }
+        })
+        .collect();
+    let tokens = quote! {
+        /// The audit of every transcription in appendix/, in file-name order.
+        pub static AUDITS: &[crate::audit::Audit] = &[#(#items),*];
+    };
+    let file: syn::File = syn::parse2(tokens).expect("modelgen emits valid Rust");
+    format!("// {HEADER}\n\n{}", prettyplease::unparse(&file))
+}

@@ -61,8 +61,9 @@ pub fn derive_file(dir: &Path, rel: &str) -> Result<(Model, Vec<Derived>), Vec<D
 
 /// Runs the pipeline on every model of `dir`; returns (file name, contents) pairs
 /// in a fixed order, or every diagnostic of every file. With `appendix`, each
-/// transcription there (`*.txt`) is also compared with its model and a
-/// side-by-side listing added (the transcription never feeds the derivation).
+/// transcription there (`*.txt`) is also compared with its model: an audit
+/// report (`<model>.audit.md`) and the audit data (`audit.rs`, read by
+/// `railstab audit`) are added. The transcription never feeds the derivation.
 pub fn generate_with(
     dir: &Path,
     appendix: Option<&Path>,
@@ -111,7 +112,9 @@ pub fn generate_with(
         diags.sort();
         return Err(diags);
     }
+    let mut audit_rs = emit::audit_module(&[]);
     if let Some(app) = appendix {
+        let mut audits = Vec::new();
         let mut tables: Vec<String> = std::fs::read_dir(app)
             .map(|rd| {
                 rd.filter_map(|e| e.ok())
@@ -169,11 +172,11 @@ pub fn generate_with(
                 }
                 Ok(table) => {
                     let cmp = appendix::compare(&derived[0], &table);
-                    let stem = t.trim_end_matches(".txt");
                     out.push((
-                        format!("{}.{stem}.txt", model.name),
-                        appendix::side_by_side(&model, &derived[0], &table, &rel, &cmp),
+                        format!("{}.audit.md", model.name),
+                        appendix::report_markdown(&model, &derived[0], &table, &rel, &cmp),
                     ));
+                    audits.push((model, derived, table, rel, cmp));
                 }
                 Err(e) => diags.extend(e),
             }
@@ -182,7 +185,21 @@ pub fn generate_with(
             diags.sort();
             return Err(diags);
         }
+        let sources: Vec<emit::AuditSource> = audits
+            .iter()
+            .map(
+                |(model, derived, table, file, comparison)| emit::AuditSource {
+                    model,
+                    derived: &derived[0],
+                    table,
+                    file,
+                    comparison,
+                },
+            )
+            .collect();
+        audit_rs = emit::audit_module(&sources);
     }
+    out.push(("audit.rs".into(), audit_rs));
     out.push(("mod.rs".into(), emit::registry(&all)));
     let mut manifest: Vec<&str> = out.iter().map(|(n, _)| n.as_str()).collect();
     manifest.sort();

@@ -1,8 +1,9 @@
 # The general truck block of Chapter 4 (Figures 4.1-4.3, Appendix B): a truck
 # frame of two sideframes that move together laterally and in yaw and can warp
 # (a parallelogram in plan view), and a bolster on the car body that yaws with
-# the lines through the sideframe ends. Secondary springs of zero height with
-# guided ends (Chapter 2, p. 39) join bolster and sideframes; the warp and the
+# the lines through the sideframe ends. Secondary spring groups of height SPH
+# join bolster and sideframes (zero height with guided ends in Chapter 4; finite
+# height with fixed ends in Chapter 5, Chapter 2 pp. 39-40); the warp and the
 # centre plate resist yaw.
 #
 # Include with:
@@ -51,9 +52,15 @@ body BO on CB at (0, BY, BZ) {
 }
 
 # Spring groups of height SPH stand on the sideframes and carry the bolster.
+# Their lateral deflection is the displacement "across the spring group" (p. 40):
+# the group's top is fixed to the bolster and turns with it, so the deflection is
+# that of the bolster carried rigidly down to the spring seat, SPH below it,
+# against the seat. The seat does not roll: "roll motions of the sideframes are
+# neglected" (p. 40; the truck frame's roll reaches only the vertical springs).
+# This is the lever h + h_SP of Table C.1's car-body rows (k19,22, k22,22, ...).
 element secondary_lateral {
   direction lateral
-  between BO at (d, 0, 0) and TF at (d, -SPH, 0)
+  between BO at (d, -SPH, 0) and TF at (d, 0, 0)
   spring k_x
   damper d_x
   pair

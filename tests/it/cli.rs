@@ -150,6 +150,11 @@ fn bad_input_is_one_line_and_no_output() {
         (&["critical", "wheelset_3dof", "--speeds", "1..1e9"], "1e9"),
         (&["eig", "wheelset_3dof", "--speed", "1e-300"], "1e-300"),
         (&["eig"], "--speed"),
+        (&["audit", "vehicle_19dof"], "vehicle_19dof"),
+        (
+            &["critical", "wheelset_3dof", "--method", "newton"],
+            "newton",
+        ),
         (&[], "a command is required"),
     ];
     for (args, needle) in cases {
@@ -237,4 +242,51 @@ fn matrices_split_json() {
     let (code, _, err) = run(&["matrices", "wheelset_3dof", "--split", "--speed", "10"]);
     assert_ne!(code, 0);
     assert!(err.contains("--split"));
+}
+
+#[test]
+fn audit_json_shape() {
+    let v = json(&["audit", "--json"]);
+    let models = v["models"].as_array().expect("models");
+    assert_eq!(models.len(), 3);
+    for m in models {
+        for key in [
+            "model",
+            "table",
+            "row_scale",
+            "coordinate_sign",
+            "counts",
+            "elements",
+        ] {
+            assert!(!m[key].is_null(), "{key} missing");
+        }
+        let elements = m["elements"].as_array().expect("elements");
+        let counted: u64 = [
+            "match",
+            "mismatch",
+            "derived_only",
+            "appendix_only",
+            "missing_in_source",
+        ]
+        .iter()
+        .map(|k| m["counts"][k].as_u64().expect("count"))
+        .sum();
+        assert_eq!(counted as usize, elements.len());
+        for e in elements {
+            for key in ["matrix", "i", "j", "status", "derived", "note"] {
+                assert!(!e[key].is_null(), "{key} missing in {e}");
+            }
+            if e["status"] != "match" {
+                assert!(e["justification"].is_string(), "{e}");
+            }
+        }
+    }
+    assert_eq!(models[0]["counts"]["match"], 16);
+    // One model in text: its non-matching elements, each with why.
+    let (code, out, _) = run(&["audit", "half_car_11dof"]);
+    assert_eq!(code, 0);
+    assert!(
+        out.contains("c22 [mismatch]")
+            && out.contains("why: the report's truck has no interconnection bending damper")
+    );
 }

@@ -1,13 +1,14 @@
 //! railstab's integration tests: one binary, one module per concern.
 
+mod audit;
 mod chapter3;
 mod chapter4;
 mod chapter5;
 mod cli;
 mod diagnostics;
 mod generator;
+mod hopf;
 mod invariants;
-mod table_a1;
 
 use std::path::{Path, PathBuf};
 
