@@ -273,7 +273,7 @@ pub enum Method {
     /// the Hopf condition (`hopf::newton`) finds the crossing itself. Where an
     /// eigenvalue moves between two coarse points by more than its distance from
     /// the axis (so that it could have crossed and come back), that stretch is
-    /// scanned at [`SCAN_STEP_MPH`] as the plain method does.
+    /// halved, down to [`SCAN_STEP_MPH`], the plain method's scan step.
     #[default]
     Hopf,
     /// A scan every [`SCAN_STEP_MPH`] and bisection to [`CROSSING_TOL_MPH`]
@@ -342,7 +342,7 @@ fn unstable_eigenvalues(model: &Model, values: &Values, v: f64) -> Result<Vec<(f
     Ok(ev.into_iter().filter(|s| is_unstable(*s, scale)).collect())
 }
 
-fn unstable_count(model: &Model, values: &Values, v: f64) -> Result<usize, Error> {
+pub(crate) fn unstable_count(model: &Model, values: &Values, v: f64) -> Result<usize, Error> {
     Ok(unstable_eigenvalues(model, values, v)?.len())
 }
 
@@ -525,6 +525,36 @@ fn refine_hopf(
     Ok(())
 }
 
+/// One stretch of the coarse scan: a change of the unstable count is refined
+/// (`refine_hopf`); where an eigenvalue may have gone to the axis and back
+/// (`may_cross_between`), the stretch is halved until it may not, or until it is
+/// as short as the plain method's scan step.
+fn examine(
+    model: &Model,
+    values: &Values,
+    split: &hopf::Split,
+    p: &Sample,
+    q: &Sample,
+    found: &mut Vec<(f64, f64, Direction, Option<f64>)>,
+) -> Result<(), Error> {
+    if p.unstable != q.unstable {
+        return refine_hopf(
+            model,
+            values,
+            split,
+            (p.v, p.unstable),
+            (q.v, q.unstable),
+            found,
+        );
+    }
+    if q.v - p.v <= mph_to_fps(SCAN_STEP_MPH) * (1.0 + 1e-9) || !may_cross_between(p, q) {
+        return Ok(());
+    }
+    let mid = sample(model, values, 0.5 * (p.v + q.v))?;
+    examine(model, values, split, p, &mid, found)?;
+    examine(model, values, split, &mid, q, found)
+}
+
 /// Every speed in [lo, hi] at which an eigenvalue's real part changes sign,
 /// refined to [`CROSSING_TOL_MPH`] or better; crossings closer together than the
 /// scan step that cancel in count can be missed.
@@ -563,17 +593,7 @@ pub fn stability_with(
                 parts: &parts,
             };
             for w in pts.windows(2) {
-                let (p, q) = (&w[0], &w[1]);
-                let (a, b) = ((p.v, p.unstable), (q.v, q.unstable));
-                // Where an eigenvalue may have gone to the axis and back, the
-                // stretch is scanned as the plain method does.
-                if a.1 == b.1 && may_cross_between(p, q) {
-                    let mut plain = Vec::new();
-                    scan_and_bisect(model, values, a, b, &mut plain)?;
-                    found.extend(plain.into_iter().map(|(x, y, d)| (x, y, d, None)));
-                } else {
-                    refine_hopf(model, values, &split, a, b, &mut found)?;
-                }
+                examine(model, values, &split, &w[0], &w[1], &mut found)?;
             }
         }
     }

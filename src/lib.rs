@@ -7,6 +7,7 @@
 
 pub mod analysis;
 pub mod audit;
+pub mod continuation;
 pub mod eigen;
 pub mod hopf;
 pub mod model;

@@ -48,3 +48,83 @@ fn hopf_agrees_with_bisection_on_every_built_in_case() {
         "{cases} cases, {crossings} crossings"
     );
 }
+
+/// Continuation along a path of parameter values gives, at every point, the
+/// critical speed a full solve gives (within 0.01 mph), while solving most
+/// points by continuation. Two paths: the 11-DOF truck over primary lateral
+/// stiffness (Figure 4.4's axis) and the heavy flat car over car-body torsional
+/// stiffness, 1 % to 10× nominal (Figure 5.9), where the critical mode changes.
+#[test]
+fn continuation_agrees_with_full_solves_along_a_path() {
+    use railstab::continuation;
+    let (lo, hi) = (mph_to_fps(1.0), mph_to_fps(200.0));
+    // (model, set, parameter, from, to, points, the least share continued, whether the critical mode changes)
+    for (model, set, name, from, to, n, share, switch) in [
+        (
+            "half_car_11dof",
+            "mft",
+            "k_xp",
+            2.0e4_f64,
+            2.0e6,
+            41,
+            0.8,
+            false,
+        ),
+        (
+            "vehicle_23dof",
+            "flat_loaded_new",
+            "k_tor",
+            0.01,
+            10.0,
+            49,
+            0.3,
+            true,
+        ),
+    ] {
+        let m = model::find(model).expect("model");
+        let base = params::resolve(m, Some(set), &[]).expect("set");
+        let idx = m.parameter_index(name).expect("parameter");
+        let nominal = base.values[idx];
+        let points: Vec<params::Values> = (0..n)
+            .map(|i| {
+                let t = i as f64 / (n - 1) as f64;
+                let x = from * (to / from).powf(t);
+                let mut v = base.clone();
+                // k_tor runs as a ratio to its nominal value, as Figure 5.9 plots it.
+                v.values[idx] = if name == "k_tor" { x * nominal } else { x };
+                v
+            })
+            .collect();
+        let path = continuation::critical_path(m, &points, lo, hi).expect("path");
+        let mut continued = 0;
+        for (i, (c, v)) in path.iter().zip(&points).enumerate() {
+            let st = analysis::stability(m, v, lo, hi).expect("full");
+            match (c.speed_fps, st.critical_fps()) {
+                (Some(a), Some(b)) => assert!(
+                    (fps_to_mph(a) - fps_to_mph(b)).abs() <= 0.01,
+                    "{model} {name} point {i}: {} vs {} mph",
+                    fps_to_mph(a),
+                    fps_to_mph(b)
+                ),
+                (a, b) => assert_eq!(a.is_some(), b.is_some(), "{model} {name} point {i}"),
+            }
+            continued += usize::from(!c.full);
+        }
+        assert!(
+            continued as f64 >= share * n as f64,
+            "{model}: only {continued} of {n} points continued"
+        );
+        // Where another mode becomes critical, the frequency jumps: continuation
+        // must have fallen back on full solves there, and still agree.
+        let jump = path
+            .windows(2)
+            .filter_map(|w| Some((w[0].frequency_hz?, w[1].frequency_hz?)))
+            .map(|(a, b)| (b / a - 1.0).abs())
+            .fold(0.0, f64::max);
+        assert_eq!(
+            jump > 0.1,
+            switch,
+            "{model}: largest frequency jump {jump:.3}"
+        );
+    }
+}

@@ -1,0 +1,165 @@
+//! Benchmarks of every stage (`cargo bench --bench stages`): derivation of the
+//! built-in models (what build.rs does), numeric assembly, eigenvalues, one
+//! critical speed per model by both methods, a 100 × 100 stability map of the
+//! 11-DOF model, and the 23-DOF model over 10,000 random parameter sets.
+//! Ratios against the NumPy peer and thread scaling: `benches/side_by_side.rs`.
+
+use std::hint::black_box;
+use std::path::Path;
+
+use railstab::analysis::{self, Method};
+use railstab::eigen;
+use railstab::model::{self, Model};
+use railstab::params::{self, Values};
+use railstab::speed::mph_to_fps;
+
+fn main() {
+    divan::main();
+}
+
+fn case(model: &str, set: &str) -> (&'static Model, Values) {
+    let m = model::find(model).expect("built-in model");
+    let v = params::resolve(m, Some(set), &[]).expect("built-in set");
+    (m, v)
+}
+
+/// The first set of every base model (variants share their base's sets).
+const MODELS: &[(&str, &str)] = &[
+    ("wheelset_3dof", "table_3_1"),
+    ("wheelset_2dof", "table_3_1"),
+    ("ball_joint_5dof", "mft"),
+    ("half_car_11dof", "mft"),
+    ("two_axle_wagon", "wagon_example"),
+    ("vehicle_9dof", "hopper_loaded_new"),
+    ("vehicle_17dof", "hopper_loaded_new"),
+    ("vehicle_19dof", "hopper_loaded_new"),
+    ("vehicle_23dof", "hopper_loaded_new"),
+];
+
+/// Everything build.rs does: parse, resolve, derive and emit every model and
+/// variant, and compare the three transcriptions.
+#[divan::bench(sample_count = 10)]
+fn derive_every_model() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let files = modelgen::generate_with(&root.join("models"), Some(&root.join("appendix")))
+        .expect("models");
+    black_box(files);
+}
+
+#[divan::bench]
+fn assemble_23dof(bencher: divan::Bencher) {
+    let (m, v) = case("vehicle_23dof", "hopper_loaded_new");
+    let n = m.n();
+    let (mut mm, mut c, mut k) = (vec![0.0; n * n], vec![0.0; n * n], vec![0.0; n * n]);
+    bencher.bench_local(|| {
+        (m.assemble)(
+            black_box(&v.values),
+            black_box(95.0),
+            &mut mm,
+            &mut c,
+            &mut k,
+        );
+        black_box((&mm, &c, &k));
+    });
+}
+
+const EIGEN_MODELS: &[&str] = &["wheelset_3dof", "half_car_11dof", "vehicle_23dof"];
+
+fn matrices_of(model: &str) -> analysis::Matrices {
+    let set = MODELS.iter().find(|c| c.0 == model).expect("case").1;
+    let (m, v) = case(model, set);
+    analysis::matrices(m, &v, mph_to_fps(60.0))
+}
+
+#[divan::bench(args = EIGEN_MODELS)]
+fn eigenvalues_only(bencher: divan::Bencher, model: &str) {
+    let x = matrices_of(model);
+    bencher
+        .bench_local(|| black_box(eigen::eigenvalues(x.n, &x.m, &x.c, &x.k).expect("eigenvalues")));
+}
+
+#[divan::bench(args = EIGEN_MODELS)]
+fn eigenvalues_and_vectors(bencher: divan::Bencher, model: &str) {
+    let x = matrices_of(model);
+    bencher.bench_local(|| black_box(eigen::eigen(x.n, &x.m, &x.c, &x.k).expect("eigen")));
+}
+
+fn critical(model: &str, method: Method) -> Option<f64> {
+    let set = MODELS.iter().find(|c| c.0 == model).expect("case").1;
+    let (m, v) = case(model, set);
+    analysis::stability_with(m, &v, mph_to_fps(1.0), mph_to_fps(200.0), method)
+        .expect("stability")
+        .critical_fps()
+}
+
+fn model_names() -> impl Iterator<Item = &'static str> {
+    MODELS.iter().map(|c| c.0)
+}
+
+/// One critical speed over 1..200 mph, Hopf method (the default).
+#[divan::bench(args = model_names(), sample_count = 20)]
+fn critical_hopf(model: &str) -> Option<f64> {
+    critical(model, Method::Hopf)
+}
+
+/// One critical speed over 1..200 mph, scan and bisection (the reference).
+#[divan::bench(args = model_names(), sample_count = 10)]
+fn critical_bisection(model: &str) -> Option<f64> {
+    critical(model, Method::Bisection)
+}
+
+/// The 11-DOF model's critical speed over 100 × 100 values of the primary
+/// lateral and longitudinal stiffnesses (Figure 4.4's axes), 1..200 mph, on
+/// every core (rayon); each row a continuation path.
+#[divan::bench(sample_count = 1, sample_size = 1)]
+fn map_11dof_100x100() {
+    black_box(map_11dof(100));
+}
+
+/// The map's grid: k_XP and k_ZP each over 2e4..2e7 lb/ft, log spaced.
+pub fn map_11dof(n: usize) -> Vec<Vec<railstab::continuation::Critical>> {
+    let (m, v) = case("half_car_11dof", "mft");
+    let axis: Vec<f64> = (0..n)
+        .map(|i| 2e4 * 1000f64.powf(i as f64 / (n - 1) as f64))
+        .collect();
+    let kx = m.parameter_index("k_xp").expect("k_xp");
+    let kz = m.parameter_index("k_zp").expect("k_zp");
+    railstab::continuation::critical_map(
+        m,
+        &v,
+        (kx, &axis),
+        (kz, &axis),
+        mph_to_fps(1.0),
+        mph_to_fps(200.0),
+    )
+    .expect("map")
+}
+
+/// The 23-DOF model over 10,000 random parameter sets (every parameter of the
+/// loaded hopper scaled by a factor in 0.8..1.2): assemble the matrices and
+/// solve for the eigenvalues at 60 mph, the kernel of a Monte Carlo study.
+#[divan::bench(sample_count = 1, sample_size = 1)]
+fn random_sets_23dof_10000() {
+    let (m, v) = case("vehicle_23dof", "hopper_loaded_new");
+    let n = m.n();
+    let mut state = 0x2545_f491_4f6c_dd1du64;
+    let mut uniform = || {
+        // xorshift64*: a fixed, dependency-free sequence.
+        state ^= state >> 12;
+        state ^= state << 25;
+        state ^= state >> 27;
+        (state.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let (mut mm, mut c, mut k) = (vec![0.0; n * n], vec![0.0; n * n], vec![0.0; n * n]);
+    let mut values = v.values.clone();
+    let mut least_damped = f64::NEG_INFINITY;
+    for _ in 0..10_000 {
+        for (x, x0) in values.iter_mut().zip(&v.values) {
+            *x = x0 * (0.8 + 0.4 * uniform());
+        }
+        (m.assemble)(&values, mph_to_fps(60.0), &mut mm, &mut c, &mut k);
+        let ev = eigen::eigenvalues(n, &mm, &c, &k).expect("eigenvalues");
+        least_damped = least_damped.max(ev.iter().map(|s| s.0).fold(f64::NEG_INFINITY, f64::max));
+    }
+    black_box(least_damped);
+}
