@@ -9,11 +9,16 @@ pub mod analysis;
 pub mod audit;
 pub mod continuation;
 pub mod eigen;
+pub mod figure;
+pub mod figures;
 pub mod hopf;
 pub mod model;
 pub mod params;
+pub mod plot;
 pub mod reproduce;
 pub mod speed;
+pub mod sweep;
+pub mod track;
 
 use std::fmt;
 

@@ -64,6 +64,72 @@ pub struct Case {
 /// which is Table 3.1's nominal k_ax.
 pub const K_AX0: f64 = 2.26e6;
 
+/// Chapter 3's models and set: the torsionally flexible and the rigid wheelset, Table 3.1.
+pub const WHEELSET: &str = "wheelset_3dof";
+pub const RIGID_WHEELSET: &str = "wheelset_2dof";
+pub const WHEELSET_SET: &str = "table_3_1";
+/// The speed range (mph) of Chapter 3's critical-speed searches.
+pub const WHEELSET_SPEEDS_MPH: (f64, f64) = (1.0, 600.0);
+/// The wheelset's axle torsion coordinate: a mode with most of its kinetic energy
+/// there is the spin mode.
+pub const SPIN_COORDINATE: &str = "beta";
+/// Figure 3.5: the k_AX/k_AX0 values of its loci and its speed range (loci start at 25 mph).
+pub const FIGURE_3_5_RATIOS: [f64; 5] = [0.0015, 0.070, 0.088, 0.15, 1.0];
+pub const FIGURE_3_5_SPEEDS_MPH: (f64, f64) = (25.0, 300.0);
+
+/// Figures 3.7 and 3.8: the stability boundary against k_AX/k_AX0 for wheel
+/// conicities λ1 (p. 65) and for primary yaw stiffness k_ψ as a ratio to nominal (p. 68).
+pub const FIGURE_3_7_CONICITIES: [f64; 4] = [0.0, 0.033, 0.05, 0.1];
+pub const FIGURE_3_8_YAW_RATIOS: [f64; 3] = [0.5, 1.0, 2.0];
+
+/// Chapter 4's model, and Table 4.2's truck types: (case id, set, name, V_c mph, f_c Hz).
+pub const TRUCK_MODEL: &str = "half_car_11dof";
+pub const TABLE_4_2: [(&str, &str, &str, f64, f64); 4] = [
+    (
+        "4.table-4.2-rbt",
+        "rbt",
+        "roller bearing truck (RBT)",
+        83.2,
+        1.67,
+    ),
+    (
+        "4.table-4.2-pbt",
+        "pbt",
+        "plain bearing truck (PBT)",
+        76.4,
+        1.49,
+    ),
+    ("4.table-4.2-pt", "pt", "passenger truck (PT)", 87.0, 1.75),
+    (
+        "4.table-4.2-mft",
+        "mft",
+        "modified freight truck (MFT)",
+        93.2,
+        2.08,
+    ),
+];
+/// The upper end (mph) of Chapter 4's critical-speed searches, from 1 mph.
+pub const TRUCK_MAX_MPH: f64 = 200.0;
+/// The interconnected-wheelset cases (p. 108): set, shear stiffness k_XL (lb/ft) and
+/// search range; Figure 4.14 sketches the least-damped mode with k_θL = 0.
+pub const INTERCONNECTED_SET: &str = "interconnected";
+pub const INTERCONNECTED_K_XL: f64 = 1e10;
+pub const INTERCONNECTED_MAX_MPH: f64 = 300.0;
+
+/// Chapter 5's searches run from 1 mph to this; Figures 5.5, 5.6 and 5.8 show the
+/// least-damped modes of these (figure, model, set).
+pub const VEHICLE_MAX_MPH: f64 = 200.0;
+pub const FIGURE_5_MODES: [(&str, &str, &str); 8] = [
+    ("5.5", "vehicle_23dof", "hopper_empty_new"),
+    ("5.5", "vehicle_23dof", "hopper_loaded_new"),
+    ("5.5", "vehicle_23dof", "hopper_empty_heumann"),
+    ("5.5", "vehicle_23dof", "hopper_loaded_heumann"),
+    ("5.6", "vehicle_9dof", "hopper_empty_new"),
+    ("5.6", "vehicle_9dof", "hopper_loaded_new"),
+    ("5.8", "vehicle_9dof", "hopper_empty_heumann"),
+    ("5.8", "vehicle_9dof", "hopper_loaded_heumann"),
+];
+
 fn stability(
     model_name: &str,
     set: &str,
@@ -77,7 +143,13 @@ fn stability(
 }
 
 fn critical_fps(model_name: &str, overrides: &[Override]) -> Result<(f64, f64), Error> {
-    let st = stability(model_name, "table_3_1", overrides, 1.0, 600.0)?;
+    let st = stability(
+        model_name,
+        WHEELSET_SET,
+        overrides,
+        WHEELSET_SPEEDS_MPH.0,
+        WHEELSET_SPEEDS_MPH.1,
+    )?;
     let c = st
         .critical()
         .ok_or_else(|| Error::new(format!("{model_name}: no critical speed in 1..600 mph")))?;
@@ -100,7 +172,7 @@ fn is_spin_crossing(
     let shares = analysis::energy_shares(m, &v, c.speed_fps, &c.mode);
     Ok(shares
         .iter()
-        .find(|s| s.0 == "beta")
+        .find(|s| s.0 == SPIN_COORDINATE)
         .is_some_and(|s| s.1 > 0.5))
 }
 
@@ -265,8 +337,10 @@ pub fn chapter3() -> Result<Vec<Case>, Error> {
         ("3.spin-1.0", 1.0, "none: spin mode always stable", vec![]),
     ];
     for (id, ratio, report, expect) in spin_cases {
-        let (text, spin) = crossings_text("wheelset_3dof", ratio, 25.0, 300.0)?;
-        let (text_h, _) = crossings_text("wheelset_3dof/c21_delta1", ratio, 25.0, 300.0)?;
+        debug_assert!(FIGURE_3_5_RATIOS.contains(&ratio));
+        let (lo, hi) = FIGURE_3_5_SPEEDS_MPH;
+        let (text, spin) = crossings_text("wheelset_3dof", ratio, lo, hi)?;
+        let (text_h, _) = crossings_text("wheelset_3dof/c21_delta1", ratio, lo, hi)?;
         let matches = spin.len() == expect.len()
             && spin
                 .iter()
@@ -372,33 +446,10 @@ fn wrap_deg(x: f64) -> f64 {
 pub fn chapter4() -> Result<Vec<Case>, Error> {
     let mut cases = Vec::new();
     let rigid_axle = scale_overrides(&[("k_ax", RIGID_AXLE)]);
-    let table42: [(&'static str, &str, &str, f64, f64); 4] = [
-        (
-            "4.table-4.2-rbt",
-            "rbt",
-            "roller bearing truck (RBT)",
-            83.2,
-            1.67,
-        ),
-        (
-            "4.table-4.2-pbt",
-            "pbt",
-            "plain bearing truck (PBT)",
-            76.4,
-            1.49,
-        ),
-        ("4.table-4.2-pt", "pt", "passenger truck (PT)", 87.0, 1.75),
-        (
-            "4.table-4.2-mft",
-            "mft",
-            "modified freight truck (MFT)",
-            93.2,
-            2.08,
-        ),
-    ];
+    let table42 = TABLE_4_2;
     let within = |c: &Option<(f64, f64, Option<analysis::Mode>)>, v: f64, f: f64| matches!(c, Some((cv, cf, Some(_))) if (cv - v).abs() <= 1.0 && (cf - f).abs() <= 0.03);
     for (id, set, name, rv, rf) in table42 {
-        let ours = critical_of("half_car_11dof", set, &[], 200.0)?;
+        let ours = critical_of(TRUCK_MODEL, set, &[], TRUCK_MAX_MPH)?;
         let rigid = critical_of("half_car_11dof", set, &rigid_axle, 200.0)?;
         let cons = critical_of("half_car_11dof/consistent", set, &[], 200.0)?;
         let c21 = critical_of("half_car_11dof/c21_delta1", set, &[], 200.0)?;
@@ -585,10 +636,11 @@ pub fn chapter4() -> Result<Vec<Case>, Error> {
         ("4.interconnected-1.67e6", 1.67e6, 80.0),
         ("4.interconnected-3.34e6", 3.34e6, 61.0),
     ] {
-        let ov = set_overrides(&[("k_xl", 1e10), ("k_theta_l", ktl)]);
-        let ours = critical_of("half_car_11dof", "interconnected", &ov, 300.0)?;
-        let cons = critical_of("half_car_11dof/consistent", "interconnected", &ov, 300.0)?;
-        let c21 = critical_of("half_car_11dof/c21_delta1", "interconnected", &ov, 300.0)?;
+        let ov = set_overrides(&[("k_xl", INTERCONNECTED_K_XL), ("k_theta_l", ktl)]);
+        let (set, hi) = (INTERCONNECTED_SET, INTERCONNECTED_MAX_MPH);
+        let ours = critical_of("half_car_11dof", set, &ov, hi)?;
+        let cons = critical_of("half_car_11dof/consistent", set, &ov, hi)?;
+        let c21 = critical_of("half_car_11dof/c21_delta1", set, &ov, hi)?;
         inter.push((id, ktl, rv, ours, cons, c21));
     }
     let v0 = inter[0].3.as_ref().map(|c| c.0).unwrap_or(f64::NAN);
@@ -623,6 +675,52 @@ pub fn chapter4() -> Result<Vec<Case>, Error> {
             ),
         });
     }
+    // Figure 4.14 (p. 109): the least-damped mode with k_θL = 0 and stiff shear,
+    // phases relative to truck lateral.
+    let ov = set_overrides(&[("k_xl", INTERCONNECTED_K_XL), ("k_theta_l", 0.0)]);
+    if let Some((_, _, Some(mode))) = critical_of(
+        "half_car_11dof",
+        INTERCONNECTED_SET,
+        &ov,
+        INTERCONNECTED_MAX_MPH,
+    )? {
+        let xt = phase_of(&mode, "x_t");
+        let rel = |c: &str| wrap_deg(phase_of(&mode, c) - xt);
+        let expect = [
+            ("x_c", -60.0),
+            ("x_w1", 130.0),
+            ("x_w2", 130.0),
+            ("psi_t", 120.0),
+            ("phi_c", 60.0),
+            ("psi_w1", -90.0),
+        ];
+        let ours: Vec<String> = expect
+            .iter()
+            .map(|(c, _)| format!("{c} {:+.0}°", rel(c)))
+            .collect();
+        let worst = expect
+            .iter()
+            .map(|(c, e)| wrap_deg(rel(c) - e).abs())
+            .fold(0.0, f64::max);
+        cases.push(Case {
+            chapter: 4,
+            id: "4.figure-4.14-mode-shape",
+            reference: "Figure 4.14, p. 109",
+            quantity: "least-damped mode, interconnected wheelsets (k_XL = 1e10 lb/ft, k_θL = 0): phases relative to truck lateral".into(),
+            report: "car body lateral lags by about 60°; wheelset lateral (relative) leads by about 130°; truck yaw and car roll lead by about 120° and 60°; front wheelset yaw lags by about 90°".into(),
+            ours: ours.join(", "),
+            difference: format!("at most {worst:.0}° off"),
+            tolerance: "±30° ('about')",
+            verdict: if worst <= 30.0 {
+                Verdict::Reproduced
+            } else {
+                Verdict::NotReproduced
+            },
+            hypotheses: vec![],
+            note: String::new(),
+        });
+    }
+
     let ov = set_overrides(&[("k_xl", 1e8)]);
     let full = critical_of("half_car_11dof", "interconnected", &ov, 300.0)?;
     let mut half_ov = ov.clone();
@@ -829,7 +927,7 @@ fn relative_case(
 /// speeds are not legible in this copy).
 pub fn chapter5() -> Result<Vec<Case>, Error> {
     let mut cases = Vec::new();
-    let hi = 200.0;
+    let hi = VEHICLE_MAX_MPH;
     let stiff = |r: f64| scale_overrides(&[("k_flex", r), ("k_tor", r)]);
     let rigid_axle = scale_overrides(&[("k_ax", RIGID_AXLE)]);
     let v = |m: &str, set: &str, ov: &[Override]| -> Result<f64, Error> {
