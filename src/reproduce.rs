@@ -942,20 +942,34 @@ pub fn chapter5() -> Result<Vec<Case>, Error> {
         let rigid = v("vehicle_9dof", set, &[])?;
         let flex_r = v("vehicle_23dof", set, &rigid_axle)?;
         let v19 = v("vehicle_19dof", set, &[])?;
-        cases.push(relative_case(
+        let mut case = relative_case(
             id,
             "Figure 5.4, p. 128",
-            format!("{name} hopper car, new wheels: flexible car body (nominal stiffness) against the rigid 9 DOF car"),
+            format!(
+                "{name} hopper car, new wheels: flexible car body (nominal stiffness) against the rigid 9 DOF car"
+            ),
             -2.0,
             "about 2 % below",
             2.0,
             (flex, rigid),
             vec![
-                Hypothesis { name: "rigid axles (k_AX × 1000)".into(), result: format!("{:+.1} %", 100.0 * (flex_r / rigid - 1.0)) },
-                Hypothesis { name: "vehicle_19dof (rigid axles by construction)".into(), result: format!("{:+.1} %", 100.0 * (v19 / rigid - 1.0)) },
+                Hypothesis {
+                    name: "rigid axles (k_AX × 1000)".into(),
+                    result: format!("{:+.1} %", 100.0 * (flex_r / rigid - 1.0)),
+                },
+                Hypothesis {
+                    name: "vehicle_19dof (rigid axles by construction)".into(),
+                    result: format!("{:+.1} %", 100.0 * (v19 / rigid - 1.0)),
+                },
             ],
-            "The 19 DOF vehicle (rigid axles, flexible body) is within 1 % of the 9 DOF car: the difference is the axles' torsion, as in Chapter 4.",
-        ));
+            "With rigid axles the flexible car is within 2 % of the rigid 9 DOF car, light and heavy, as Chapter 6 states (p. 146: the effect of axle flexibility is \"practically nil\", and the nominally flexible car body is \"within two percent\" of the rigid car); with Table 4.1's k_AX the axles' torsion lowers the heavy car's critical speed by 7 %. As in Chapter 4, the report's runs behave as if the axles were rigid.",
+        );
+        // The hypothesis explains the case where it lands within the tolerance.
+        let pct_r = 100.0 * (flex_r / rigid - 1.0);
+        if case.verdict == Verdict::NotReproduced && (pct_r + 2.0).abs() <= 2.0 {
+            case.verdict = Verdict::Explained;
+        }
+        cases.push(case);
         let soft = v("vehicle_23dof", set, &stiff(0.01))?;
         cases.push(relative_case(
             if name == "light" { "5.figure-5.4-light-1pct" } else { "5.figure-5.4-heavy-1pct" },
@@ -966,7 +980,7 @@ pub fn chapter5() -> Result<Vec<Case>, Error> {
             3.0,
             (soft, rigid),
             vec![Hypothesis { name: "rigid axles".into(), result: format!("{:+.1} %", 100.0 * (v("vehicle_23dof", set, &[stiff(0.01), rigid_axle.clone()].concat())? / rigid - 1.0)) }],
-            "Not understood: for the heavy hopper the least stable mode at 1 % stiffness is another one than at nominal stiffness, and its crossing lies far higher.",
+            "Not understood. For the light hopper rigid axles narrow the gap (the hypothesis). For the heavy hopper, its critical mode at nominal stiffness (trucks 180° apart with car-body yaw, the report's first mode) no longer goes unstable once the torsional stiffness falls below about 0.17 of nominal; what remains is an in-phase mode near 112 mph, which the heavy truck and half body show on their own. Every reading of \"1 %\" tried (bending, torsion, both, with the dampers) gives 111-112 mph; the report puts its second mode \"about 5 mph higher\" than the first (the text of Figure 5.4), ours lies 47 mph above. The car body's damping rows, where the difference could sit, are on the pages lost from this copy.",
         ));
     }
 
@@ -1042,6 +1056,16 @@ pub fn chapter5() -> Result<Vec<Case>, Error> {
         .iter()
         .zip([87.0, 93.0, 73.0])
         .all(|(a, b)| (a - b).abs() <= 3.0);
+    let rigid_axles: Vec<f64> = [0.01, 1.0, 10.0]
+        .iter()
+        .map(|&r| {
+            v(
+                "vehicle_23dof",
+                "flat_loaded_new",
+                &[tor(r), rigid_axle.clone()].concat(),
+            )
+        })
+        .collect::<Result<_, _>>()?;
     // How far below the report's curve ours lies, per cent.
     let low: Vec<f64> = heavy
         .iter()
@@ -1060,10 +1084,10 @@ pub fn chapter5() -> Result<Vec<Case>, Error> {
         verdict: if ok { Verdict::Reproduced } else { Verdict::NotReproduced },
         hypotheses: vec![Hypothesis {
             name: "rigid axles".into(),
-            result: format!("{:.1} mph at nominal", v("vehicle_23dof", "flat_loaded_new", &rigid_axle)?),
+            result: format!("{:.1}, {:.1} and {:.1} mph", rigid_axles[0], rigid_axles[1], rigid_axles[2]),
         }],
         note: format!(
-            "The shape follows the report's, an optimum near nominal torsional stiffness (ours relative to nominal {:.3} and {:.3}, the report's {:.3} and {:.3}), {:.0} to {:.0} % low throughout. Table 5.1 lists no secondary vertical change for the loaded flat car, so Table 4.1's k_Y stands.",
+            "The shape follows the report's, an optimum near nominal torsional stiffness (ours relative to nominal {:.3} and {:.3}, the report's {:.3} and {:.3}), {:.0} to {:.0} % low throughout. Table 5.1 lists no secondary vertical change for the loaded flat car, so Table 4.1's k_Y stands. Rigid axles (as the report's runs in Chapter 4 and Figure 5.4 behave) raise the curve by 5 mph; the nominal point is then the in-phase mode, which caps it near 87 mph, while the report's critical mode at 93 mph is the out-of-phase one (pp. 139-140: truck lateral displacements about 180° out of phase), so its in-phase mode lies higher than ours.",
             heavy[0] / heavy[1],
             heavy[2] / heavy[1],
             87.0 / 93.0,

@@ -139,6 +139,7 @@ fn reproduce_snapshot() {
             "4.table-4.2-pt",
             "4.table-4.1-vc",
             "4.figure-4.4-ball-joint",
+            "5.figure-5.4-heavy",
             "5.figure-5.7-flexible-light",
             "5.figure-5.7-flexible-heavy",
             "5.figure-5.7-rigid-heavy",
