@@ -6,9 +6,12 @@
 //! imaginary axis over a speed range, and the report's cases side by side.
 
 pub mod analysis;
+pub mod audit;
+pub mod continuation;
 pub mod eigen;
 pub mod figure;
 pub mod figures;
+pub mod hopf;
 pub mod model;
 pub mod params;
 pub mod plot;

@@ -1,5 +1,6 @@
 //! railstab's integration tests: one binary, one module per concern.
 
+mod audit;
 mod chapter3;
 mod chapter4;
 mod chapter5;
@@ -7,8 +8,8 @@ mod cli;
 mod diagnostics;
 mod figures;
 mod generator;
+mod hopf;
 mod invariants;
-mod table_a1;
 
 use std::path::{Path, PathBuf};
 
