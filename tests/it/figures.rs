@@ -28,6 +28,12 @@ fn run(args: &[&str]) -> (i32, String, String) {
     )
 }
 
+/// Equal but for the last bit: serde_json's default float parser may read a
+/// printed f64 one ulp off (the CSV side is read exactly by Rust's parser).
+fn same(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 4.0 * f64::EPSILON * a.abs().max(b.abs())
+}
+
 fn write_figures(name: &str) -> PathBuf {
     let dir = crate::scratch(name);
     let out = dir.join("out");
@@ -205,7 +211,10 @@ fn figure_3_6_csv_holds_the_crossing_speeds_of_stability_and_critical() {
             .map(|r| r["speed_mph"].parse().expect("speed"))
             .collect();
         assert!(!cli.is_empty());
-        assert_eq!(cli, csv_speeds, "k_ax/k_ax0 = {ratio}");
+        assert_eq!(cli.len(), csv_speeds.len(), "k_ax/k_ax0 = {ratio}");
+        for (a, b) in cli.iter().zip(&csv_speeds) {
+            assert!(same(*a, *b), "k_ax/k_ax0 = {ratio}: {a} against {b}");
+        }
     }
 }
 
@@ -374,7 +383,7 @@ fn boundary_family_and_speed_sweep_and_mode_shape_write_their_files() {
         .expect("x_t")["amplitude"]
         .as_f64()
         .expect("amplitude");
-    assert_eq!(x_t["amplitude"].parse::<f64>().expect("number"), want);
+    assert!(same(x_t["amplitude"].parse::<f64>().expect("number"), want));
     let leftovers: Vec<_> = std::fs::read_dir(&dir)
         .expect("dir")
         .map(|e| e.expect("e").file_name().to_string_lossy().into_owned())
