@@ -74,6 +74,17 @@ pub fn resolve(model: &Model, set: Option<&str>, overrides: &[Override]) -> Resu
             .ok_or_else(|| Error::new(format!("model {} has no parameter set", model.name)))?,
     };
     let mut values: Vec<f64> = s.values.iter().map(|v| v.value).collect();
+    apply(model, &mut values, overrides)?;
+    Ok(Values {
+        set: s.name,
+        values,
+        overrides: overrides.to_vec(),
+    })
+}
+
+/// Applies overrides in order to `values` (in `Model::parameters` order); an
+/// unknown name is an error that lists the model's parameters.
+pub fn apply(model: &Model, values: &mut [f64], overrides: &[Override]) -> Result<(), Error> {
     for o in overrides {
         let i = model.parameter_index(o.name()).ok_or_else(|| {
             let names: Vec<&str> = model.parameters.iter().map(|p| p.name).collect();
@@ -89,11 +100,7 @@ pub fn resolve(model: &Model, set: Option<&str>, overrides: &[Override]) -> Resu
             Override::Scale(_, f) => values[i] *= f,
         }
     }
-    Ok(Values {
-        set: s.name,
-        values,
-        overrides: overrides.to_vec(),
-    })
+    Ok(())
 }
 
 /// A declared consistency relation that a set's values break.

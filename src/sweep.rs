@@ -218,22 +218,8 @@ impl Family {
 /// set's value as the user left it); the result's override list says so.
 pub fn with_overrides(model: &Model, base: &Values, extra: &[Override]) -> Result<Values, Error> {
     let mut v = base.clone();
-    for o in extra {
-        let i = model.parameter_index(o.name()).ok_or_else(|| {
-            let names: Vec<&str> = model.parameters.iter().map(|p| p.name).collect();
-            Error::new(format!(
-                "unknown parameter `{}` for model {} (parameters: {})",
-                o.name(),
-                model.name,
-                names.join(", ")
-            ))
-        })?;
-        match o {
-            Override::Set(_, x) => v.values[i] = *x,
-            Override::Scale(_, f) => v.values[i] *= f,
-        }
-        v.overrides.push(o.clone());
-    }
+    crate::params::apply(model, &mut v.values, extra)?;
+    v.overrides.extend(extra.iter().cloned());
     Ok(v)
 }
 

@@ -6,6 +6,25 @@
 use modelgen::appendix;
 use railstab::audit;
 
+/// Each transcription with the model it transcribes: (resolved model, table, file).
+fn transcriptions() -> Vec<(modelgen::Model, appendix::Table, &'static str)> {
+    let dir = crate::root().join("models");
+    [
+        ("appendix/table_a1.txt", "wheelset_3dof.model"),
+        ("appendix/table_b1.txt", "half_car_11dof.model"),
+        ("appendix/table_c1.txt", "vehicle_23dof.model"),
+    ]
+    .into_iter()
+    .map(|(file, model_file)| {
+        let model = modelgen::model::resolve(&dir, model_file).expect("resolves");
+        let symbols: Vec<&str> = model.params.iter().map(|p| p.name.as_str()).collect();
+        let text = std::fs::read_to_string(crate::root().join(file)).expect("transcription");
+        let t = appendix::parse(file, &text, &symbols).expect("parses");
+        (model, t, file)
+    })
+    .collect()
+}
+
 fn find(model: &str) -> &'static audit::Audit {
     audit::audits()
         .iter()
@@ -59,19 +78,10 @@ fn every_element_matches_or_is_a_justified_known_discrepancy() {
 /// The transcriptions name the models' coordinates in the models' order.
 #[test]
 fn transcriptions_use_the_models_coordinates() {
-    let dir = crate::root().join("models");
-    for (table, model_file) in [
-        ("appendix/table_a1.txt", "wheelset_3dof.model"),
-        ("appendix/table_b1.txt", "half_car_11dof.model"),
-        ("appendix/table_c1.txt", "vehicle_23dof.model"),
-    ] {
-        let model = modelgen::model::resolve(&dir, model_file).expect("resolves");
-        let symbols: Vec<&str> = model.params.iter().map(|p| p.name.as_str()).collect();
-        let text = std::fs::read_to_string(crate::root().join(table)).expect("transcription");
-        let t = appendix::parse(table, &text, &symbols).expect("parses");
+    for (model, t, file) in transcriptions() {
         assert_eq!(t.model, model.name);
         let coords: Vec<&str> = model.coords.iter().map(|c| c.name.as_str()).collect();
-        assert_eq!(t.coordinates, coords, "{table}");
+        assert_eq!(t.coordinates, coords, "{file}");
     }
 }
 
@@ -244,15 +254,7 @@ fn every_element_is_dimensionally_consistent() {
         }
     }
     assert!(checked > 1000, "{checked}");
-    for (table, model_file) in [
-        ("appendix/table_a1.txt", "wheelset_3dof.model"),
-        ("appendix/table_b1.txt", "half_car_11dof.model"),
-        ("appendix/table_c1.txt", "vehicle_23dof.model"),
-    ] {
-        let model = modelgen::model::resolve(&dir, model_file).expect("resolves");
-        let symbols: Vec<&str> = model.params.iter().map(|p| p.name.as_str()).collect();
-        let text = std::fs::read_to_string(crate::root().join(table)).expect("transcription");
-        let t = appendix::parse(table, &text, &symbols).expect("parses");
+    for (model, t, table) in transcriptions() {
         for e in &t.entries {
             if let Some(x) = &e.expr {
                 let bad = modelgen::dims::check(&model, e.matrix, e.row, e.col, x);
