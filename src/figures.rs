@@ -1,5 +1,5 @@
-//! The report's figure set for `railstab reproduce --figures DIR`: Figures 3.3-3.8,
-//! 4.10, Chapter 3's and Table 4.2's mode shapes, each as SVG, PNG and CSV, and an index.html
+//! The report's figure set for `railstab reproduce --figures DIR`: Figures 3.3-3.9,
+//! 4.10, 5.4 and 5.9, Chapter 3's and Table 4.2's mode shapes, each as SVG, PNG and CSV, and an index.html
 //! that shows each figure with the report's numbers (the `reproduce` cases that
 //! cite it) beside it. Which model, set and values reproduce which figure is
 //! `reproduce`'s knowledge (its constants); this module only draws them.
@@ -14,10 +14,11 @@ use crate::model;
 use crate::params::{self, Override};
 use crate::plot::{Mark, Series};
 use crate::reproduce::{
-    self, FIGURE_3_5_RATIOS, FIGURE_3_5_SPEEDS_MPH, FIGURE_3_7_CONICITIES, FIGURE_3_8_YAW_RATIOS,
-    FIGURE_5_MODES, INTERCONNECTED_K_XL, INTERCONNECTED_MAX_MPH, INTERCONNECTED_SET,
-    RIGID_WHEELSET, SPIN_COORDINATE, TABLE_4_2, TRUCK_MAX_MPH, TRUCK_MODEL, VEHICLE_MAX_MPH,
-    WHEELSET, WHEELSET_SET, WHEELSET_SPEEDS_MPH,
+    self, CAR_BODY_STIFFNESS_RATIOS, CarBodyFigure, FIGURE_3_5_RATIOS, FIGURE_3_5_SPEEDS_MPH,
+    FIGURE_3_7_CONICITIES, FIGURE_3_8_YAW_RATIOS, FIGURE_3_9_CREEP, FIGURE_3_9_CREEP_RATIOS,
+    FIGURE_5_4, FIGURE_5_9, FIGURE_5_MODES, INTERCONNECTED_K_XL, INTERCONNECTED_MAX_MPH,
+    INTERCONNECTED_SET, RIGID_WHEELSET, SPIN_COORDINATE, TABLE_4_2, TRUCK_MAX_MPH, TRUCK_MODEL,
+    VEHICLE_MAX_MPH, WHEELSET, WHEELSET_SET, WHEELSET_SPEEDS_MPH,
 };
 use crate::speed::{fps_to_mph, mph_to_fps};
 use crate::sweep::{self, Family, Vary};
@@ -97,7 +98,7 @@ fn fig_3_5(dir: &Path) -> Result<Written, Error> {
     };
     let mut curves = Vec::new();
     for r in &fam.values {
-        let v = sweep::with_overrides(m, &base, &[fam.override_at(*r)])?;
+        let v = sweep::with_overrides(m, &base, &fam.overrides_at(*r))?;
         curves.push(LocusCurve {
             name: fam.describe(*r),
             locus: sweep::locus_speed(m, &v, &speeds, "fig_3_5")?,
@@ -258,6 +259,128 @@ fn kax_family(
                 .join(", ")
         ),
         references,
+    })
+}
+
+/// Points along the car-body stiffness axis of Figures 5.4 and 5.9.
+pub const CAR_BODY_POINTS: usize = 25;
+
+/// Figures 5.4 and 5.9: every crossing speed of the complete vehicle against car
+/// body stiffness (as a percentage of nominal), one curve per loading, with the
+/// rigid car's critical speed dashed beside them where the figure has it.
+fn car_body_figure(
+    dir: &Path,
+    (number, model_name, names, sets, rigid): CarBodyFigure,
+) -> Result<Written, Error> {
+    let id = format!("fig_{}", number.replace('.', "_"));
+    let m = model::find(model_name)?;
+    let (lo_r, hi_r) = CAR_BODY_STIFFNESS_RATIOS;
+    let vary = Vary {
+        name: names.into(),
+        ratio: true,
+        lo: lo_r,
+        hi: hi_r,
+        log: true,
+    };
+    let xs = vary.points(CAR_BODY_POINTS);
+    let range = (mph_to_fps(1.0), mph_to_fps(VEHICLE_MAX_MPH));
+    let mut curves = Vec::new();
+    let mut extra = Vec::new();
+    let mut about = Vec::new();
+    for (i, (set, label)) in sets.iter().enumerate() {
+        let v = params::resolve(m, Some(set), &[])?;
+        let c = sweep::boundary(m, &v, &vary, &xs, None, range, &id)?.remove(0);
+        curves.push((format!("{label} ({set})"), c));
+        if let Some(rm) = rigid {
+            let r = model::find(rm)?;
+            let rv = params::resolve(r, Some(set), &[])?;
+            if let Some(c) = analysis::stability(r, &rv, range.0, range.1)?.critical() {
+                let mph = fps_to_mph(c.speed_fps);
+                extra.push(Series {
+                    name: Some(format!("{label}, rigid car body ({rm}): {mph:.1} mph")),
+                    points: vec![(vary.lo, mph), (vary.hi, mph)],
+                    mark: Mark::Dashed,
+                    color: 6 + i,
+                });
+                about.push(format!(
+                    "{label} with a rigid car body ({rm}): {mph:.2} mph"
+                ));
+            }
+        }
+    }
+    let what = if names.contains('+') {
+        "car body stiffness (bending and torsion together)"
+    } else {
+        "car body torsional stiffness"
+    };
+    let title = format!(
+        "Figure {number}: critical speed of the complete vehicle against {what} ({model_name})"
+    );
+    let x_label = format!("{what}, ratio to nominal ({}; 0.01 = 1 %)", vary.label());
+    // The report plots the critical speed: each point's crossings up to the first
+    // to unstable are drawn (the CSV keeps every crossing), without shading.
+    let critical: Vec<(String, sweep::BoundaryCurve)> = curves
+        .iter()
+        .map(|(name, c)| {
+            let points = c
+                .points
+                .iter()
+                .map(|(x, abs, st)| {
+                    let mut st = st.clone();
+                    if st.unstable_at_lo > 0 {
+                        st.crossings.clear();
+                    } else if let Some(k) = st
+                        .crossings
+                        .iter()
+                        .position(|c| c.direction == analysis::Direction::Unstable)
+                    {
+                        st.crossings = vec![st.crossings[k].clone()];
+                    }
+                    (*x, *abs, st)
+                })
+                .collect();
+            (
+                name.clone(),
+                sweep::BoundaryCurve {
+                    family_value: c.family_value,
+                    points,
+                },
+            )
+        })
+        .collect();
+    let mut fig = figure::boundary_figure(
+        &title,
+        &format!(
+            "Critical speed (the lowest speed at which an eigenvalue's real part turns positive), 1..{VEHICLE_MAX_MPH} mph; every crossing is in the CSV."
+        ),
+        &x_label,
+        true,
+        &critical,
+        extra,
+    );
+    for chart in &mut fig.charts {
+        chart.bands.clear();
+    }
+    let unit = m.parameters[m.parameter_index(vary.first()).expect("parameter")].unit;
+    let files = figure::write_figure(
+        dir,
+        &id,
+        &fig,
+        &figure::boundary_csv(&vary.label(), unit, &curves),
+    )?;
+    Ok(Written {
+        id: id.clone(),
+        title,
+        files,
+        about: format!(
+            "{CAR_BODY_POINTS} ratios from 1 % to 1000 % of nominal (logarithmic), each a full crossing search over 1..{VEHICLE_MAX_MPH} mph.{}",
+            if about.is_empty() {
+                String::new()
+            } else {
+                format!(" Dashed: {}.", about.join("; "))
+            }
+        ),
+        references: vec![format!("Figure {number}")],
     })
 }
 
@@ -616,7 +739,21 @@ pub fn write_all(dir: &Path) -> Result<String, Error> {
             },
             vec!["Figure 3.8".into()],
         )?,
+        kax_family(
+            dir,
+            "fig_3_9",
+            "3.9",
+            "creep coefficients (all four scaled together)",
+            Family {
+                name: FIGURE_3_9_CREEP.into(),
+                ratio: true,
+                values: FIGURE_3_9_CREEP_RATIOS.to_vec(),
+            },
+            vec!["Figure 3.9".into()],
+        )?,
         fig_4_10(dir)?,
+        car_body_figure(dir, FIGURE_5_4)?,
+        car_body_figure(dir, FIGURE_5_9)?,
     ];
     written.extend(chapter3_modes(dir)?);
     written.extend(table_4_2(dir)?);

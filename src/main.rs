@@ -268,13 +268,13 @@ fn describe_values(v: &Values) -> String {
 
 fn vary_label(m: &Model, v: &Values, vary: &sweep::Vary) -> String {
     let unit = m
-        .parameter_index(&vary.name)
+        .parameter_index(vary.first())
         .map(|i| m.parameters[i].unit)
         .unwrap_or("");
     if vary.ratio {
         format!("{} (ratio to {}'s value)", vary.label(), v.set)
     } else {
-        format!("{} ({unit})", vary.name)
+        format!("{} ({unit})", vary.label())
     }
 }
 
@@ -315,7 +315,7 @@ fn cmd_locus(
             .map(|x| {
                 Ok((
                     f.describe(*x),
-                    sweep::with_overrides(m, &v, &[f.override_at(*x)])?,
+                    sweep::with_overrides(m, &v, &f.overrides_at(*x))?,
                 ))
             })
             .collect::<Result<_, Error>>()?,
@@ -331,7 +331,7 @@ fn cmd_locus(
             )));
         };
         let fps = speed::parse(sp)?;
-        sweep::with_overrides(m, &v, &[vary.override_at(vary.lo)])?;
+        sweep::with_overrides(m, &v, &vary.overrides_at(vary.lo))?;
         let xs = vary.points(n);
         for (name, vals) in &members {
             curves.push(figure::LocusCurve {
@@ -412,9 +412,9 @@ fn cmd_boundary(
     let (lo, hi) = speed::parse_range(speeds)?;
     let v = values(m, p)?;
     // Name checks before the sweep.
-    sweep::with_overrides(m, &v, &[vary.override_at(vary.lo)])?;
+    sweep::with_overrides(m, &v, &vary.overrides_at(vary.lo))?;
     if let Some(f) = &fam {
-        sweep::with_overrides(m, &v, &[f.override_at(f.values[0])])?;
+        sweep::with_overrides(m, &v, &f.overrides_at(f.values[0]))?;
     }
     let xs = vary.points(n);
     let res = sweep::boundary(m, &v, &vary, &xs, fam.as_ref(), (lo, hi), "boundary")?;
@@ -429,7 +429,7 @@ fn cmd_boundary(
         })
         .collect();
     let unit = m
-        .parameter_index(&vary.name)
+        .parameter_index(vary.first())
         .map(|i| m.parameters[i].unit)
         .unwrap_or("");
     let fig = figure::boundary_figure(

@@ -81,6 +81,10 @@ pub const FIGURE_3_5_SPEEDS_MPH: (f64, f64) = (25.0, 300.0);
 /// conicities λ1 (p. 65) and for primary yaw stiffness k_ψ as a ratio to nominal (p. 68).
 pub const FIGURE_3_7_CONICITIES: [f64; 4] = [0.0, 0.033, 0.05, 0.1];
 pub const FIGURE_3_8_YAW_RATIOS: [f64; 3] = [0.5, 1.0, 2.0];
+/// Figure 3.9: the same boundary with every creep coefficient at ½, 1 and 2 times
+/// Kalker's (p. 71: "three sets of creep coefficients values").
+pub const FIGURE_3_9_CREEP: &str = "f11+f12+f22+f33";
+pub const FIGURE_3_9_CREEP_RATIOS: [f64; 3] = [0.5, 1.0, 2.0];
 
 /// Chapter 4's model, and Table 4.2's truck types: (case id, set, name, V_c mph, f_c Hz).
 pub const TRUCK_MODEL: &str = "half_car_11dof";
@@ -129,6 +133,38 @@ pub const FIGURE_5_MODES: [(&str, &str, &str); 8] = [
     ("5.8", "vehicle_9dof", "hopper_empty_heumann"),
     ("5.8", "vehicle_9dof", "hopper_loaded_heumann"),
 ];
+
+/// Figures 5.4 and 5.9: (figure, model, stiffnesses varied together as ratios to
+/// nominal, the sets with their labels, the rigid-car model drawn beside them).
+pub type CarBodyFigure = (
+    &'static str,
+    &'static str,
+    &'static str,
+    [(&'static str, &'static str); 2],
+    Option<&'static str>,
+);
+pub const FIGURE_5_4: CarBodyFigure = (
+    "5.4",
+    "vehicle_23dof",
+    "k_flex+k_tor",
+    [
+        ("hopper_empty_new", "light hopper car"),
+        ("hopper_loaded_new", "heavy hopper car"),
+    ],
+    Some("vehicle_9dof"),
+);
+pub const FIGURE_5_9: CarBodyFigure = (
+    "5.9",
+    "vehicle_23dof",
+    "k_tor",
+    [
+        ("flat_empty_new", "light flat car"),
+        ("flat_loaded_new", "heavy flat car"),
+    ],
+    None,
+);
+/// Their axis: 1 % to 1000 % of nominal stiffness.
+pub const CAR_BODY_STIFFNESS_RATIOS: (f64, f64) = (0.01, 10.0);
 
 fn stability(
     model_name: &str,

@@ -59,9 +59,12 @@ fn split_name(text: &str, flag: &str, example: &str) -> Result<(String, bool, St
         Some(n) => (n.trim(), true),
         None => (name, false),
     };
-    if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+    // Several parameters varied together: `k_flex+k_tor*=0.01..10:log`.
+    let simple =
+        |n: &str| !n.is_empty() && n.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+    if !name.split('+').all(simple) {
         return Err(Error::new(format!(
-            "malformed parameter name `{name}` in {flag} `{text}` (expected {example})"
+            "malformed parameter name `{name}` in {flag} `{text}` (expected {example}; several parameters as NAME+NAME)"
         )));
     }
     Ok((name.to_string(), ratio, rest.trim().to_string()))
@@ -151,8 +154,13 @@ impl Vary {
             .collect()
     }
 
-    pub fn override_at(&self, x: f64) -> Override {
-        axis_override(&self.name, self.ratio, x)
+    pub fn overrides_at(&self, x: f64) -> Vec<Override> {
+        axis_overrides(&self.name, self.ratio, x)
+    }
+
+    /// The first parameter of the axis (the one whose unit labels it).
+    pub fn first(&self) -> &str {
+        first_name(&self.name)
     }
 
     /// `k_ax/k_ax0` for ratios, else the name.
@@ -161,19 +169,31 @@ impl Vary {
     }
 }
 
-fn axis_override(name: &str, ratio: bool, x: f64) -> Override {
-    if ratio {
-        Override::Scale(name.to_string(), x)
-    } else {
-        Override::Set(name.to_string(), x)
-    }
+/// One override per parameter of the axis (`k_flex+k_tor` gives two).
+fn axis_overrides(name: &str, ratio: bool, x: f64) -> Vec<Override> {
+    name.split('+')
+        .map(|n| {
+            if ratio {
+                Override::Scale(n.to_string(), x)
+            } else {
+                Override::Set(n.to_string(), x)
+            }
+        })
+        .collect()
 }
 
+fn first_name(name: &str) -> &str {
+    name.split('+').next().unwrap_or(name)
+}
+
+/// `k_ax/k_ax0` for a ratio, `(k_flex+k_tor)/nominal` for several (no comma: it heads
+/// a CSV column); else the name(s).
 fn axis_label(name: &str, ratio: bool) -> String {
-    if ratio {
-        format!("{name}/{name}0")
-    } else {
-        name.to_string()
+    let several = name.contains('+');
+    match (ratio, several) {
+        (true, false) => format!("{name}/{name}0"),
+        (true, true) => format!("({name})/nominal"),
+        (false, _) => name.replace('+', " = "),
     }
 }
 
@@ -202,8 +222,8 @@ impl Family {
             values,
         })
     }
-    pub fn override_at(&self, x: f64) -> Override {
-        axis_override(&self.name, self.ratio, x)
+    pub fn overrides_at(&self, x: f64) -> Vec<Override> {
+        axis_overrides(&self.name, self.ratio, x)
     }
     pub fn label(&self) -> String {
         axis_label(&self.name, self.ratio)
@@ -318,10 +338,10 @@ pub fn locus_param(
     what: &str,
 ) -> Result<Locus, Error> {
     let modes = par_map(xs, what, |&x| {
-        let v = with_overrides(model, values, &[vary.override_at(x)])?;
+        let v = with_overrides(model, values, &vary.overrides_at(x))?;
         analysis::modes(model, &v, speed_fps).map(nonzero)
     })?;
-    let v0 = with_overrides(model, values, &[vary.override_at(xs[0])])?;
+    let v0 = with_overrides(model, values, &vary.overrides_at(xs[0]))?;
     let w = mass_weights(model, &v0, speed_fps);
     Ok(Locus {
         steps: xs.to_vec(),
@@ -351,7 +371,7 @@ pub fn boundary(
         Some(f) => f.values.iter().map(|v| Some(*v)).collect(),
         None => vec![None],
     };
-    let index = model.parameter_index(&vary.name);
+    let index = model.parameter_index(vary.first());
     let jobs: Vec<(Option<f64>, f64)> = fam
         .iter()
         .flat_map(|fv| xs.iter().map(move |x| (*fv, *x)))
@@ -359,9 +379,9 @@ pub fn boundary(
     let res = par_map(&jobs, what, |&(fv, x)| {
         let mut extra = Vec::new();
         if let (Some(f), Some(fv)) = (family, fv) {
-            extra.push(f.override_at(fv));
+            extra.extend(f.overrides_at(fv));
         }
-        extra.push(vary.override_at(x));
+        extra.extend(vary.overrides_at(x));
         let v = with_overrides(model, values, &extra)?;
         let abs = index.map(|i| v.values[i]).unwrap_or(f64::NAN);
         Ok((x, abs, analysis::stability(model, &v, lo_fps, hi_fps)?))
@@ -407,6 +427,25 @@ pub fn least_damped(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn several_parameters_vary_together() {
+        let v = Vary::parse("k_flex+k_tor*=0.01..10:log").unwrap();
+        assert_eq!(v.first(), "k_flex");
+        assert_eq!(v.label(), "(k_flex+k_tor)/nominal");
+        assert_eq!(
+            v.overrides_at(0.5),
+            [
+                Override::Scale("k_flex".into(), 0.5),
+                Override::Scale("k_tor".into(), 0.5)
+            ]
+        );
+        let f = Family::parse("f11+f22=1,2").unwrap();
+        assert_eq!(f.overrides_at(2.0).len(), 2);
+        for bad in ["k_flex+=1..2", "+k_tor=1..2", "k flex+k_tor=1..2"] {
+            assert!(Vary::parse(bad).is_err(), "{bad}");
+        }
+    }
 
     #[test]
     fn vary_parses() {

@@ -494,3 +494,51 @@ fn files_are_written_atomically() {
     assert_eq!(code, 2);
     assert!(err.contains("l.svg"), "{err}");
 }
+
+/// Figure 5.9's CSV (torsional stiffness of the flat cars) holds, at nominal
+/// stiffness, the crossings `stability` gives for each loading; Figure 5.4 varies
+/// bending and torsion together (`k_flex+k_tor*=`), so its 1 % point is the
+/// `reproduce` case's 1 % car body.
+#[test]
+fn figures_5_4_and_5_9_hold_the_vehicle_crossings() {
+    use railstab::reproduce::{FIGURE_5_4, FIGURE_5_9, VEHICLE_MAX_MPH};
+    for ((_, model_name, names, sets, _), file, ratio) in [
+        (FIGURE_5_9, "fig_5_9.csv", "1"),
+        (FIGURE_5_4, "fig_5_4.csv", "0.01"),
+    ] {
+        let text = std::fs::read_to_string(figures().join(file)).expect("csv");
+        let rows = csv(&text);
+        let column = railstab::sweep::Vary {
+            name: names.into(),
+            ratio: true,
+            lo: 0.01,
+            hi: 10.0,
+            log: true,
+        }
+        .label();
+        let m = model::find(model_name).expect("model");
+        for (set, label) in sets {
+            let ours: Vec<f64> = rows
+                .iter()
+                .filter(|r| r["curve"].starts_with(label) && r[&column] == ratio)
+                .filter(|r| !r["speed_mph"].is_empty())
+                .map(|r| r["speed_mph"].parse().expect("speed"))
+                .collect();
+            let x: f64 = ratio.parse().expect("ratio");
+            let ov: Vec<Override> = names
+                .split('+')
+                .map(|n| Override::Scale(n.into(), x))
+                .collect();
+            let v = params::resolve(m, Some(set), &ov).expect("values");
+            let st = analysis::stability(m, &v, mph_to_fps(1.0), mph_to_fps(VEHICLE_MAX_MPH))
+                .expect("stability");
+            let theirs: Vec<f64> = st
+                .crossings
+                .iter()
+                .map(|c| railstab::speed::fps_to_mph(c.speed_fps))
+                .collect();
+            assert!(!theirs.is_empty(), "{file} {set}");
+            assert_eq!(ours, theirs, "{file} {set} at {ratio}");
+        }
+    }
+}
