@@ -2,13 +2,14 @@
 //! frequency in Hz, stiffnesses as ratios to nominal where given so), and their
 //! data as CSV: root loci, stability boundaries, frequency and damping against
 //! speed, mode shapes. This module knows no particular model: bodies in mode-shape
-//! pictures come from the coordinates' names and descriptions (the registry has no
-//! coordinate-to-body map), and it draws with `plot`.
+//! pictures and how they move come from the generated kinematics
+//! (`Model::body_motion`), and it draws with `plot`.
 
 use std::fmt::Write as _;
 
 use crate::analysis::{Direction, Mode, ModeKind, Stability};
 use crate::model::Model;
+use crate::params::Values;
 use crate::plot::{self, Axis, Band, Chart, Figure, Label, Legend, Mark, Series};
 use crate::speed::fps_to_mph;
 use crate::sweep::{BoundaryCurve, Locus};
@@ -461,82 +462,52 @@ pub fn speed_sweep_csv(
     o
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Role {
-    Lateral,
-    Yaw,
-    Roll,
-}
-
-/// What a coordinate is, from its unit and description (the registry's only data on it).
-fn role(unit: &str, description: &str) -> Option<Role> {
-    let d = description.to_lowercase();
-    match unit {
-        "ft" if d.contains("lateral") => Some(Role::Lateral),
-        "rad" if d.contains("yaw") && !d.contains("warp") => Some(Role::Yaw),
-        "rad" if d.contains("roll") => Some(Role::Roll),
-        _ => None,
-    }
-}
-
-/// The body a coordinate belongs to, by the registry's naming: the part after the
-/// first `_` (`x_w1`, `psi_w1` → `w1`); a name without one belongs to the one body
-/// of a single-body model.
-fn body_key(name: &str) -> &str {
-    name.split_once('_').map(|(_, b)| b).unwrap_or("")
-}
-
-/// A body's name from its coordinate's description: the words before the motion
-/// (`front wheelset lateral displacement, …` → `front wheelset`).
-fn body_name(description: &str) -> Option<String> {
-    let d = description.to_ascii_lowercase();
-    ["lateral", "yaw", "roll"]
-        .iter()
-        .filter_map(|w| d.find(w))
-        .min()
-        .map(|i| description[..i].trim().trim_end_matches(',').to_string())
-        .filter(|n| !n.is_empty())
-}
-
 struct Body {
-    key: String,
-    name: Option<String>,
+    name: String,
     lateral: Option<(f64, f64)>,
     yaw: Option<(f64, f64)>,
     roll: Option<(f64, f64)>,
 }
 
-fn bodies(model: &Model, mode: &Mode) -> Vec<Body> {
-    let mut out: Vec<Body> = Vec::new();
-    for (c, s) in model.coordinates.iter().zip(&mode.shape) {
-        let Some(r) = role(c.unit, c.description) else {
-            continue;
-        };
-        let key = body_key(c.name).to_string();
-        let i = match out.iter().position(|b| b.key == key) {
-            Some(i) => i,
-            None => {
-                out.push(Body {
-                    key,
-                    name: None,
-                    lateral: None,
-                    yaw: None,
-                    roll: None,
-                });
-                out.len() - 1
+/// Each body with mass and its motion in the mode, from the model's
+/// kinematics (`Model::body_motion`): absolute lateral displacement, yaw and roll at
+/// its origin as phasors (amplitude, phase), None where it does not move so.
+fn bodies(model: &Model, values: &Values, mode: &Mode) -> Vec<Body> {
+    let x: Vec<(f64, f64)> = mode
+        .shape
+        .iter()
+        .map(|s| {
+            let p = s.phase_deg.to_radians();
+            (s.amplitude * p.cos(), s.amplitude * p.sin())
+        })
+        .collect();
+    let nb = model.bodies.len();
+    let mut z = vec![[(0.0f64, 0.0f64); 6]; nb];
+    let mut moves = vec![[false; 6]; nb];
+    (model.body_motion)(&values.values, &mut |b, c, q, coef| {
+        z[b][c].0 += coef * x[q].0;
+        z[b][c].1 += coef * x[q].1;
+        moves[b][c] = true;
+    });
+    model
+        .bodies
+        .iter()
+        .enumerate()
+        .map(|(b, name)| {
+            let phasor = |c: usize| {
+                moves[b][c].then(|| {
+                    let (re, im) = z[b][c];
+                    (re.hypot(im), im.atan2(re))
+                })
+            };
+            Body {
+                name: name.replace('_', " "),
+                lateral: phasor(0),
+                yaw: phasor(4),
+                roll: phasor(5),
             }
-        };
-        if out[i].name.is_none() {
-            out[i].name = body_name(c.description);
-        }
-        let z = Some((s.amplitude, s.phase_deg.to_radians()));
-        match r {
-            Role::Lateral => out[i].lateral = z,
-            Role::Yaw => out[i].yaw = z,
-            Role::Roll => out[i].roll = z,
-        }
-    }
-    out
+        })
+        .collect()
 }
 
 /// Moves labels down, in order, until none is within `dy` (vertically) of an
@@ -579,13 +550,12 @@ fn at(z: Option<(f64, f64)>, wt: f64) -> f64 {
 }
 
 /// Mode shape pictures: per-coordinate phasors (displacements and angles, each
-/// relative to the largest of its unit) and generic plan and rear views of the
-/// bodies at quarter-cycle steps. Plan view: each body (grouped by coordinate name)
-/// is a box at its place in coordinate order, moved by its lateral and turned by its
-/// yaw coordinate, as the model defines them (some are relative to another body);
-/// motions are exaggerated to a common scale. Rear view: bodies with a roll
-/// coordinate.
-pub fn mode_figure(title: &str, note: &str, model: &Model, mode: &Mode) -> Figure {
+/// relative to the largest of its unit) and plan and rear views of the bodies at
+/// quarter-cycle steps. Each body with mass (in the model file's order) is a box
+/// moved by its absolute lateral displacement and turned by its absolute yaw (plan)
+/// or roll (rear), from the model's kinematics; motions are exaggerated to a
+/// common scale.
+pub fn mode_figure(title: &str, note: &str, model: &Model, values: &Values, mode: &Mode) -> Figure {
     let mut charts = Vec::new();
     for (unit, what) in [("ft", "displacements (ft)"), ("rad", "angles (rad)")] {
         let idx: Vec<usize> = (0..model.n())
@@ -637,7 +607,7 @@ pub fn mode_figure(title: &str, note: &str, model: &Model, mode: &Mode) -> Figur
             legend: Legend::None,
         });
     }
-    let bs = bodies(model, mode);
+    let bs = bodies(model, values, mode);
     let big = |f: &dyn Fn(&Body) -> Option<(f64, f64)>| {
         bs.iter()
             .filter_map(|b| f(b).map(|z| z.0))
@@ -698,13 +668,7 @@ pub fn mode_figure(title: &str, note: &str, model: &Model, mode: &Mode) -> Figur
                 // Staggered, so that neighbours' names do not overlap.
                 plan_labels.push(Label {
                     at: (cx - 0.4, if j % 2 == 0 { 0.98 } else { 0.74 }),
-                    text: b.name.clone().unwrap_or_else(|| {
-                        if b.key.is_empty() {
-                            model.name.to_string()
-                        } else {
-                            b.key.clone()
-                        }
-                    }),
+                    text: b.name.clone(),
                     color: j,
                 });
             }
@@ -725,7 +689,7 @@ pub fn mode_figure(title: &str, note: &str, model: &Model, mode: &Mode) -> Figur
             if row == 0 {
                 rear_labels.push(Label {
                     at: (cx - 0.4, if j % 2 == 0 { 0.98 } else { 0.74 }),
-                    text: b.name.clone().unwrap_or_else(|| b.key.clone()),
+                    text: b.name.clone(),
                     color: j,
                 });
             }
@@ -733,7 +697,7 @@ pub fn mode_figure(title: &str, note: &str, model: &Model, mode: &Mode) -> Figur
     }
     charts.push(Chart {
         title: "plan view, quarter-cycle steps (lateral up, exaggerated)".into(),
-        x: Axis::new("bodies in coordinate order").range(-1.0, n_plan),
+        x: Axis::new("bodies in the model file's order").range(-1.0, n_plan),
         y: Axis::new("quarter-cycle steps").range(y_lo, y_hi),
         series: plan,
         bands: vec![],
@@ -743,7 +707,7 @@ pub fn mode_figure(title: &str, note: &str, model: &Model, mode: &Mode) -> Figur
     if !roll_bodies.is_empty() {
         charts.push(Chart {
             title: "rear view: bodies with roll, quarter-cycle steps".into(),
-            x: Axis::new("bodies with a roll coordinate").range(-1.0, n_roll),
+            x: Axis::new("bodies that roll").range(-1.0, n_roll),
             y: Axis::new("quarter-cycle steps").range(y_lo, y_hi),
             series: rear,
             bands: vec![],
@@ -876,22 +840,5 @@ mod tests {
             }
         }
         assert_eq!(ls[3].at, (-0.5, 0.5), "far enough to the side: stays");
-    }
-
-    #[test]
-    fn bodies_from_descriptions() {
-        assert_eq!(
-            body_name("front wheelset lateral displacement, relative to the truck").as_deref(),
-            Some("front wheelset")
-        );
-        assert_eq!(
-            body_name("rear truck, front wheelset yaw").as_deref(),
-            Some("rear truck, front wheelset")
-        );
-        assert_eq!(body_name("truck warp"), None);
-        assert_eq!(body_key("psi_w1"), "w1");
-        assert_eq!(body_key("beta"), "");
-        assert_eq!(role("rad", "truck warp"), None);
-        assert_eq!(role("ft", "car body lateral"), Some(Role::Lateral));
     }
 }

@@ -443,10 +443,11 @@ fn table_4_2(dir: &Path) -> Result<Vec<Written>, Error> {
         let fig = figure::mode_figure(
             &title,
             &format!(
-                "{TRUCK_MODEL} with {set}; phases relative to {}. Bodies grouped by coordinate name; coordinates as the model defines them (wheelsets relative to the truck).",
+                "{TRUCK_MODEL} with {set}; phases relative to {}. Bodies with mass, drawn with their absolute motion (the model's kinematics).",
                 c.mode.reference
             ),
             m,
+            &v,
             &c.mode,
         );
         let files = figure::write_figure(dir, &id, &fig, &figure::mode_csv(m, &c.mode))?;
@@ -487,6 +488,7 @@ fn chapter3_modes(dir: &Path) -> Result<Vec<Written>, Error> {
             &title,
             &format!("Phases relative to {}.", c.mode.reference),
             m,
+            &v,
             &c.mode,
         );
         let files =
@@ -530,6 +532,7 @@ fn chapter3_modes(dir: &Path) -> Result<Vec<Written>, Error> {
             &title,
             &format!("Phases relative to {}.", md.reference),
             m,
+            &v,
             md,
         );
         let files = figure::write_figure(dir, &id, &fig, &figure::mode_csv(m, md))?;
@@ -584,10 +587,11 @@ fn critical_mode(
     let fig = figure::mode_figure(
         &title,
         &format!(
-            "Phases relative to {}. Bodies grouped by coordinate name; coordinates as the model defines them (some relative to another body).",
+            "Phases relative to {}. Bodies with mass, drawn with their absolute motion (the model's kinematics).",
             c.mode.reference
         ),
         m,
+        &v,
         &c.mode,
     );
     let files = figure::write_figure(dir, id, &fig, &figure::mode_csv(m, &c.mode))?;

@@ -556,10 +556,11 @@ fn cmd_mode_shape(
             fps_to_mph(fps)
         ),
         &format!(
-            "Phases relative to {}; bodies grouped by coordinate name, coordinates as the model defines them",
+            "Phases relative to {}; bodies with mass, drawn with their absolute motion (the model's kinematics)",
             md.reference
         ),
         m,
+        &v,
         md,
     );
     emit(&fig, figure::mode_csv(m, md), o)

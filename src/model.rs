@@ -28,7 +28,15 @@ pub struct Model {
     pub assemble: AssembleFn,
     /// The same matrices split by powers of the speed.
     pub assemble_split: SplitFn,
+    /// The bodies with mass, in the model file's order.
+    pub bodies: &'static [&'static str],
+    /// How they move with the coordinates (their kinematic maps).
+    pub body_motion: MotionFn,
 }
+
+/// `body_motion(params, out)`: generated code calling `out(body, component, coordinate,
+/// coefficient)`; components are lateral, vertical, longitudinal, spin, yaw, roll.
+pub type MotionFn = fn(&[f64], &mut dyn FnMut(usize, usize, usize, f64));
 
 /// `assemble_split(params, out)`: generated code calling `out(matrix, power, index, value)`.
 pub type SplitFn = fn(&[f64], &mut dyn FnMut(char, i32, usize, f64));

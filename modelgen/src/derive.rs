@@ -42,6 +42,18 @@ pub struct Derived {
     pub used_params: Vec<usize>,
     /// The neglect rules applied, as (small, against, why).
     pub neglects: Vec<(Expr, Expr, String)>,
+    /// Each body with mass and how it moves: what mode-shape pictures draw (a wheel,
+    /// with spin inertia only, moves with its wheelset).
+    pub bodies: Vec<BodyMotion>,
+}
+
+/// A body's displacement at its origin, per component (lateral, vertical,
+/// longitudinal, spin, yaw, roll), linear in the coordinates: its kinematic map J,
+/// parent motion included.
+#[derive(Clone, Debug)]
+pub struct BodyMotion {
+    pub name: String,
+    pub j: [Lin; 6],
 }
 
 /// Per-body maps, 6 components each: lateral, vertical, longitudinal, spin, yaw, roll.
@@ -283,6 +295,16 @@ pub fn derive(model: &Model, variant: Option<&str>) -> Result<Derived, Vec<Diagn
         c: Sparse::new(),
         k: Sparse::new(),
         used_params: Vec::new(),
+        bodies: model
+            .bodies
+            .iter()
+            .zip(&kin.j)
+            .filter(|(b, _)| b.mass.is_some())
+            .map(|(b, j)| BodyMotion {
+                name: b.name.clone(),
+                j: j.clone(),
+            })
+            .collect(),
         neglects: neglects
             .iter()
             .map(|n| {
@@ -325,6 +347,14 @@ pub fn derive(model: &Model, variant: Option<&str>) -> Result<Derived, Vec<Diagn
         .chain(out.k.values())
         .flat_map(|e| e.symbols())
         .collect();
+    // The bodies' motion is evaluated with the same parameters.
+    used.extend(
+        out.bodies
+            .iter()
+            .flat_map(|b| b.j.iter())
+            .flat_map(|l| l.values())
+            .flat_map(|e| e.symbols()),
+    );
     // A check of a used parameter brings the parameters it is checked against.
     for ch in &model.checks {
         if used.contains(model.params[ch.param].name.as_str()) {

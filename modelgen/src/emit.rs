@@ -262,6 +262,20 @@ pub fn rust_module(model: &Model, d: &Derived, base: &Derived) -> String {
         .into_iter()
         .flat_map(|(c, m)| split_calls(c, n, m))
         .collect();
+    let body_names: Vec<Literal> = d.bodies.iter().map(|b| str_lit(&b.name)).collect();
+    let motion: Vec<TokenStream> = d
+        .bodies
+        .iter()
+        .enumerate()
+        .flat_map(|(bi, b)| {
+            b.j.iter().enumerate().flat_map(move |(c, lin)| {
+                lin.iter().map(move |(q, e)| {
+                    let v = expr_tokens(e);
+                    quote!(out(#bi, #c, #q, #v);)
+                })
+            })
+        })
+        .collect();
     let n_lit = n;
     let np = used.len();
     let shared = d.variant.is_some() && d.used_params == base.used_params;
@@ -303,6 +317,8 @@ pub fn rust_module(model: &Model, d: &Derived, base: &Derived) -> String {
             checks: &[#(#check_items),*],
             assemble,
             assemble_split,
+            bodies: &[#(#body_names),*],
+            body_motion,
         };
 
         #(#check_fns)*
@@ -327,6 +343,16 @@ pub fn rust_module(model: &Model, d: &Derived, base: &Derived) -> String {
             assert!(params.len() == #np, "assemble_split: wrong parameter count");
             #(#bind)*
             #(#split)*
+        }
+
+        /// How each body of `MODEL.bodies` moves: calls `out(body, component,
+        /// coordinate, coefficient)` for every term of its displacement at its origin
+        /// (components: lateral, vertical, longitudinal, spin, yaw, roll).
+        #[allow(unused_variables)]
+        pub fn body_motion(params: &[f64], out: &mut dyn FnMut(usize, usize, usize, f64)) {
+            assert!(params.len() == #np, "body_motion: wrong parameter count");
+            #(#bind)*
+            #(#motion)*
         }
     };
     let file: syn::File = syn::parse2(tokens.clone())
