@@ -9,7 +9,8 @@ mirroring railstab's reference method (`railstab critical --method bisection`;
 src/analysis.rs, src/eigen.rs):
 
   * state matrix A = [[0, I], [-M^-1 K, -M^-1 C]], eigenvalues by numpy.linalg.eigvals
-    (LAPACK dgeev, which balances A as railstab does);
+    (LAPACK dgeev, which balances A by scaling, as railstab does, and also by
+    permutation; railstab's trace check and parameter checks are left out);
   * criterion (analysis.rs is_unstable): the number of eigenvalues that are not
     numerically zero (|s| > 1e-6 * max(1, max |s|): neutral modes never count) and
     have real part > 1e-9 |s| (a damping ratio below -1e-9);

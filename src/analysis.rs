@@ -270,10 +270,10 @@ impl Stability {
 pub enum Method {
     /// A coarse eigenvalue scan ([`HOPF_SCAN_STEP_MPH`]) brackets each crossing;
     /// bisection narrows the bracket to [`HOPF_BRACKET_MPH`] and Newton's method on
-    /// the Hopf condition (`hopf::newton`) finds the crossing itself. Where an
-    /// eigenvalue moves between two coarse points by more than its distance from
-    /// the axis (so that it could have crossed and come back), that stretch is
-    /// halved, down to [`SCAN_STEP_MPH`], the plain method's scan step.
+    /// the Hopf condition (`hopf::newton`) finds the crossing itself. Where a
+    /// complex pair could have crossed and come back between two coarse points
+    /// (`may_cross_between`: it comes near the axis, or approaches it fast), that
+    /// stretch is halved, down to [`SCAN_STEP_MPH`], the plain method's scan step.
     #[default]
     Hopf,
     /// A scan every [`SCAN_STEP_MPH`] and bisection to [`CROSSING_TOL_MPH`]
@@ -321,15 +321,19 @@ fn spectrum_scale(ev: &[(f64, f64)]) -> f64 {
 }
 
 /// A numerically zero eigenvalue: a neutral mode (cylindrical wheels, a free
-/// spin), never counted as unstable; its computed real part is rounding.
+/// spin), never counted as unstable; its computed real part is rounding. The
+/// rounding error of an eigenvalue is about ε‖A‖ times its condition number, so
+/// the threshold, 10⁻⁹ of the spectrum's scale, leaves room for a condition number
+/// of 10⁶ and still sees a slow mode beside the creep modes of a low speed, whose
+/// scale grows as 1/V (a slow car-body mode of 0.1 s⁻¹ at 0.05 mph, where the
+/// spectrum reaches 10⁶ s⁻¹).
 fn is_neutral(s: (f64, f64), scale: f64) -> bool {
-    s.0.hypot(s.1) <= 1e-6 * scale
+    s.0.hypot(s.1) <= 1e-9 * scale
 }
 
 /// An unstable eigenvalue: not neutral, and negatively damped beyond rounding
 /// (Re s > 10⁻⁹ |s|, a damping ratio below −10⁻⁹). The test is relative to the
-/// eigenvalue itself, so a slow mode that grows slowly is still seen beside the
-/// fast creep-damped modes of a low speed.
+/// eigenvalue itself, so a slowly growing mode is seen beside fast ones.
 fn is_unstable(s: (f64, f64), scale: f64) -> bool {
     !is_neutral(s, scale) && s.0 > 1e-9 * s.0.hypot(s.1)
 }
@@ -367,12 +371,19 @@ fn sample(model: &Model, values: &Values, v: f64) -> Result<Sample, Error> {
     Ok(Sample { v, unstable, ev })
 }
 
+/// A pair whose damping ratio is within this of zero at either end of a stretch
+/// is near enough the axis to cross it and come back within the stretch.
+pub const NEAR_AXIS_ZETA: f64 = 0.002;
+
 /// Whether an eigenvalue could have crossed the axis and come back between two
 /// scan points with the same unstable count: some eigenvalue at one end and its
 /// nearest at the other (a complex pair) lie on opposite sides of the axis, or
 /// the nearer of them is closer to it than half the change of real part over
-/// the step (min |Re s| < ½ |Re s(b) − Re s(a)|), so that curvature within the
-/// step could take it across and back.
+/// the step (min |Re s| < ½ |Re s(b) − Re s(a)|), or either is within
+/// [`NEAR_AXIS_ZETA`] of zero damping, so that curvature within the step could
+/// take it across and back. A heuristic: a mode that leaves the axis further at
+/// both ends and still crosses in between is missed (`Method::Bisection` is the
+/// reference).
 fn may_cross_between(a: &Sample, b: &Sample) -> bool {
     let near = |x: &Sample, y: &Sample| {
         x.ev.iter().any(|s| {
@@ -381,12 +392,15 @@ fn may_cross_between(a: &Sample, b: &Sample) -> bool {
                     .map(|t| (*t, (s.0 - t.0).hypot(s.1 - t.1)))
                     .min_by(|p, q| p.1.total_cmp(&q.1));
             match nearest {
-                // Real eigenvalues change the count where they cross; a pair
-                // is what can cross and return unseen.
+                // Real eigenvalues are left out: the creep modes of low speeds
+                // move by orders of magnitude between points. (A real eigenvalue
+                // that crosses zero and returns between two points is missed.)
                 Some((t, _)) if s.1 == 0.0 && t.1 == 0.0 => false,
                 Some((t, _)) => {
                     s.0.signum() != t.0.signum()
                         || s.0.abs().min(t.0.abs()) < 0.5 * (s.0 - t.0).abs()
+                        || s.0.abs() < NEAR_AXIS_ZETA * s.0.hypot(s.1)
+                        || t.0.abs() < NEAR_AXIS_ZETA * t.0.hypot(t.1)
                 }
                 None => false,
             }
@@ -504,9 +518,10 @@ fn refine_hopf(
         let mx = matrices(model, values, side);
         let ev =
             eigen::eigen(mx.n, &mx.m, &mx.c, &mx.k).map_err(|e| eigen_error(model, side, e))?;
+        let scale = spectrum_scale(&ev.iter().map(|e| (e.re, e.im)).collect::<Vec<_>>());
         let start = ev
             .iter()
-            .filter(|e| e.re > 0.0 && e.im > 0.0)
+            .filter(|e| e.im > 0.0 && is_unstable((e.re, e.im), scale))
             .min_by(|x, y| x.re.total_cmp(&y.re));
         if let Some(e) = start {
             let slack = mph_to_fps(CROSSING_TOL_MPH);

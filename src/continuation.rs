@@ -1,8 +1,9 @@
 //! Critical speeds along a path of parameter values, by continuation: each
 //! point starts Newton's method on the Hopf condition (`hopf::newton`) from the
 //! previous point's crossing (speed, frequency, eigenvector) instead of
-//! scanning the speed range again. A point is accepted when the unstable count
-//! changes across the new speed (±[`CHECK_MPH`]); every [`CHECK_EVERY`]-th point,
+//! scanning the speed range again. A point is accepted when the vehicle is
+//! stable at the range's lower end and the unstable count rises across the new
+//! speed (±[`CHECK_MPH`]); every [`CHECK_EVERY`]-th point,
 //! and any point where Newton or that check fails, is solved by the full method
 //! (`analysis::stability`). Where a full solve disagrees with what continuation
 //! carried to it (another mode became critical, lower down), the points since
@@ -78,8 +79,8 @@ fn full(
 }
 
 /// Newton's method from `seed` at new parameter values, accepted only if the
-/// vehicle is stable at the range's lower end and the unstable count rises
-/// across the crossing found.
+/// vehicle is stable at the range's lower end and just below the crossing found,
+/// and unstable just above it.
 fn continued(
     model: &Model,
     values: &Values,
@@ -97,6 +98,9 @@ fn continued(
     };
     let d = mph_to_fps(CHECK_MPH);
     if p.speed - d < lo || p.speed + d > hi {
+        return Ok(None);
+    }
+    if analysis::unstable_count(model, values, lo)? != 0 {
         return Ok(None);
     }
     let below = analysis::unstable_count(model, values, p.speed - d)?;
@@ -176,7 +180,10 @@ pub fn critical_map(
     lo: f64,
     hi: f64,
 ) -> Result<Vec<Vec<Critical>>, Error> {
-    v1.par_iter()
+    // Collected in row order first, so the error reported is the first row's,
+    // whatever the thread schedule.
+    let rows: Vec<Result<Vec<Critical>, Error>> = v1
+        .par_iter()
         .map(|&a| {
             let points: Vec<Values> = v2
                 .iter()
@@ -189,5 +196,6 @@ pub fn critical_map(
                 .collect();
             critical_path(model, &points, lo, hi)
         })
-        .collect()
+        .collect();
+    rows.into_iter().collect()
 }

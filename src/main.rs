@@ -324,6 +324,7 @@ fn cmd_locus(
     let mut curves = Vec::new();
     let (axis, title) = if let Some(vt) = vary {
         let vary = sweep::Vary::parse(vt)?;
+        sweep::check_disjoint(&vary, fam.as_ref())?;
         let Some(sp) = speed_arg else {
             return Err(Error::new(format!(
                 "a locus against `{}` needs --speed V",
@@ -409,6 +410,7 @@ fn cmd_boundary(
     let n = points_arg(points)?;
     let vary = sweep::Vary::parse(vary)?;
     let fam = family.as_deref().map(sweep::Family::parse).transpose()?;
+    sweep::check_disjoint(&vary, fam.as_ref())?;
     let (lo, hi) = speed::parse_range(speeds)?;
     let v = values(m, p)?;
     // Name checks before the sweep.

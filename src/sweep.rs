@@ -67,6 +67,16 @@ fn split_name(text: &str, flag: &str, example: &str) -> Result<(String, bool, St
             "malformed parameter name `{name}` in {flag} `{text}` (expected {example}; several parameters as NAME+NAME)"
         )));
     }
+    let names: Vec<&str> = name.split('+').collect();
+    if let Some((_, dup)) = names
+        .iter()
+        .enumerate()
+        .find(|(i, n)| names[..*i].contains(n))
+    {
+        return Err(Error::new(format!(
+            "parameter `{dup}` named twice in {flag} `{text}`"
+        )));
+    }
     Ok((name.to_string(), ratio, rest.trim().to_string()))
 }
 
@@ -194,6 +204,23 @@ fn axis_label(name: &str, ratio: bool) -> String {
         (true, false) => format!("{name}/{name}0"),
         (true, true) => format!("({name})/nominal"),
         (false, _) => name.replace('+', " = "),
+    }
+}
+
+/// An error when a family's parameters overlap the varied ones (the two would
+/// compound on one parameter).
+pub fn check_disjoint(vary: &Vary, family: Option<&Family>) -> Result<(), Error> {
+    let Some(f) = family else { return Ok(()) };
+    match vary
+        .name
+        .split('+')
+        .find(|n| f.name.split('+').any(|m| m == *n))
+    {
+        Some(n) => Err(Error::new(format!(
+            "parameter `{n}` is in both --vary `{}` and --family `{}`",
+            vary.name, f.name
+        ))),
+        None => Ok(()),
     }
 }
 
@@ -442,7 +469,12 @@ mod tests {
         );
         let f = Family::parse("f11+f22=1,2").unwrap();
         assert_eq!(f.overrides_at(2.0).len(), 2);
-        for bad in ["k_flex+=1..2", "+k_tor=1..2", "k flex+k_tor=1..2"] {
+        for bad in [
+            "k_flex+=1..2",
+            "+k_tor=1..2",
+            "k flex+k_tor=1..2",
+            "k_ax+k_ax*=0.5..1",
+        ] {
             assert!(Vary::parse(bad).is_err(), "{bad}");
         }
     }

@@ -405,6 +405,21 @@ fn bad_sweep_arguments_are_one_line_naming_the_value() {
         ),
         (&["boundary", WHEELSET, "--vary", "nope*=1..2"], "nope"),
         (
+            &["boundary", WHEELSET, "--vary", "k_ax+k_ax*=0.5..1"],
+            "named twice",
+        ),
+        (
+            &[
+                "boundary",
+                WHEELSET,
+                "--vary",
+                "k_ax*=0.5..1",
+                "--family",
+                "k_ax*=2",
+            ],
+            "in both --vary",
+        ),
+        (
             &[
                 "boundary",
                 WHEELSET,

@@ -50,7 +50,7 @@ fn hopf_agrees_with_bisection_on_every_built_in_case() {
 }
 
 /// Continuation along a path of parameter values gives, at every point, the
-/// critical speed a full solve gives (within 0.01 mph), while solving most
+/// critical speed the reference method gives (within 0.01 mph), while solving most
 /// points by continuation. Two paths: the 11-DOF truck over primary lateral
 /// stiffness (Figure 4.4's axis) and the heavy flat car over car-body torsional
 /// stiffness, 1 % to 10× nominal (Figure 5.9), where the critical mode changes.
@@ -98,7 +98,7 @@ fn continuation_agrees_with_full_solves_along_a_path() {
         let path = continuation::critical_path(m, &points, lo, hi).expect("path");
         let mut continued = 0;
         for (i, (c, v)) in path.iter().zip(&points).enumerate() {
-            let st = analysis::stability(m, v, lo, hi).expect("full");
+            let st = analysis::stability_with(m, v, lo, hi, Method::Bisection).expect("full");
             match (c.speed_fps, st.critical_fps()) {
                 (Some(a), Some(b)) => assert!(
                     (fps_to_mph(a) - fps_to_mph(b)).abs() <= 0.01,
@@ -127,4 +127,47 @@ fn continuation_agrees_with_full_solves_along_a_path() {
             "{model}: largest frequency jump {jump:.3}"
         );
     }
+}
+
+/// Regressions found in review: a 2 mph window of instability of the wheelset
+/// between two coarse points, whose mode stays near the axis at both; and a slow
+/// unstable car-body mode at a walking pace, beside creep modes whose scale grows
+/// as 1/V (it was taken for a neutral mode, giving a false crossing at 0.8 mph).
+#[test]
+fn narrow_windows_and_slow_modes_are_seen() {
+    let m = model::find("wheelset_3dof").expect("model");
+    let v = params::resolve(
+        m,
+        Some("table_3_1"),
+        &[params::Override::Scale("k_ax".into(), 0.057849)],
+    )
+    .expect("set");
+    let (lo, hi) = (mph_to_fps(1.0), mph_to_fps(600.0));
+    let speeds = |method| {
+        analysis::stability_with(m, &v, lo, hi, method)
+            .expect("stability")
+            .crossings
+            .iter()
+            .map(|c| fps_to_mph(c.speed_fps))
+            .collect::<Vec<_>>()
+    };
+    let (plain, fast) = (speeds(Method::Bisection), speeds(Method::Hopf));
+    assert_eq!(plain.len(), 3, "{plain:?}");
+    assert!(plain[2] - plain[1] < 2.5, "a narrow window: {plain:?}");
+    assert_eq!(plain.len(), fast.len(), "{plain:?} vs {fast:?}");
+    for (a, b) in plain.iter().zip(&fast) {
+        assert!((a - b).abs() <= 0.01, "{plain:?} vs {fast:?}");
+    }
+    let truck = model::find("half_car_11dof").expect("model");
+    let rigid = params::resolve(truck, Some("rigid"), &[]).expect("set");
+    let st =
+        analysis::stability(truck, &rigid, mph_to_fps(0.05), mph_to_fps(10.0)).expect("stability");
+    assert!(
+        st.unstable_at_lo > 0,
+        "{:?}",
+        st.crossings
+            .iter()
+            .map(|c| fps_to_mph(c.speed_fps))
+            .collect::<Vec<_>>()
+    );
 }
