@@ -927,7 +927,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         "wheelset1",
         "wheelset2",
     ],
-    body_motion,
+    body_motion: super::half_car_11dof::body_motion,
 };
 fn check_0(params: &[f64]) -> f64 {
     let m_w = params[0usize];
@@ -1414,98 +1414,4 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
     out('K', 0i32, 116usize, -2.0 * a1 * d * d * k_y / a - 2.0 * h * k_x);
     out('K', 0i32, 119usize, 2.0 * h * k_x);
     out('K', 0i32, 120usize, 2.0 * d * d * k_y - g * h * m_c + 2.0 * h * h * k_x);
-}
-/// How each body of `MODEL.bodies` moves: calls `out(body, component,
-/// coordinate, coefficient)` for every term of its displacement at its origin
-/// (components: lateral, vertical, longitudinal, spin, yaw, roll).
-#[allow(unused_variables)]
-pub fn body_motion(params: &[f64], out: &mut dyn FnMut(usize, usize, usize, f64)) {
-    assert!(params.len() == 42usize, "body_motion: wrong parameter count");
-    let m_w = params[0usize];
-    let i_w1 = params[1usize];
-    let i_w2 = params[2usize];
-    let a = params[3usize];
-    let r0 = params[4usize];
-    let k_xp = params[5usize];
-    let d_xp = params[6usize];
-    let k_ax = params[7usize];
-    let d_ax = params[8usize];
-    let lambda1 = params[9usize];
-    let delta0 = params[10usize];
-    let delta1 = params[11usize];
-    let a1 = params[12usize];
-    let f11 = params[13usize];
-    let f12 = params[14usize];
-    let f22 = params[15usize];
-    let f33 = params[16usize];
-    let w_app = params[17usize];
-    let m_s = params[18usize];
-    let i_s2 = params[19usize];
-    let m_b = params[20usize];
-    let i_b2 = params[21usize];
-    let i_b3 = params[22usize];
-    let l = params[23usize];
-    let d = params[24usize];
-    let g = params[25usize];
-    let k_zp = params[26usize];
-    let d_zp = params[27usize];
-    let k_x = params[28usize];
-    let d_x = params[29usize];
-    let k_y = params[30usize];
-    let d_y = params[31usize];
-    let k_theta_w = params[32usize];
-    let d_theta_w = params[33usize];
-    let k_psi_cp = params[34usize];
-    let d_psi_cp = params[35usize];
-    let k_xl = params[36usize];
-    let k_theta_l = params[37usize];
-    let d_theta_l = params[38usize];
-    let m_c = params[39usize];
-    let i_c3 = params[40usize];
-    let h = params[41usize];
-    out(0usize, 0usize, 9usize, 1.0);
-    out(0usize, 5usize, 10usize, 1.0);
-    out(1usize, 0usize, 6usize, 1.0);
-    out(1usize, 1usize, 0usize, (1.0 / 2.0) * a1 * d / a);
-    out(1usize, 1usize, 3usize, (1.0 / 2.0) * a1 * d / a);
-    out(1usize, 1usize, 6usize, a1 * d / a);
-    out(1usize, 2usize, 7usize, -d);
-    out(1usize, 2usize, 8usize, -d);
-    out(1usize, 4usize, 7usize, 1.0);
-    out(1usize, 5usize, 0usize, (1.0 / 2.0) * a1 / a);
-    out(1usize, 5usize, 3usize, (1.0 / 2.0) * a1 / a);
-    out(1usize, 5usize, 6usize, a1 / a);
-    out(2usize, 0usize, 6usize, 1.0);
-    out(2usize, 1usize, 0usize, -(1.0 / 2.0) * a1 * d / a);
-    out(2usize, 1usize, 3usize, -(1.0 / 2.0) * a1 * d / a);
-    out(2usize, 1usize, 6usize, -a1 * d / a);
-    out(2usize, 2usize, 7usize, d);
-    out(2usize, 2usize, 8usize, d);
-    out(2usize, 4usize, 7usize, 1.0);
-    out(2usize, 5usize, 0usize, (1.0 / 2.0) * a1 / a);
-    out(2usize, 5usize, 3usize, (1.0 / 2.0) * a1 / a);
-    out(2usize, 5usize, 6usize, a1 / a);
-    out(3usize, 0usize, 9usize, 1.0);
-    out(3usize, 0usize, 10usize, h);
-    out(3usize, 4usize, 7usize, 1.0);
-    out(3usize, 4usize, 8usize, 1.0);
-    out(3usize, 5usize, 10usize, 1.0);
-    out(4usize, 0usize, 0usize, 1.0);
-    out(4usize, 0usize, 6usize, 1.0);
-    out(4usize, 0usize, 7usize, l);
-    out(4usize, 4usize, 1usize, 1.0);
-    out(4usize, 4usize, 7usize, 1.0);
-    out(4usize, 4usize, 8usize, 1.0);
-    out(4usize, 5usize, 0usize, a1 / a);
-    out(4usize, 5usize, 6usize, a1 / a);
-    out(4usize, 5usize, 7usize, a1 * l / a);
-    out(5usize, 0usize, 3usize, 1.0);
-    out(5usize, 0usize, 6usize, 1.0);
-    out(5usize, 0usize, 7usize, -l);
-    out(5usize, 4usize, 4usize, 1.0);
-    out(5usize, 4usize, 7usize, 1.0);
-    out(5usize, 4usize, 8usize, 1.0);
-    out(5usize, 5usize, 3usize, a1 / a);
-    out(5usize, 5usize, 6usize, a1 / a);
-    out(5usize, 5usize, 7usize, -a1 * l / a);
 }

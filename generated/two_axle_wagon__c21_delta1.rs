@@ -468,7 +468,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
     assemble,
     assemble_split,
     bodies: &["car_body", "wheelset1", "wheelset2"],
-    body_motion,
+    body_motion: super::two_axle_wagon::body_motion,
 };
 fn check_0(params: &[f64]) -> f64 {
     let m_w = params[0usize];
@@ -721,47 +721,4 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         48usize,
         4.0 * d * d * k_y - g * h_cg * m_c + 4.0 * h_cg * h_cg * k_xp,
     );
-}
-/// How each body of `MODEL.bodies` moves: calls `out(body, component,
-/// coordinate, coefficient)` for every term of its displacement at its origin
-/// (components: lateral, vertical, longitudinal, spin, yaw, roll).
-#[allow(unused_variables)]
-pub fn body_motion(params: &[f64], out: &mut dyn FnMut(usize, usize, usize, f64)) {
-    assert!(params.len() == 27usize, "body_motion: wrong parameter count");
-    let m_w = params[0usize];
-    let i_w1 = params[1usize];
-    let i_w2 = params[2usize];
-    let a = params[3usize];
-    let r0 = params[4usize];
-    let k_xp = params[5usize];
-    let d_xp = params[6usize];
-    let lambda1 = params[7usize];
-    let delta0 = params[8usize];
-    let delta1 = params[9usize];
-    let a1 = params[10usize];
-    let f11 = params[11usize];
-    let f12 = params[12usize];
-    let f22 = params[13usize];
-    let f33 = params[14usize];
-    let w_app = params[15usize];
-    let l = params[16usize];
-    let d = params[17usize];
-    let g = params[18usize];
-    let k_zp = params[19usize];
-    let d_zp = params[20usize];
-    let k_y = params[21usize];
-    let d_y = params[22usize];
-    let m_c = params[23usize];
-    let i_c2 = params[24usize];
-    let i_c3 = params[25usize];
-    let h_cg = params[26usize];
-    out(0usize, 0usize, 4usize, 1.0);
-    out(0usize, 4usize, 5usize, 1.0);
-    out(0usize, 5usize, 6usize, 1.0);
-    out(1usize, 0usize, 0usize, 1.0);
-    out(1usize, 4usize, 1usize, 1.0);
-    out(1usize, 5usize, 0usize, a1 / a);
-    out(2usize, 0usize, 2usize, 1.0);
-    out(2usize, 4usize, 3usize, 1.0);
-    out(2usize, 5usize, 2usize, a1 / a);
 }

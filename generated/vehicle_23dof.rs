@@ -4603,7 +4603,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         "wheelset3",
         "wheelset4",
     ],
-    body_motion,
+    body_motion: body_motion,
 };
 fn check_0(params: &[f64]) -> f64 {
     let m_w = params[0usize];

@@ -706,7 +706,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
         "wheelset3",
         "wheelset4",
     ],
-    body_motion,
+    body_motion: super::vehicle_9dof::body_motion,
 };
 fn check_0(params: &[f64]) -> f64 {
     let m_w = params[0usize];
@@ -1172,115 +1172,4 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         4.0 * d * d * k_y - g * h_cg * m_c + 8.0 * h * h_sp * k_x + 4.0 * h * h * k_x
             + 4.0 * h_sp * h_sp * k_x + 4.0 * k_sp,
     );
-}
-/// How each body of `MODEL.bodies` moves: calls `out(body, component,
-/// coordinate, coefficient)` for every term of its displacement at its origin
-/// (components: lateral, vertical, longitudinal, spin, yaw, roll).
-#[allow(unused_variables)]
-pub fn body_motion(params: &[f64], out: &mut dyn FnMut(usize, usize, usize, f64)) {
-    assert!(params.len() == 40usize, "body_motion: wrong parameter count");
-    let m_w = params[0usize];
-    let i_w1 = params[1usize];
-    let i_w2 = params[2usize];
-    let a = params[3usize];
-    let r0 = params[4usize];
-    let lambda1 = params[5usize];
-    let delta0 = params[6usize];
-    let delta1 = params[7usize];
-    let a1 = params[8usize];
-    let f11 = params[9usize];
-    let f12 = params[10usize];
-    let f22 = params[11usize];
-    let f33 = params[12usize];
-    let w_app = params[13usize];
-    let m_s = params[14usize];
-    let i_s2 = params[15usize];
-    let m_b = params[16usize];
-    let i_b2 = params[17usize];
-    let i_b3 = params[18usize];
-    let l = params[19usize];
-    let d = params[20usize];
-    let g = params[21usize];
-    let k_x = params[22usize];
-    let d_x = params[23usize];
-    let k_y = params[24usize];
-    let d_y = params[25usize];
-    let k_theta_w = params[26usize];
-    let d_theta_w = params[27usize];
-    let k_psi_cp = params[28usize];
-    let d_psi_cp = params[29usize];
-    let m_c = params[30usize];
-    let i_c2 = params[31usize];
-    let i_c3 = params[32usize];
-    let h = params[33usize];
-    let h_cg = params[34usize];
-    let h_sp = params[35usize];
-    let b0 = params[36usize];
-    let l_car = params[37usize];
-    let k_sp = params[38usize];
-    let d_sp = params[39usize];
-    out(0usize, 0usize, 6usize, 1.0);
-    out(0usize, 0usize, 8usize, h - h_cg);
-    out(0usize, 4usize, 7usize, 1.0);
-    out(0usize, 5usize, 8usize, 1.0);
-    out(1usize, 0usize, 0usize, 1.0);
-    out(1usize, 1usize, 0usize, a1 * d / a);
-    out(1usize, 2usize, 1usize, -d);
-    out(1usize, 2usize, 2usize, -d);
-    out(1usize, 4usize, 1usize, 1.0);
-    out(1usize, 5usize, 0usize, a1 / a);
-    out(2usize, 0usize, 0usize, 1.0);
-    out(2usize, 1usize, 0usize, -a1 * d / a);
-    out(2usize, 2usize, 1usize, d);
-    out(2usize, 2usize, 2usize, d);
-    out(2usize, 4usize, 1usize, 1.0);
-    out(2usize, 5usize, 0usize, a1 / a);
-    out(3usize, 0usize, 6usize, 1.0);
-    out(3usize, 0usize, 7usize, b0 + (1.0 / 2.0) * l_car);
-    out(3usize, 0usize, 8usize, h);
-    out(3usize, 4usize, 1usize, 1.0);
-    out(3usize, 4usize, 2usize, 1.0);
-    out(3usize, 5usize, 8usize, 1.0);
-    out(4usize, 0usize, 3usize, 1.0);
-    out(4usize, 1usize, 3usize, a1 * d / a);
-    out(4usize, 2usize, 4usize, -d);
-    out(4usize, 2usize, 5usize, -d);
-    out(4usize, 4usize, 4usize, 1.0);
-    out(4usize, 5usize, 3usize, a1 / a);
-    out(5usize, 0usize, 3usize, 1.0);
-    out(5usize, 1usize, 3usize, -a1 * d / a);
-    out(5usize, 2usize, 4usize, d);
-    out(5usize, 2usize, 5usize, d);
-    out(5usize, 4usize, 4usize, 1.0);
-    out(5usize, 5usize, 3usize, a1 / a);
-    out(6usize, 0usize, 6usize, 1.0);
-    out(6usize, 0usize, 7usize, -b0 - (1.0 / 2.0) * l_car);
-    out(6usize, 0usize, 8usize, h);
-    out(6usize, 4usize, 4usize, 1.0);
-    out(6usize, 4usize, 5usize, 1.0);
-    out(6usize, 5usize, 8usize, 1.0);
-    out(7usize, 0usize, 0usize, 1.0);
-    out(7usize, 0usize, 1usize, l);
-    out(7usize, 4usize, 1usize, 1.0);
-    out(7usize, 4usize, 2usize, 1.0);
-    out(7usize, 5usize, 0usize, a1 / a);
-    out(7usize, 5usize, 1usize, a1 * l / a);
-    out(8usize, 0usize, 0usize, 1.0);
-    out(8usize, 0usize, 1usize, -l);
-    out(8usize, 4usize, 1usize, 1.0);
-    out(8usize, 4usize, 2usize, 1.0);
-    out(8usize, 5usize, 0usize, a1 / a);
-    out(8usize, 5usize, 1usize, -a1 * l / a);
-    out(9usize, 0usize, 3usize, 1.0);
-    out(9usize, 0usize, 4usize, l);
-    out(9usize, 4usize, 4usize, 1.0);
-    out(9usize, 4usize, 5usize, 1.0);
-    out(9usize, 5usize, 3usize, a1 / a);
-    out(9usize, 5usize, 4usize, a1 * l / a);
-    out(10usize, 0usize, 3usize, 1.0);
-    out(10usize, 0usize, 4usize, -l);
-    out(10usize, 4usize, 4usize, 1.0);
-    out(10usize, 4usize, 5usize, 1.0);
-    out(10usize, 5usize, 3usize, a1 / a);
-    out(10usize, 5usize, 4usize, -a1 * l / a);
 }

@@ -106,7 +106,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
     assemble,
     assemble_split,
     bodies: &["wheelset"],
-    body_motion,
+    body_motion: super::wheelset_2dof::body_motion,
 };
 /// Fills M, C and K (row-major, n × n, every element written) for the
 /// parameter values `params` (in `MODEL.parameters` order) and speed `speed` (ft/s).
@@ -201,32 +201,4 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
         -2.0 * delta1 * f22 / (a * r0) + 2.0 * a * f33 * lambda1 / r0,
     );
     out('K', 0i32, 3usize, 2.0 * f12 + k_psi);
-}
-/// How each body of `MODEL.bodies` moves: calls `out(body, component,
-/// coordinate, coefficient)` for every term of its displacement at its origin
-/// (components: lateral, vertical, longitudinal, spin, yaw, roll).
-#[allow(unused_variables)]
-pub fn body_motion(params: &[f64], out: &mut dyn FnMut(usize, usize, usize, f64)) {
-    assert!(params.len() == 18usize, "body_motion: wrong parameter count");
-    let m_w = params[0usize];
-    let i_w1 = params[1usize];
-    let i_w2 = params[2usize];
-    let a = params[3usize];
-    let r0 = params[4usize];
-    let k_xp = params[5usize];
-    let d_xp = params[6usize];
-    let lambda1 = params[7usize];
-    let delta0 = params[8usize];
-    let delta1 = params[9usize];
-    let a1 = params[10usize];
-    let f11 = params[11usize];
-    let f12 = params[12usize];
-    let f22 = params[13usize];
-    let f33 = params[14usize];
-    let w_app = params[15usize];
-    let k_psi = params[16usize];
-    let d_psi = params[17usize];
-    out(0usize, 0usize, 0usize, 1.0);
-    out(0usize, 4usize, 1usize, 1.0);
-    out(0usize, 5usize, 0usize, a1 / a);
 }

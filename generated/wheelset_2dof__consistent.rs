@@ -323,7 +323,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
     assemble,
     assemble_split,
     bodies: &["wheelset"],
-    body_motion,
+    body_motion: body_motion,
 };
 /// Fills M, C and K (row-major, n × n, every element written) for the
 /// parameter values `params` (in `MODEL.parameters` order) and speed `speed` (ft/s).

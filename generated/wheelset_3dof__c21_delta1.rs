@@ -147,7 +147,7 @@ pub static MODEL: crate::model::Model = crate::model::Model {
     assemble,
     assemble_split,
     bodies: &["wheelset"],
-    body_motion,
+    body_motion: super::wheelset_3dof::body_motion,
 };
 /// Fills M, C and K (row-major, n × n, every element written) for the
 /// parameter values `params` (in `MODEL.parameters` order) and speed `speed` (ft/s).
@@ -259,34 +259,4 @@ pub fn assemble_split(params: &[f64], out: &mut dyn FnMut(char, i32, usize, f64)
     out('K', 0i32, 4usize, 2.0 * f12 + k_psi);
     out('K', 0i32, 6usize, 2.0 * f33 * lambda1);
     out('K', 0i32, 8usize, 2.0 * k_ax);
-}
-/// How each body of `MODEL.bodies` moves: calls `out(body, component,
-/// coordinate, coefficient)` for every term of its displacement at its origin
-/// (components: lateral, vertical, longitudinal, spin, yaw, roll).
-#[allow(unused_variables)]
-pub fn body_motion(params: &[f64], out: &mut dyn FnMut(usize, usize, usize, f64)) {
-    assert!(params.len() == 20usize, "body_motion: wrong parameter count");
-    let m_w = params[0usize];
-    let i_w1 = params[1usize];
-    let i_w2 = params[2usize];
-    let a = params[3usize];
-    let r0 = params[4usize];
-    let k_xp = params[5usize];
-    let d_xp = params[6usize];
-    let k_ax = params[7usize];
-    let d_ax = params[8usize];
-    let lambda1 = params[9usize];
-    let delta0 = params[10usize];
-    let delta1 = params[11usize];
-    let a1 = params[12usize];
-    let f11 = params[13usize];
-    let f12 = params[14usize];
-    let f22 = params[15usize];
-    let f33 = params[16usize];
-    let w_app = params[17usize];
-    let k_psi = params[18usize];
-    let d_psi = params[19usize];
-    out(0usize, 0usize, 0usize, 1.0);
-    out(0usize, 4usize, 1usize, 1.0);
-    out(0usize, 5usize, 0usize, a1 / a);
 }

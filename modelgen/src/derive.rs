@@ -50,7 +50,7 @@ pub struct Derived {
 /// A body's displacement at its origin, per component (lateral, vertical,
 /// longitudinal, spin, yaw, roll), linear in the coordinates: its kinematic map J,
 /// parent motion included.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct BodyMotion {
     pub name: String,
     pub j: [Lin; 6],

@@ -298,6 +298,28 @@ pub fn rust_module(model: &Model, d: &Derived, base: &Derived) -> String {
             },
         )
     };
+    // A variant that moves its bodies as its base does (and takes the same
+    // parameters) uses the base's body_motion instead of repeating it.
+    let motion_shared = shared && d.bodies == base.bodies;
+    let (motion_ref, motion_fn) = if motion_shared {
+        let b = format_ident!("{}", module_name(base));
+        (quote!(super::#b::body_motion), quote!())
+    } else {
+        (
+            quote!(body_motion),
+            quote! {
+                /// How each body of `MODEL.bodies` moves: calls `out(body, component,
+                /// coordinate, coefficient)` for every term of its displacement at its origin
+                /// (components: lateral, vertical, longitudinal, spin, yaw, roll).
+                #[allow(unused_variables)]
+                pub fn body_motion(params: &[f64], out: &mut dyn FnMut(usize, usize, usize, f64)) {
+                    assert!(params.len() == #np, "body_motion: wrong parameter count");
+                    #(#bind)*
+                    #(#motion)*
+                }
+            },
+        )
+    };
     let tokens = quote! {
         #tables
 
@@ -318,7 +340,7 @@ pub fn rust_module(model: &Model, d: &Derived, base: &Derived) -> String {
             assemble,
             assemble_split,
             bodies: &[#(#body_names),*],
-            body_motion,
+            body_motion: #motion_ref,
         };
 
         #(#check_fns)*
@@ -345,15 +367,7 @@ pub fn rust_module(model: &Model, d: &Derived, base: &Derived) -> String {
             #(#split)*
         }
 
-        /// How each body of `MODEL.bodies` moves: calls `out(body, component,
-        /// coordinate, coefficient)` for every term of its displacement at its origin
-        /// (components: lateral, vertical, longitudinal, spin, yaw, roll).
-        #[allow(unused_variables)]
-        pub fn body_motion(params: &[f64], out: &mut dyn FnMut(usize, usize, usize, f64)) {
-            assert!(params.len() == #np, "body_motion: wrong parameter count");
-            #(#bind)*
-            #(#motion)*
-        }
+        #motion_fn
     };
     let file: syn::File = syn::parse2(tokens.clone())
         .unwrap_or_else(|e| panic!("modelgen emits valid Rust: {e}\n{tokens}"));
