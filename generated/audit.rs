@@ -12,6 +12,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
         stale: &[],
         elements: &[
             crate::audit::Element {
+                name: "m11",
                 matrix: 'M',
                 i: 1,
                 j: 1,
@@ -23,6 +24,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m22",
                 matrix: 'M',
                 i: 2,
                 j: 2,
@@ -34,6 +36,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m33",
                 matrix: 'M',
                 i: 3,
                 j: 3,
@@ -45,6 +48,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c11",
                 matrix: 'C',
                 i: 1,
                 j: 1,
@@ -56,6 +60,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c12",
                 matrix: 'C',
                 i: 1,
                 j: 2,
@@ -67,6 +72,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c21",
                 matrix: 'C',
                 i: 2,
                 j: 1,
@@ -78,6 +84,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c22",
                 matrix: 'C',
                 i: 2,
                 j: 2,
@@ -89,6 +96,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c23",
                 matrix: 'C',
                 i: 2,
                 j: 3,
@@ -100,6 +108,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c32",
                 matrix: 'C',
                 i: 3,
                 j: 2,
@@ -111,6 +120,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c33",
                 matrix: 'C',
                 i: 3,
                 j: 3,
@@ -122,6 +132,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k11",
                 matrix: 'K',
                 i: 1,
                 j: 1,
@@ -133,6 +144,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k12",
                 matrix: 'K',
                 i: 1,
                 j: 2,
@@ -144,6 +156,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k21",
                 matrix: 'K',
                 i: 2,
                 j: 1,
@@ -155,6 +168,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k22",
                 matrix: 'K',
                 i: 2,
                 j: 2,
@@ -166,6 +180,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k31",
                 matrix: 'K',
                 i: 3,
                 j: 1,
@@ -177,6 +192,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k33",
                 matrix: 'K',
                 i: 3,
                 j: 3,
@@ -199,6 +215,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
         stale: &[],
         elements: &[
             crate::audit::Element {
+                name: "m11",
                 matrix: 'M',
                 i: 1,
                 j: 1,
@@ -210,6 +227,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m17",
                 matrix: 'M',
                 i: 1,
                 j: 7,
@@ -221,6 +239,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m18",
                 matrix: 'M',
                 i: 1,
                 j: 8,
@@ -232,6 +251,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m22",
                 matrix: 'M',
                 i: 2,
                 j: 2,
@@ -243,6 +263,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m28",
                 matrix: 'M',
                 i: 2,
                 j: 8,
@@ -254,6 +275,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m29",
                 matrix: 'M',
                 i: 2,
                 j: 9,
@@ -265,6 +287,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m33",
                 matrix: 'M',
                 i: 3,
                 j: 3,
@@ -276,6 +299,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m44",
                 matrix: 'M',
                 i: 4,
                 j: 4,
@@ -287,6 +311,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m47",
                 matrix: 'M',
                 i: 4,
                 j: 7,
@@ -298,6 +323,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m48",
                 matrix: 'M',
                 i: 4,
                 j: 8,
@@ -309,6 +335,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m55",
                 matrix: 'M',
                 i: 5,
                 j: 5,
@@ -320,6 +347,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m58",
                 matrix: 'M',
                 i: 5,
                 j: 8,
@@ -331,6 +359,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m59",
                 matrix: 'M',
                 i: 5,
                 j: 9,
@@ -342,6 +371,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m66",
                 matrix: 'M',
                 i: 6,
                 j: 6,
@@ -355,6 +385,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "m77",
                 matrix: 'M',
                 i: 7,
                 j: 7,
@@ -366,6 +397,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m88",
                 matrix: 'M',
                 i: 8,
                 j: 8,
@@ -377,6 +409,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m89",
                 matrix: 'M',
                 i: 8,
                 j: 9,
@@ -388,6 +421,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m98",
                 matrix: 'M',
                 i: 9,
                 j: 8,
@@ -399,6 +433,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m99",
                 matrix: 'M',
                 i: 9,
                 j: 9,
@@ -410,6 +445,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m10,10",
                 matrix: 'M',
                 i: 10,
                 j: 10,
@@ -421,6 +457,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m10,11",
                 matrix: 'M',
                 i: 10,
                 j: 11,
@@ -432,6 +469,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m11,10",
                 matrix: 'M',
                 i: 11,
                 j: 10,
@@ -443,6 +481,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m11,11",
                 matrix: 'M',
                 i: 11,
                 j: 11,
@@ -454,6 +493,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c11",
                 matrix: 'C',
                 i: 1,
                 j: 1,
@@ -465,6 +505,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c12",
                 matrix: 'C',
                 i: 1,
                 j: 2,
@@ -476,6 +517,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c17",
                 matrix: 'C',
                 i: 1,
                 j: 7,
@@ -487,6 +529,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c18",
                 matrix: 'C',
                 i: 1,
                 j: 8,
@@ -498,6 +541,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c19",
                 matrix: 'C',
                 i: 1,
                 j: 9,
@@ -509,6 +553,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c21",
                 matrix: 'C',
                 i: 2,
                 j: 1,
@@ -520,6 +565,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c22",
                 matrix: 'C',
                 i: 2,
                 j: 2,
@@ -533,6 +579,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c23",
                 matrix: 'C',
                 i: 2,
                 j: 3,
@@ -544,6 +591,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c25",
                 matrix: 'C',
                 i: 2,
                 j: 5,
@@ -557,6 +605,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c27",
                 matrix: 'C',
                 i: 2,
                 j: 7,
@@ -568,6 +617,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c28",
                 matrix: 'C',
                 i: 2,
                 j: 8,
@@ -581,6 +631,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c29",
                 matrix: 'C',
                 i: 2,
                 j: 9,
@@ -592,6 +643,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c32",
                 matrix: 'C',
                 i: 3,
                 j: 2,
@@ -603,6 +655,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c33",
                 matrix: 'C',
                 i: 3,
                 j: 3,
@@ -614,6 +667,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c38",
                 matrix: 'C',
                 i: 3,
                 j: 8,
@@ -625,6 +679,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c39",
                 matrix: 'C',
                 i: 3,
                 j: 9,
@@ -636,6 +691,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c44",
                 matrix: 'C',
                 i: 4,
                 j: 4,
@@ -647,6 +703,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c45",
                 matrix: 'C',
                 i: 4,
                 j: 5,
@@ -658,6 +715,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c47",
                 matrix: 'C',
                 i: 4,
                 j: 7,
@@ -669,6 +727,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c48",
                 matrix: 'C',
                 i: 4,
                 j: 8,
@@ -680,6 +739,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c49",
                 matrix: 'C',
                 i: 4,
                 j: 9,
@@ -691,6 +751,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c52",
                 matrix: 'C',
                 i: 5,
                 j: 2,
@@ -704,6 +765,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c54",
                 matrix: 'C',
                 i: 5,
                 j: 4,
@@ -715,6 +777,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c55",
                 matrix: 'C',
                 i: 5,
                 j: 5,
@@ -728,6 +791,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c56",
                 matrix: 'C',
                 i: 5,
                 j: 6,
@@ -739,6 +803,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c57",
                 matrix: 'C',
                 i: 5,
                 j: 7,
@@ -750,6 +815,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c58",
                 matrix: 'C',
                 i: 5,
                 j: 8,
@@ -763,6 +829,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c59",
                 matrix: 'C',
                 i: 5,
                 j: 9,
@@ -774,6 +841,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c65",
                 matrix: 'C',
                 i: 6,
                 j: 5,
@@ -785,6 +853,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c66",
                 matrix: 'C',
                 i: 6,
                 j: 6,
@@ -796,6 +865,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c68",
                 matrix: 'C',
                 i: 6,
                 j: 8,
@@ -807,6 +877,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c69",
                 matrix: 'C',
                 i: 6,
                 j: 9,
@@ -818,6 +889,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c71",
                 matrix: 'C',
                 i: 7,
                 j: 1,
@@ -829,6 +901,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c74",
                 matrix: 'C',
                 i: 7,
                 j: 4,
@@ -840,6 +913,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c77",
                 matrix: 'C',
                 i: 7,
                 j: 7,
@@ -851,6 +925,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c7,10",
                 matrix: 'C',
                 i: 7,
                 j: 10,
@@ -862,6 +937,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c7,11",
                 matrix: 'C',
                 i: 7,
                 j: 11,
@@ -873,6 +949,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c81",
                 matrix: 'C',
                 i: 8,
                 j: 1,
@@ -884,6 +961,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c82",
                 matrix: 'C',
                 i: 8,
                 j: 2,
@@ -895,6 +973,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c84",
                 matrix: 'C',
                 i: 8,
                 j: 4,
@@ -906,6 +985,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c85",
                 matrix: 'C',
                 i: 8,
                 j: 5,
@@ -917,6 +997,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c88",
                 matrix: 'C',
                 i: 8,
                 j: 8,
@@ -928,6 +1009,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c89",
                 matrix: 'C',
                 i: 8,
                 j: 9,
@@ -939,6 +1021,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c92",
                 matrix: 'C',
                 i: 9,
                 j: 2,
@@ -950,6 +1033,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c95",
                 matrix: 'C',
                 i: 9,
                 j: 5,
@@ -961,6 +1045,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c98",
                 matrix: 'C',
                 i: 9,
                 j: 8,
@@ -972,6 +1057,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c99",
                 matrix: 'C',
                 i: 9,
                 j: 9,
@@ -983,6 +1069,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c10,7",
                 matrix: 'C',
                 i: 10,
                 j: 7,
@@ -994,6 +1081,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c10,10",
                 matrix: 'C',
                 i: 10,
                 j: 10,
@@ -1005,6 +1093,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c10,11",
                 matrix: 'C',
                 i: 10,
                 j: 11,
@@ -1016,6 +1105,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c11,1",
                 matrix: 'C',
                 i: 11,
                 j: 1,
@@ -1027,6 +1117,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c11,4",
                 matrix: 'C',
                 i: 11,
                 j: 4,
@@ -1038,6 +1129,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c11,7",
                 matrix: 'C',
                 i: 11,
                 j: 7,
@@ -1049,6 +1141,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c11,10",
                 matrix: 'C',
                 i: 11,
                 j: 10,
@@ -1060,6 +1153,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c11,11",
                 matrix: 'C',
                 i: 11,
                 j: 11,
@@ -1071,6 +1165,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k11",
                 matrix: 'K',
                 i: 1,
                 j: 1,
@@ -1084,6 +1179,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k12",
                 matrix: 'K',
                 i: 1,
                 j: 2,
@@ -1095,6 +1191,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k14",
                 matrix: 'K',
                 i: 1,
                 j: 4,
@@ -1106,6 +1203,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k15",
                 matrix: 'K',
                 i: 1,
                 j: 5,
@@ -1117,6 +1215,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k17",
                 matrix: 'K',
                 i: 1,
                 j: 7,
@@ -1128,6 +1227,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k18",
                 matrix: 'K',
                 i: 1,
                 j: 8,
@@ -1141,6 +1241,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k19",
                 matrix: 'K',
                 i: 1,
                 j: 9,
@@ -1152,6 +1253,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k21",
                 matrix: 'K',
                 i: 2,
                 j: 1,
@@ -1163,6 +1265,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k22",
                 matrix: 'K',
                 i: 2,
                 j: 2,
@@ -1174,6 +1277,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k24",
                 matrix: 'K',
                 i: 2,
                 j: 4,
@@ -1185,6 +1289,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k25",
                 matrix: 'K',
                 i: 2,
                 j: 5,
@@ -1196,6 +1301,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k27",
                 matrix: 'K',
                 i: 2,
                 j: 7,
@@ -1207,6 +1313,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k28",
                 matrix: 'K',
                 i: 2,
                 j: 8,
@@ -1218,6 +1325,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k29",
                 matrix: 'K',
                 i: 2,
                 j: 9,
@@ -1229,6 +1337,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k31",
                 matrix: 'K',
                 i: 3,
                 j: 1,
@@ -1240,6 +1349,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k33",
                 matrix: 'K',
                 i: 3,
                 j: 3,
@@ -1251,6 +1361,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k37",
                 matrix: 'K',
                 i: 3,
                 j: 7,
@@ -1262,6 +1373,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k38",
                 matrix: 'K',
                 i: 3,
                 j: 8,
@@ -1273,6 +1385,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k41",
                 matrix: 'K',
                 i: 4,
                 j: 1,
@@ -1286,6 +1399,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "k42",
                 matrix: 'K',
                 i: 4,
                 j: 2,
@@ -1299,6 +1413,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "k44",
                 matrix: 'K',
                 i: 4,
                 j: 4,
@@ -1312,6 +1427,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k45",
                 matrix: 'K',
                 i: 4,
                 j: 5,
@@ -1323,6 +1439,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k47",
                 matrix: 'K',
                 i: 4,
                 j: 7,
@@ -1334,6 +1451,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k48",
                 matrix: 'K',
                 i: 4,
                 j: 8,
@@ -1347,6 +1465,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k49",
                 matrix: 'K',
                 i: 4,
                 j: 9,
@@ -1358,6 +1477,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k51",
                 matrix: 'K',
                 i: 5,
                 j: 1,
@@ -1369,6 +1489,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k52",
                 matrix: 'K',
                 i: 5,
                 j: 2,
@@ -1380,6 +1501,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k54",
                 matrix: 'K',
                 i: 5,
                 j: 4,
@@ -1391,6 +1513,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k55",
                 matrix: 'K',
                 i: 5,
                 j: 5,
@@ -1402,6 +1525,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k57",
                 matrix: 'K',
                 i: 5,
                 j: 7,
@@ -1413,6 +1537,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k58",
                 matrix: 'K',
                 i: 5,
                 j: 8,
@@ -1424,6 +1549,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k59",
                 matrix: 'K',
                 i: 5,
                 j: 9,
@@ -1435,6 +1561,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k64",
                 matrix: 'K',
                 i: 6,
                 j: 4,
@@ -1446,6 +1573,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k66",
                 matrix: 'K',
                 i: 6,
                 j: 6,
@@ -1457,6 +1585,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k67",
                 matrix: 'K',
                 i: 6,
                 j: 7,
@@ -1468,6 +1597,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k68",
                 matrix: 'K',
                 i: 6,
                 j: 8,
@@ -1479,6 +1609,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k71",
                 matrix: 'K',
                 i: 7,
                 j: 1,
@@ -1490,6 +1621,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k74",
                 matrix: 'K',
                 i: 7,
                 j: 4,
@@ -1501,6 +1633,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k77",
                 matrix: 'K',
                 i: 7,
                 j: 7,
@@ -1512,6 +1645,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k7,10",
                 matrix: 'K',
                 i: 7,
                 j: 10,
@@ -1523,6 +1657,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k7,11",
                 matrix: 'K',
                 i: 7,
                 j: 11,
@@ -1534,6 +1669,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k81",
                 matrix: 'K',
                 i: 8,
                 j: 1,
@@ -1545,6 +1681,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k82",
                 matrix: 'K',
                 i: 8,
                 j: 2,
@@ -1556,6 +1693,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k84",
                 matrix: 'K',
                 i: 8,
                 j: 4,
@@ -1567,6 +1705,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k85",
                 matrix: 'K',
                 i: 8,
                 j: 5,
@@ -1578,6 +1717,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k88",
                 matrix: 'K',
                 i: 8,
                 j: 8,
@@ -1589,6 +1729,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k89",
                 matrix: 'K',
                 i: 8,
                 j: 9,
@@ -1600,6 +1741,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k92",
                 matrix: 'K',
                 i: 9,
                 j: 2,
@@ -1611,6 +1753,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k95",
                 matrix: 'K',
                 i: 9,
                 j: 5,
@@ -1622,6 +1765,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k98",
                 matrix: 'K',
                 i: 9,
                 j: 8,
@@ -1633,6 +1777,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k99",
                 matrix: 'K',
                 i: 9,
                 j: 9,
@@ -1644,6 +1789,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k10,7",
                 matrix: 'K',
                 i: 10,
                 j: 7,
@@ -1655,6 +1801,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k10,10",
                 matrix: 'K',
                 i: 10,
                 j: 10,
@@ -1666,6 +1813,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k10,11",
                 matrix: 'K',
                 i: 10,
                 j: 11,
@@ -1677,6 +1825,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k11,1",
                 matrix: 'K',
                 i: 11,
                 j: 1,
@@ -1688,6 +1837,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k11,4",
                 matrix: 'K',
                 i: 11,
                 j: 4,
@@ -1699,6 +1849,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k11,7",
                 matrix: 'K',
                 i: 11,
                 j: 7,
@@ -1710,6 +1861,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k11,10",
                 matrix: 'K',
                 i: 11,
                 j: 10,
@@ -1721,6 +1873,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k11,11",
                 matrix: 'K',
                 i: 11,
                 j: 11,
@@ -1769,6 +1922,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
         stale: &[],
         elements: &[
             crate::audit::Element {
+                name: "m11",
                 matrix: 'M',
                 i: 1,
                 j: 1,
@@ -1780,6 +1934,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m17",
                 matrix: 'M',
                 i: 1,
                 j: 7,
@@ -1791,6 +1946,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m18",
                 matrix: 'M',
                 i: 1,
                 j: 8,
@@ -1802,6 +1958,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m22",
                 matrix: 'M',
                 i: 2,
                 j: 2,
@@ -1813,6 +1970,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m28",
                 matrix: 'M',
                 i: 2,
                 j: 8,
@@ -1824,6 +1982,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m29",
                 matrix: 'M',
                 i: 2,
                 j: 9,
@@ -1835,6 +1994,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m33",
                 matrix: 'M',
                 i: 3,
                 j: 3,
@@ -1846,6 +2006,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m44",
                 matrix: 'M',
                 i: 4,
                 j: 4,
@@ -1857,6 +2018,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m47",
                 matrix: 'M',
                 i: 4,
                 j: 7,
@@ -1868,6 +2030,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m48",
                 matrix: 'M',
                 i: 4,
                 j: 8,
@@ -1879,6 +2042,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m55",
                 matrix: 'M',
                 i: 5,
                 j: 5,
@@ -1890,6 +2054,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m58",
                 matrix: 'M',
                 i: 5,
                 j: 8,
@@ -1903,6 +2068,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "m59",
                 matrix: 'M',
                 i: 5,
                 j: 9,
@@ -1914,6 +2080,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m66",
                 matrix: 'M',
                 i: 6,
                 j: 6,
@@ -1925,6 +2092,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m77",
                 matrix: 'M',
                 i: 7,
                 j: 7,
@@ -1936,6 +2104,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m88",
                 matrix: 'M',
                 i: 8,
                 j: 8,
@@ -1947,6 +2116,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m89",
                 matrix: 'M',
                 i: 8,
                 j: 9,
@@ -1958,6 +2128,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m98",
                 matrix: 'M',
                 i: 9,
                 j: 8,
@@ -1969,6 +2140,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m99",
                 matrix: 'M',
                 i: 9,
                 j: 9,
@@ -1980,6 +2152,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m10,10",
                 matrix: 'M',
                 i: 10,
                 j: 10,
@@ -1991,6 +2164,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m10,16",
                 matrix: 'M',
                 i: 10,
                 j: 16,
@@ -2002,6 +2176,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m10,17",
                 matrix: 'M',
                 i: 10,
                 j: 17,
@@ -2013,6 +2188,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m11,11",
                 matrix: 'M',
                 i: 11,
                 j: 11,
@@ -2024,6 +2200,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m11,17",
                 matrix: 'M',
                 i: 11,
                 j: 17,
@@ -2035,6 +2212,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m11,18",
                 matrix: 'M',
                 i: 11,
                 j: 18,
@@ -2046,6 +2224,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m12,12",
                 matrix: 'M',
                 i: 12,
                 j: 12,
@@ -2057,6 +2236,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m13,13",
                 matrix: 'M',
                 i: 13,
                 j: 13,
@@ -2068,6 +2248,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m13,16",
                 matrix: 'M',
                 i: 13,
                 j: 16,
@@ -2079,6 +2260,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m13,17",
                 matrix: 'M',
                 i: 13,
                 j: 17,
@@ -2090,6 +2272,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m14,14",
                 matrix: 'M',
                 i: 14,
                 j: 14,
@@ -2101,6 +2284,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m14,17",
                 matrix: 'M',
                 i: 14,
                 j: 17,
@@ -2112,6 +2296,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m14,18",
                 matrix: 'M',
                 i: 14,
                 j: 18,
@@ -2123,6 +2308,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m15,15",
                 matrix: 'M',
                 i: 15,
                 j: 15,
@@ -2134,6 +2320,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m16,16",
                 matrix: 'M',
                 i: 16,
                 j: 16,
@@ -2145,6 +2332,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m17,17",
                 matrix: 'M',
                 i: 17,
                 j: 17,
@@ -2156,6 +2344,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m17,18",
                 matrix: 'M',
                 i: 17,
                 j: 18,
@@ -2167,6 +2356,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m18,17",
                 matrix: 'M',
                 i: 18,
                 j: 17,
@@ -2178,6 +2368,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m18,18",
                 matrix: 'M',
                 i: 18,
                 j: 18,
@@ -2189,6 +2380,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m19,19",
                 matrix: 'M',
                 i: 19,
                 j: 19,
@@ -2200,6 +2392,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m19,21",
                 matrix: 'M',
                 i: 19,
                 j: 21,
@@ -2211,6 +2404,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m19,22",
                 matrix: 'M',
                 i: 19,
                 j: 22,
@@ -2222,6 +2416,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m19,23",
                 matrix: 'M',
                 i: 19,
                 j: 23,
@@ -2233,6 +2428,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m20,20",
                 matrix: 'M',
                 i: 20,
                 j: 20,
@@ -2244,6 +2440,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m20,22",
                 matrix: 'M',
                 i: 20,
                 j: 22,
@@ -2255,6 +2452,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m20,23",
                 matrix: 'M',
                 i: 20,
                 j: 23,
@@ -2266,6 +2464,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m21,19",
                 matrix: 'M',
                 i: 21,
                 j: 19,
@@ -2279,6 +2478,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "m21,21",
                 matrix: 'M',
                 i: 21,
                 j: 21,
@@ -2292,6 +2492,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "m21,22",
                 matrix: 'M',
                 i: 21,
                 j: 22,
@@ -2305,6 +2506,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "m21,23",
                 matrix: 'M',
                 i: 21,
                 j: 23,
@@ -2318,6 +2520,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "m22,19",
                 matrix: 'M',
                 i: 22,
                 j: 19,
@@ -2329,6 +2532,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m22,20",
                 matrix: 'M',
                 i: 22,
                 j: 20,
@@ -2340,6 +2544,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m22,21",
                 matrix: 'M',
                 i: 22,
                 j: 21,
@@ -2351,6 +2556,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m22,22",
                 matrix: 'M',
                 i: 22,
                 j: 22,
@@ -2364,6 +2570,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m23,19",
                 matrix: 'M',
                 i: 23,
                 j: 19,
@@ -2375,6 +2582,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m23,20",
                 matrix: 'M',
                 i: 23,
                 j: 20,
@@ -2386,6 +2594,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m23,21",
                 matrix: 'M',
                 i: 23,
                 j: 21,
@@ -2397,6 +2606,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "m23,23",
                 matrix: 'M',
                 i: 23,
                 j: 23,
@@ -2410,6 +2620,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c11",
                 matrix: 'C',
                 i: 1,
                 j: 1,
@@ -2421,6 +2632,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c12",
                 matrix: 'C',
                 i: 1,
                 j: 2,
@@ -2432,6 +2644,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c17",
                 matrix: 'C',
                 i: 1,
                 j: 7,
@@ -2443,6 +2656,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c18",
                 matrix: 'C',
                 i: 1,
                 j: 8,
@@ -2454,6 +2668,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c19",
                 matrix: 'C',
                 i: 1,
                 j: 9,
@@ -2465,6 +2680,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c21",
                 matrix: 'C',
                 i: 2,
                 j: 1,
@@ -2476,6 +2692,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c22",
                 matrix: 'C',
                 i: 2,
                 j: 2,
@@ -2489,6 +2706,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c23",
                 matrix: 'C',
                 i: 2,
                 j: 3,
@@ -2500,6 +2718,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c25",
                 matrix: 'C',
                 i: 2,
                 j: 5,
@@ -2513,6 +2732,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c27",
                 matrix: 'C',
                 i: 2,
                 j: 7,
@@ -2524,6 +2744,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c28",
                 matrix: 'C',
                 i: 2,
                 j: 8,
@@ -2537,6 +2758,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c29",
                 matrix: 'C',
                 i: 2,
                 j: 9,
@@ -2548,6 +2770,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c32",
                 matrix: 'C',
                 i: 3,
                 j: 2,
@@ -2559,6 +2782,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c33",
                 matrix: 'C',
                 i: 3,
                 j: 3,
@@ -2570,6 +2794,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c38",
                 matrix: 'C',
                 i: 3,
                 j: 8,
@@ -2581,6 +2806,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c39",
                 matrix: 'C',
                 i: 3,
                 j: 9,
@@ -2592,6 +2818,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c44",
                 matrix: 'C',
                 i: 4,
                 j: 4,
@@ -2603,6 +2830,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c45",
                 matrix: 'C',
                 i: 4,
                 j: 5,
@@ -2614,6 +2842,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c47",
                 matrix: 'C',
                 i: 4,
                 j: 7,
@@ -2625,6 +2854,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c48",
                 matrix: 'C',
                 i: 4,
                 j: 8,
@@ -2636,6 +2866,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c49",
                 matrix: 'C',
                 i: 4,
                 j: 9,
@@ -2647,6 +2878,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c52",
                 matrix: 'C',
                 i: 5,
                 j: 2,
@@ -2660,6 +2892,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c54",
                 matrix: 'C',
                 i: 5,
                 j: 4,
@@ -2671,6 +2904,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c55",
                 matrix: 'C',
                 i: 5,
                 j: 5,
@@ -2684,6 +2918,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c56",
                 matrix: 'C',
                 i: 5,
                 j: 6,
@@ -2695,6 +2930,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c57",
                 matrix: 'C',
                 i: 5,
                 j: 7,
@@ -2706,6 +2942,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c58",
                 matrix: 'C',
                 i: 5,
                 j: 8,
@@ -2719,6 +2956,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c59",
                 matrix: 'C',
                 i: 5,
                 j: 9,
@@ -2730,6 +2968,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c65",
                 matrix: 'C',
                 i: 6,
                 j: 5,
@@ -2741,6 +2980,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c66",
                 matrix: 'C',
                 i: 6,
                 j: 6,
@@ -2752,6 +2992,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c68",
                 matrix: 'C',
                 i: 6,
                 j: 8,
@@ -2763,6 +3004,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c69",
                 matrix: 'C',
                 i: 6,
                 j: 9,
@@ -2774,6 +3016,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c71",
                 matrix: 'C',
                 i: 7,
                 j: 1,
@@ -2785,6 +3028,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c74",
                 matrix: 'C',
                 i: 7,
                 j: 4,
@@ -2796,6 +3040,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c77",
                 matrix: 'C',
                 i: 7,
                 j: 7,
@@ -2807,6 +3052,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c7,19",
                 matrix: 'C',
                 i: 7,
                 j: 19,
@@ -2820,6 +3066,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c7,20",
                 matrix: 'C',
                 i: 7,
                 j: 20,
@@ -2831,6 +3078,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c7,22",
                 matrix: 'C',
                 i: 7,
                 j: 22,
@@ -2844,6 +3092,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c81",
                 matrix: 'C',
                 i: 8,
                 j: 1,
@@ -2855,6 +3104,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c82",
                 matrix: 'C',
                 i: 8,
                 j: 2,
@@ -2866,6 +3116,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c84",
                 matrix: 'C',
                 i: 8,
                 j: 4,
@@ -2877,6 +3128,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c85",
                 matrix: 'C',
                 i: 8,
                 j: 5,
@@ -2888,6 +3140,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c88",
                 matrix: 'C',
                 i: 8,
                 j: 8,
@@ -2899,6 +3152,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c89",
                 matrix: 'C',
                 i: 8,
                 j: 9,
@@ -2912,6 +3166,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c8,20",
                 matrix: 'C',
                 i: 8,
                 j: 20,
@@ -2923,6 +3178,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c8,21",
                 matrix: 'C',
                 i: 8,
                 j: 21,
@@ -2934,6 +3190,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c92",
                 matrix: 'C',
                 i: 9,
                 j: 2,
@@ -2945,6 +3202,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c95",
                 matrix: 'C',
                 i: 9,
                 j: 5,
@@ -2956,6 +3214,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c98",
                 matrix: 'C',
                 i: 9,
                 j: 8,
@@ -2967,6 +3226,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c99",
                 matrix: 'C',
                 i: 9,
                 j: 9,
@@ -2978,6 +3238,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c9,20",
                 matrix: 'C',
                 i: 9,
                 j: 20,
@@ -2989,6 +3250,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c9,21",
                 matrix: 'C',
                 i: 9,
                 j: 21,
@@ -3002,6 +3264,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c10,10",
                 matrix: 'C',
                 i: 10,
                 j: 10,
@@ -3013,6 +3276,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c10,11",
                 matrix: 'C',
                 i: 10,
                 j: 11,
@@ -3024,6 +3288,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c10,16",
                 matrix: 'C',
                 i: 10,
                 j: 16,
@@ -3035,6 +3300,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c10,17",
                 matrix: 'C',
                 i: 10,
                 j: 17,
@@ -3046,6 +3312,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c10,18",
                 matrix: 'C',
                 i: 10,
                 j: 18,
@@ -3057,6 +3324,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c11,10",
                 matrix: 'C',
                 i: 11,
                 j: 10,
@@ -3068,6 +3336,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c11,11",
                 matrix: 'C',
                 i: 11,
                 j: 11,
@@ -3081,6 +3350,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c11,12",
                 matrix: 'C',
                 i: 11,
                 j: 12,
@@ -3092,6 +3362,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c11,14",
                 matrix: 'C',
                 i: 11,
                 j: 14,
@@ -3105,6 +3376,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c11,16",
                 matrix: 'C',
                 i: 11,
                 j: 16,
@@ -3116,6 +3388,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c11,17",
                 matrix: 'C',
                 i: 11,
                 j: 17,
@@ -3129,6 +3402,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c11,18",
                 matrix: 'C',
                 i: 11,
                 j: 18,
@@ -3140,6 +3414,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c12,11",
                 matrix: 'C',
                 i: 12,
                 j: 11,
@@ -3151,6 +3426,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c12,12",
                 matrix: 'C',
                 i: 12,
                 j: 12,
@@ -3162,6 +3438,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c12,17",
                 matrix: 'C',
                 i: 12,
                 j: 17,
@@ -3173,6 +3450,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c12,18",
                 matrix: 'C',
                 i: 12,
                 j: 18,
@@ -3184,6 +3462,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c13,13",
                 matrix: 'C',
                 i: 13,
                 j: 13,
@@ -3195,6 +3474,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c13,14",
                 matrix: 'C',
                 i: 13,
                 j: 14,
@@ -3206,6 +3486,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c13,16",
                 matrix: 'C',
                 i: 13,
                 j: 16,
@@ -3217,6 +3498,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c13,17",
                 matrix: 'C',
                 i: 13,
                 j: 17,
@@ -3228,6 +3510,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c13,18",
                 matrix: 'C',
                 i: 13,
                 j: 18,
@@ -3239,6 +3522,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c14,11",
                 matrix: 'C',
                 i: 14,
                 j: 11,
@@ -3252,6 +3536,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c14,13",
                 matrix: 'C',
                 i: 14,
                 j: 13,
@@ -3263,6 +3548,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c14,14",
                 matrix: 'C',
                 i: 14,
                 j: 14,
@@ -3276,6 +3562,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c14,15",
                 matrix: 'C',
                 i: 14,
                 j: 15,
@@ -3287,6 +3574,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c14,16",
                 matrix: 'C',
                 i: 14,
                 j: 16,
@@ -3298,6 +3586,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c14,17",
                 matrix: 'C',
                 i: 14,
                 j: 17,
@@ -3311,6 +3600,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c14,18",
                 matrix: 'C',
                 i: 14,
                 j: 18,
@@ -3322,6 +3612,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c15,14",
                 matrix: 'C',
                 i: 15,
                 j: 14,
@@ -3333,6 +3624,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c15,15",
                 matrix: 'C',
                 i: 15,
                 j: 15,
@@ -3344,6 +3636,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c15,17",
                 matrix: 'C',
                 i: 15,
                 j: 17,
@@ -3355,6 +3648,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c15,18",
                 matrix: 'C',
                 i: 15,
                 j: 18,
@@ -3366,6 +3660,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c16,10",
                 matrix: 'C',
                 i: 16,
                 j: 10,
@@ -3377,6 +3672,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c16,13",
                 matrix: 'C',
                 i: 16,
                 j: 13,
@@ -3388,6 +3684,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c16,16",
                 matrix: 'C',
                 i: 16,
                 j: 16,
@@ -3399,6 +3696,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c16,19",
                 matrix: 'C',
                 i: 16,
                 j: 19,
@@ -3410,6 +3708,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c16,20",
                 matrix: 'C',
                 i: 16,
                 j: 20,
@@ -3421,6 +3720,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c16,23",
                 matrix: 'C',
                 i: 16,
                 j: 23,
@@ -3434,6 +3734,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c17,10",
                 matrix: 'C',
                 i: 17,
                 j: 10,
@@ -3445,6 +3746,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c17,11",
                 matrix: 'C',
                 i: 17,
                 j: 11,
@@ -3456,6 +3758,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c17,13",
                 matrix: 'C',
                 i: 17,
                 j: 13,
@@ -3467,6 +3770,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c17,14",
                 matrix: 'C',
                 i: 17,
                 j: 14,
@@ -3478,6 +3782,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c17,17",
                 matrix: 'C',
                 i: 17,
                 j: 17,
@@ -3489,6 +3794,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "c17,18",
                 matrix: 'C',
                 i: 17,
                 j: 18,
@@ -3502,6 +3808,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c17,20",
                 matrix: 'C',
                 i: 17,
                 j: 20,
@@ -3515,6 +3822,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c17,21",
                 matrix: 'C',
                 i: 17,
                 j: 21,
@@ -3528,6 +3836,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c18,11",
                 matrix: 'C',
                 i: 18,
                 j: 11,
@@ -3541,6 +3850,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c18,14",
                 matrix: 'C',
                 i: 18,
                 j: 14,
@@ -3554,6 +3864,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c18,17",
                 matrix: 'C',
                 i: 18,
                 j: 17,
@@ -3567,6 +3878,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c18,18",
                 matrix: 'C',
                 i: 18,
                 j: 18,
@@ -3580,6 +3892,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c18,20",
                 matrix: 'C',
                 i: 18,
                 j: 20,
@@ -3593,6 +3906,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c18,21",
                 matrix: 'C',
                 i: 18,
                 j: 21,
@@ -3606,6 +3920,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c19,7",
                 matrix: 'C',
                 i: 19,
                 j: 7,
@@ -3619,6 +3934,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c19,16",
                 matrix: 'C',
                 i: 19,
                 j: 16,
@@ -3632,6 +3948,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c19,19",
                 matrix: 'C',
                 i: 19,
                 j: 19,
@@ -3645,6 +3962,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c19,22",
                 matrix: 'C',
                 i: 19,
                 j: 22,
@@ -3658,6 +3976,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c19,23",
                 matrix: 'C',
                 i: 19,
                 j: 23,
@@ -3671,6 +3990,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c20,7",
                 matrix: 'C',
                 i: 20,
                 j: 7,
@@ -3684,6 +4004,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c20,8",
                 matrix: 'C',
                 i: 20,
                 j: 8,
@@ -3697,6 +4018,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c20,9",
                 matrix: 'C',
                 i: 20,
                 j: 9,
@@ -3710,6 +4032,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c20,16",
                 matrix: 'C',
                 i: 20,
                 j: 16,
@@ -3723,6 +4046,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c20,17",
                 matrix: 'C',
                 i: 20,
                 j: 17,
@@ -3736,6 +4060,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c20,18",
                 matrix: 'C',
                 i: 20,
                 j: 18,
@@ -3749,6 +4074,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c20,20",
                 matrix: 'C',
                 i: 20,
                 j: 20,
@@ -3762,6 +4088,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c20,22",
                 matrix: 'C',
                 i: 20,
                 j: 22,
@@ -3775,6 +4102,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c20,23",
                 matrix: 'C',
                 i: 20,
                 j: 23,
@@ -3788,6 +4116,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c21,8",
                 matrix: 'C',
                 i: 21,
                 j: 8,
@@ -3801,6 +4130,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c21,9",
                 matrix: 'C',
                 i: 21,
                 j: 9,
@@ -3814,6 +4144,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c21,17",
                 matrix: 'C',
                 i: 21,
                 j: 17,
@@ -3827,6 +4158,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c21,18",
                 matrix: 'C',
                 i: 21,
                 j: 18,
@@ -3840,6 +4172,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c21,21",
                 matrix: 'C',
                 i: 21,
                 j: 21,
@@ -3853,6 +4186,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c22,1",
                 matrix: 'C',
                 i: 22,
                 j: 1,
@@ -3866,6 +4200,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c22,4",
                 matrix: 'C',
                 i: 22,
                 j: 4,
@@ -3879,6 +4214,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c22,7",
                 matrix: 'C',
                 i: 22,
                 j: 7,
@@ -3892,6 +4228,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c22,19",
                 matrix: 'C',
                 i: 22,
                 j: 19,
@@ -3905,6 +4242,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c22,20",
                 matrix: 'C',
                 i: 22,
                 j: 20,
@@ -3918,6 +4256,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c22,22",
                 matrix: 'C',
                 i: 22,
                 j: 22,
@@ -3931,6 +4270,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c22,23",
                 matrix: 'C',
                 i: 22,
                 j: 23,
@@ -3944,6 +4284,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c23,10",
                 matrix: 'C',
                 i: 23,
                 j: 10,
@@ -3957,6 +4298,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c23,13",
                 matrix: 'C',
                 i: 23,
                 j: 13,
@@ -3970,6 +4312,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c23,16",
                 matrix: 'C',
                 i: 23,
                 j: 16,
@@ -3983,6 +4326,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c23,19",
                 matrix: 'C',
                 i: 23,
                 j: 19,
@@ -3996,6 +4340,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c23,20",
                 matrix: 'C',
                 i: 23,
                 j: 20,
@@ -4009,6 +4354,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c23,22",
                 matrix: 'C',
                 i: 23,
                 j: 22,
@@ -4022,6 +4368,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "c23,23",
                 matrix: 'C',
                 i: 23,
                 j: 23,
@@ -4035,6 +4382,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "k11",
                 matrix: 'K',
                 i: 1,
                 j: 1,
@@ -4048,6 +4396,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "k12",
                 matrix: 'K',
                 i: 1,
                 j: 2,
@@ -4061,6 +4410,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "k14",
                 matrix: 'K',
                 i: 1,
                 j: 4,
@@ -4074,6 +4424,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "k15",
                 matrix: 'K',
                 i: 1,
                 j: 5,
@@ -4087,6 +4438,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "k17",
                 matrix: 'K',
                 i: 1,
                 j: 7,
@@ -4100,6 +4452,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "k18",
                 matrix: 'K',
                 i: 1,
                 j: 8,
@@ -4113,6 +4466,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "k19",
                 matrix: 'K',
                 i: 1,
                 j: 9,
@@ -4126,6 +4480,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "k21",
                 matrix: 'K',
                 i: 2,
                 j: 1,
@@ -4137,6 +4492,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k22",
                 matrix: 'K',
                 i: 2,
                 j: 2,
@@ -4150,6 +4506,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "k24",
                 matrix: 'K',
                 i: 2,
                 j: 4,
@@ -4161,6 +4518,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k25",
                 matrix: 'K',
                 i: 2,
                 j: 5,
@@ -4174,6 +4532,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "k27",
                 matrix: 'K',
                 i: 2,
                 j: 7,
@@ -4185,6 +4544,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k28",
                 matrix: 'K',
                 i: 2,
                 j: 8,
@@ -4196,6 +4556,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k29",
                 matrix: 'K',
                 i: 2,
                 j: 9,
@@ -4207,6 +4568,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k31",
                 matrix: 'K',
                 i: 3,
                 j: 1,
@@ -4218,6 +4580,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k33",
                 matrix: 'K',
                 i: 3,
                 j: 3,
@@ -4229,6 +4592,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k37",
                 matrix: 'K',
                 i: 3,
                 j: 7,
@@ -4240,6 +4604,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k38",
                 matrix: 'K',
                 i: 3,
                 j: 8,
@@ -4251,6 +4616,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k41",
                 matrix: 'K',
                 i: 4,
                 j: 1,
@@ -4262,6 +4628,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k42",
                 matrix: 'K',
                 i: 4,
                 j: 2,
@@ -4273,6 +4640,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k44",
                 matrix: 'K',
                 i: 4,
                 j: 4,
@@ -4286,6 +4654,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k45",
                 matrix: 'K',
                 i: 4,
                 j: 5,
@@ -4297,6 +4666,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k47",
                 matrix: 'K',
                 i: 4,
                 j: 7,
@@ -4308,6 +4678,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k48",
                 matrix: 'K',
                 i: 4,
                 j: 8,
@@ -4321,6 +4692,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k49",
                 matrix: 'K',
                 i: 4,
                 j: 9,
@@ -4332,6 +4704,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k51",
                 matrix: 'K',
                 i: 5,
                 j: 1,
@@ -4345,6 +4718,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "k52",
                 matrix: 'K',
                 i: 5,
                 j: 2,
@@ -4358,6 +4732,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "k54",
                 matrix: 'K',
                 i: 5,
                 j: 4,
@@ -4369,6 +4744,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k55",
                 matrix: 'K',
                 i: 5,
                 j: 5,
@@ -4380,6 +4756,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k57",
                 matrix: 'K',
                 i: 5,
                 j: 7,
@@ -4391,6 +4768,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k58",
                 matrix: 'K',
                 i: 5,
                 j: 8,
@@ -4402,6 +4780,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k59",
                 matrix: 'K',
                 i: 5,
                 j: 9,
@@ -4413,6 +4792,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k64",
                 matrix: 'K',
                 i: 6,
                 j: 4,
@@ -4424,6 +4804,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k66",
                 matrix: 'K',
                 i: 6,
                 j: 6,
@@ -4435,6 +4816,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k67",
                 matrix: 'K',
                 i: 6,
                 j: 7,
@@ -4446,6 +4828,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k68",
                 matrix: 'K',
                 i: 6,
                 j: 8,
@@ -4457,6 +4840,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k71",
                 matrix: 'K',
                 i: 7,
                 j: 1,
@@ -4468,6 +4852,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k74",
                 matrix: 'K',
                 i: 7,
                 j: 4,
@@ -4479,6 +4864,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k77",
                 matrix: 'K',
                 i: 7,
                 j: 7,
@@ -4490,6 +4876,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k7,19",
                 matrix: 'K',
                 i: 7,
                 j: 19,
@@ -4501,6 +4888,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k7,20",
                 matrix: 'K',
                 i: 7,
                 j: 20,
@@ -4512,6 +4900,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k7,22",
                 matrix: 'K',
                 i: 7,
                 j: 22,
@@ -4525,6 +4914,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "k81",
                 matrix: 'K',
                 i: 8,
                 j: 1,
@@ -4536,6 +4926,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k82",
                 matrix: 'K',
                 i: 8,
                 j: 2,
@@ -4547,6 +4938,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k84",
                 matrix: 'K',
                 i: 8,
                 j: 4,
@@ -4558,6 +4950,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k85",
                 matrix: 'K',
                 i: 8,
                 j: 5,
@@ -4569,6 +4962,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k88",
                 matrix: 'K',
                 i: 8,
                 j: 8,
@@ -4580,6 +4974,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k89",
                 matrix: 'K',
                 i: 8,
                 j: 9,
@@ -4591,6 +4986,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k8,20",
                 matrix: 'K',
                 i: 8,
                 j: 20,
@@ -4602,6 +4998,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k8,21",
                 matrix: 'K',
                 i: 8,
                 j: 21,
@@ -4613,6 +5010,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k92",
                 matrix: 'K',
                 i: 9,
                 j: 2,
@@ -4624,6 +5022,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k95",
                 matrix: 'K',
                 i: 9,
                 j: 5,
@@ -4635,6 +5034,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k98",
                 matrix: 'K',
                 i: 9,
                 j: 8,
@@ -4646,6 +5046,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k99",
                 matrix: 'K',
                 i: 9,
                 j: 9,
@@ -4657,6 +5058,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k9,20",
                 matrix: 'K',
                 i: 9,
                 j: 20,
@@ -4668,6 +5070,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k9,21",
                 matrix: 'K',
                 i: 9,
                 j: 21,
@@ -4679,6 +5082,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k10,10",
                 matrix: 'K',
                 i: 10,
                 j: 10,
@@ -4692,6 +5096,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k10,11",
                 matrix: 'K',
                 i: 10,
                 j: 11,
@@ -4703,6 +5108,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k10,13",
                 matrix: 'K',
                 i: 10,
                 j: 13,
@@ -4714,6 +5120,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k10,14",
                 matrix: 'K',
                 i: 10,
                 j: 14,
@@ -4725,6 +5132,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k10,16",
                 matrix: 'K',
                 i: 10,
                 j: 16,
@@ -4736,6 +5144,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k10,17",
                 matrix: 'K',
                 i: 10,
                 j: 17,
@@ -4749,6 +5158,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k10,18",
                 matrix: 'K',
                 i: 10,
                 j: 18,
@@ -4760,6 +5170,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k11,10",
                 matrix: 'K',
                 i: 11,
                 j: 10,
@@ -4771,6 +5182,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k11,11",
                 matrix: 'K',
                 i: 11,
                 j: 11,
@@ -4782,6 +5194,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k11,13",
                 matrix: 'K',
                 i: 11,
                 j: 13,
@@ -4795,6 +5208,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "k11,14",
                 matrix: 'K',
                 i: 11,
                 j: 14,
@@ -4806,6 +5220,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k11,16",
                 matrix: 'K',
                 i: 11,
                 j: 16,
@@ -4817,6 +5232,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k11,17",
                 matrix: 'K',
                 i: 11,
                 j: 17,
@@ -4828,6 +5244,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k11,18",
                 matrix: 'K',
                 i: 11,
                 j: 18,
@@ -4839,6 +5256,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k12,10",
                 matrix: 'K',
                 i: 12,
                 j: 10,
@@ -4850,6 +5268,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k12,12",
                 matrix: 'K',
                 i: 12,
                 j: 12,
@@ -4861,6 +5280,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k12,16",
                 matrix: 'K',
                 i: 12,
                 j: 16,
@@ -4872,6 +5292,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k12,17",
                 matrix: 'K',
                 i: 12,
                 j: 17,
@@ -4883,6 +5304,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k13,10",
                 matrix: 'K',
                 i: 13,
                 j: 10,
@@ -4896,6 +5318,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "k13,11",
                 matrix: 'K',
                 i: 13,
                 j: 11,
@@ -4909,6 +5332,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "k13,13",
                 matrix: 'K',
                 i: 13,
                 j: 13,
@@ -4922,6 +5346,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "k13,14",
                 matrix: 'K',
                 i: 13,
                 j: 14,
@@ -4933,6 +5358,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k13,16",
                 matrix: 'K',
                 i: 13,
                 j: 16,
@@ -4944,6 +5370,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k13,17",
                 matrix: 'K',
                 i: 13,
                 j: 17,
@@ -4957,6 +5384,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k13,18",
                 matrix: 'K',
                 i: 13,
                 j: 18,
@@ -4968,6 +5396,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k14,10",
                 matrix: 'K',
                 i: 14,
                 j: 10,
@@ -4979,6 +5408,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k14,11",
                 matrix: 'K',
                 i: 14,
                 j: 11,
@@ -4990,6 +5420,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k14,13",
                 matrix: 'K',
                 i: 14,
                 j: 13,
@@ -5001,6 +5432,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k14,14",
                 matrix: 'K',
                 i: 14,
                 j: 14,
@@ -5012,6 +5444,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k14,16",
                 matrix: 'K',
                 i: 14,
                 j: 16,
@@ -5023,6 +5456,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k14,17",
                 matrix: 'K',
                 i: 14,
                 j: 17,
@@ -5034,6 +5468,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k14,18",
                 matrix: 'K',
                 i: 14,
                 j: 18,
@@ -5045,6 +5480,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k15,13",
                 matrix: 'K',
                 i: 15,
                 j: 13,
@@ -5056,6 +5492,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k15,15",
                 matrix: 'K',
                 i: 15,
                 j: 15,
@@ -5067,6 +5504,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k15,16",
                 matrix: 'K',
                 i: 15,
                 j: 16,
@@ -5078,6 +5516,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k15,17",
                 matrix: 'K',
                 i: 15,
                 j: 17,
@@ -5089,6 +5528,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k16,10",
                 matrix: 'K',
                 i: 16,
                 j: 10,
@@ -5100,6 +5540,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k16,13",
                 matrix: 'K',
                 i: 16,
                 j: 13,
@@ -5111,6 +5552,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k16,16",
                 matrix: 'K',
                 i: 16,
                 j: 16,
@@ -5122,6 +5564,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k16,19",
                 matrix: 'K',
                 i: 16,
                 j: 19,
@@ -5133,6 +5576,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k16,20",
                 matrix: 'K',
                 i: 16,
                 j: 20,
@@ -5144,6 +5588,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k16,23",
                 matrix: 'K',
                 i: 16,
                 j: 23,
@@ -5157,6 +5602,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "k17,10",
                 matrix: 'K',
                 i: 17,
                 j: 10,
@@ -5168,6 +5614,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k17,11",
                 matrix: 'K',
                 i: 17,
                 j: 11,
@@ -5179,6 +5626,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k17,13",
                 matrix: 'K',
                 i: 17,
                 j: 13,
@@ -5190,6 +5638,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k17,14",
                 matrix: 'K',
                 i: 17,
                 j: 14,
@@ -5201,6 +5650,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k17,17",
                 matrix: 'K',
                 i: 17,
                 j: 17,
@@ -5212,6 +5662,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k17,18",
                 matrix: 'K',
                 i: 17,
                 j: 18,
@@ -5223,6 +5674,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k17,20",
                 matrix: 'K',
                 i: 17,
                 j: 20,
@@ -5234,6 +5686,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k17,21",
                 matrix: 'K',
                 i: 17,
                 j: 21,
@@ -5245,6 +5698,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k18,11",
                 matrix: 'K',
                 i: 18,
                 j: 11,
@@ -5256,6 +5710,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k18,14",
                 matrix: 'K',
                 i: 18,
                 j: 14,
@@ -5267,6 +5722,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k18,17",
                 matrix: 'K',
                 i: 18,
                 j: 17,
@@ -5278,6 +5734,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k18,18",
                 matrix: 'K',
                 i: 18,
                 j: 18,
@@ -5289,6 +5746,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k18,20",
                 matrix: 'K',
                 i: 18,
                 j: 20,
@@ -5300,6 +5758,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k18,21",
                 matrix: 'K',
                 i: 18,
                 j: 21,
@@ -5311,6 +5770,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k19,7",
                 matrix: 'K',
                 i: 19,
                 j: 7,
@@ -5322,6 +5782,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k19,16",
                 matrix: 'K',
                 i: 19,
                 j: 16,
@@ -5333,6 +5794,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k19,19",
                 matrix: 'K',
                 i: 19,
                 j: 19,
@@ -5344,6 +5806,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k19,22",
                 matrix: 'K',
                 i: 19,
                 j: 22,
@@ -5355,6 +5818,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k19,23",
                 matrix: 'K',
                 i: 19,
                 j: 23,
@@ -5366,6 +5830,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k20,7",
                 matrix: 'K',
                 i: 20,
                 j: 7,
@@ -5377,6 +5842,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k20,8",
                 matrix: 'K',
                 i: 20,
                 j: 8,
@@ -5388,6 +5854,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k20,9",
                 matrix: 'K',
                 i: 20,
                 j: 9,
@@ -5399,6 +5866,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k20,16",
                 matrix: 'K',
                 i: 20,
                 j: 16,
@@ -5410,6 +5878,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k20,17",
                 matrix: 'K',
                 i: 20,
                 j: 17,
@@ -5421,6 +5890,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k20,18",
                 matrix: 'K',
                 i: 20,
                 j: 18,
@@ -5432,6 +5902,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k20,20",
                 matrix: 'K',
                 i: 20,
                 j: 20,
@@ -5443,6 +5914,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k20,22",
                 matrix: 'K',
                 i: 20,
                 j: 22,
@@ -5454,6 +5926,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k20,23",
                 matrix: 'K',
                 i: 20,
                 j: 23,
@@ -5465,6 +5938,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k21,7",
                 matrix: 'K',
                 i: 21,
                 j: 7,
@@ -5478,6 +5952,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "k21,8",
                 matrix: 'K',
                 i: 21,
                 j: 8,
@@ -5489,6 +5964,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k21,9",
                 matrix: 'K',
                 i: 21,
                 j: 9,
@@ -5500,6 +5976,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k21,16",
                 matrix: 'K',
                 i: 21,
                 j: 16,
@@ -5513,6 +5990,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "k21,17",
                 matrix: 'K',
                 i: 21,
                 j: 17,
@@ -5524,6 +6002,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k21,18",
                 matrix: 'K',
                 i: 21,
                 j: 18,
@@ -5535,6 +6014,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k21,19",
                 matrix: 'K',
                 i: 21,
                 j: 19,
@@ -5548,6 +6028,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "k21,21",
                 matrix: 'K',
                 i: 21,
                 j: 21,
@@ -5559,6 +6040,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k21,22",
                 matrix: 'K',
                 i: 21,
                 j: 22,
@@ -5572,6 +6054,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "k21,23",
                 matrix: 'K',
                 i: 21,
                 j: 23,
@@ -5585,6 +6068,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "k22,1",
                 matrix: 'K',
                 i: 22,
                 j: 1,
@@ -5596,6 +6080,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k22,4",
                 matrix: 'K',
                 i: 22,
                 j: 4,
@@ -5607,6 +6092,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k22,7",
                 matrix: 'K',
                 i: 22,
                 j: 7,
@@ -5618,6 +6104,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k22,19",
                 matrix: 'K',
                 i: 22,
                 j: 19,
@@ -5629,6 +6116,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k22,20",
                 matrix: 'K',
                 i: 22,
                 j: 20,
@@ -5642,6 +6130,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "k22,22",
                 matrix: 'K',
                 i: 22,
                 j: 22,
@@ -5655,6 +6144,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k22,23",
                 matrix: 'K',
                 i: 22,
                 j: 23,
@@ -5666,6 +6156,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k23,10",
                 matrix: 'K',
                 i: 23,
                 j: 10,
@@ -5677,6 +6168,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k23,13",
                 matrix: 'K',
                 i: 23,
                 j: 13,
@@ -5688,6 +6180,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k23,16",
                 matrix: 'K',
                 i: 23,
                 j: 16,
@@ -5699,6 +6192,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k23,19",
                 matrix: 'K',
                 i: 23,
                 j: 19,
@@ -5710,6 +6204,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k23,20",
                 matrix: 'K',
                 i: 23,
                 j: 20,
@@ -5723,6 +6218,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 ),
             },
             crate::audit::Element {
+                name: "k23,22",
                 matrix: 'K',
                 i: 23,
                 j: 22,
@@ -5734,6 +6230,7 @@ pub static AUDITS: &[crate::audit::Audit] = &[
                 justification: None,
             },
             crate::audit::Element {
+                name: "k23,23",
                 matrix: 'K',
                 i: 23,
                 j: 23,

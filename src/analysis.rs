@@ -338,11 +338,17 @@ fn is_unstable(s: (f64, f64), scale: f64) -> bool {
     !is_neutral(s, scale) && s.0 > 1e-9 * s.0.hypot(s.1)
 }
 
-/// The unstable eigenvalues (each of a pair counted).
-fn unstable_eigenvalues(model: &Model, values: &Values, v: f64) -> Result<Vec<(f64, f64)>, Error> {
+/// The eigenvalues at speed `v` and their scale.
+fn spectrum(model: &Model, values: &Values, v: f64) -> Result<(Vec<(f64, f64)>, f64), Error> {
     let mx = matrices(model, values, v);
     let ev = eigen::eigenvalues(mx.n, &mx.m, &mx.c, &mx.k).map_err(|e| eigen_error(model, v, e))?;
     let scale = spectrum_scale(&ev);
+    Ok((ev, scale))
+}
+
+/// The unstable eigenvalues (each of a pair counted).
+fn unstable_eigenvalues(model: &Model, values: &Values, v: f64) -> Result<Vec<(f64, f64)>, Error> {
+    let (ev, scale) = spectrum(model, values, v)?;
     Ok(ev.into_iter().filter(|s| is_unstable(*s, scale)).collect())
 }
 
@@ -360,9 +366,7 @@ struct Sample {
 }
 
 fn sample(model: &Model, values: &Values, v: f64) -> Result<Sample, Error> {
-    let mx = matrices(model, values, v);
-    let ev = eigen::eigenvalues(mx.n, &mx.m, &mx.c, &mx.k).map_err(|e| eigen_error(model, v, e))?;
-    let scale = spectrum_scale(&ev);
+    let (ev, scale) = spectrum(model, values, v)?;
     let unstable = ev.iter().filter(|s| is_unstable(**s, scale)).count();
     let ev = ev
         .into_iter()
@@ -594,6 +598,8 @@ pub fn stability_with(
             found.extend(plain.into_iter().map(|(x, y, d)| (x, y, d, None)));
         }
         Method::Hopf => {
+            // The same range limit as the plain method, whose step a halved
+            // stretch may reach.
             scan_steps(SCAN_STEP_MPH, lo_fps, hi_fps)?;
             let steps = scan_steps(HOPF_SCAN_STEP_MPH, lo_fps, hi_fps)?;
             let mut pts = Vec::with_capacity(steps + 1);

@@ -31,6 +31,8 @@ pub struct Audit {
 /// One element of M, C or K, in either the derivation or the table.
 #[derive(Debug)]
 pub struct Element {
+    /// The report's name, e.g. `m11` or `k19,16`.
+    pub name: &'static str,
     pub matrix: char,
     /// 1-based row and column, as the report numbers them.
     pub i: usize,
@@ -65,17 +67,6 @@ mod generated {
 /// Every audit, in transcription-file order.
 pub fn audits() -> &'static [Audit] {
     generated::AUDITS
-}
-
-impl Element {
-    pub fn name(&self) -> String {
-        let m = self.matrix.to_ascii_lowercase();
-        if self.i > 9 || self.j > 9 {
-            format!("{m}{},{}", self.i, self.j)
-        } else {
-            format!("{m}{}{}", self.i, self.j)
-        }
-    }
 }
 
 impl Audit {
@@ -127,7 +118,7 @@ pub fn to_json(audits: &[&Audit]) -> Value {
                 "coordinate_sign": a.coordinate_sign,
                 "lost": a.lost,
                 "counts": counts,
-                "unexplained": a.unexplained().map(Element::name).collect::<Vec<_>>(),
+                "unexplained": a.unexplained().map(|e| e.name).collect::<Vec<_>>(),
                 "stale_known": a.stale,
                 "elements": a.elements.iter().map(|e| json!({
                     "matrix": e.matrix.to_string(),
@@ -189,7 +180,7 @@ pub fn to_text(audits: &[&Audit], detail: bool) -> String {
             none(&scaled),
             none(&flipped)
         );
-        let unexplained: Vec<String> = a.unexplained().map(Element::name).collect();
+        let unexplained: Vec<String> = a.unexplained().map(|e| e.name.to_string()).collect();
         let odd = a.elements.len() - a.count("match");
         let _ = writeln!(
             o,
@@ -202,7 +193,7 @@ pub fn to_text(audits: &[&Audit], detail: bool) -> String {
         }
         if detail {
             for e in a.elements.iter().filter(|e| e.status != "match") {
-                let _ = writeln!(o, "\n  {} [{}]", e.name(), e.status);
+                let _ = writeln!(o, "\n  {} [{}]", e.name, e.status);
                 let _ = writeln!(o, "    derived: {}", e.derived);
                 if let Some(x) = e.appendix {
                     let _ = writeln!(o, "    Table {}: {x}", a.table);

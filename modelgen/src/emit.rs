@@ -555,6 +555,7 @@ pub fn audit_module(audits: &[AuditSource]) -> String {
                         Literal::usize_unsuffixed(e.row + 1),
                         Literal::usize_unsuffixed(e.col + 1),
                     );
+                    let element = str_lit(&element_name(e.matrix, e.row, e.col));
                     let status = str_lit(e.status.as_str());
                     let derived = str_lit(&text(&e.derived));
                     let appendix = opt(e.appendix.as_ref().map(text));
@@ -567,7 +568,7 @@ pub fn audit_module(audits: &[AuditSource]) -> String {
                     let why = opt(e.justification.clone());
                     quote! {
                         crate::audit::Element {
-                            matrix: #matrix, i: #i, j: #j, status: #status,
+                            name: #element, matrix: #matrix, i: #i, j: #j, status: #status,
                             derived: #derived, appendix: #appendix, difference: #difference,
                             note: #note, justification: #why,
                         }

@@ -49,7 +49,7 @@ fn every_element_matches_or_is_a_justified_known_discrepancy() {
         ]
     );
     for a in audits {
-        let unexplained: Vec<String> = a.unexplained().map(audit::Element::name).collect();
+        let unexplained: Vec<String> = a.unexplained().map(|e| e.name.to_string()).collect();
         assert!(
             unexplained.is_empty(),
             "{} against Table {}: not matching and not a known discrepancy: {unexplained:?}",
@@ -64,12 +64,7 @@ fn every_element_matches_or_is_a_justified_known_discrepancy() {
         );
         for e in a.elements {
             if let Some(j) = e.justification {
-                assert!(
-                    !j.starts_with("UNEXPLAINED"),
-                    "{} {}: {j}",
-                    a.model,
-                    e.name()
-                );
+                assert!(!j.starts_with("UNEXPLAINED"), "{} {}: {j}", a.model, e.name);
             }
         }
     }
@@ -101,7 +96,7 @@ fn half_car_reproduces_table_b1_but_seven_justified_elements() {
         .elements
         .iter()
         .filter(|e| e.status != "match")
-        .map(|e| (e.name(), e.status))
+        .map(|e| (e.name.to_string(), e.status))
         .collect();
     let expected = [
         ("m66", "missing in source"),
@@ -288,12 +283,12 @@ fn a_unit_slip_is_flagged() {
 #[test]
 fn report_row_21_is_row_21_minus_b0_times_row_19() {
     use modelgen::expr::{Expr, Rational};
+    let (_, table, _) = transcriptions()
+        .into_iter()
+        .find(|t| t.1.name == "C.1")
+        .expect("Table C.1");
     let dir = crate::root().join("models");
-    let (model, derived) = modelgen::derive_file(&dir, "vehicle_23dof.model").expect("derives");
-    let symbols: Vec<&str> = model.params.iter().map(|p| p.name.as_str()).collect();
-    let file = "appendix/table_c1.txt";
-    let text = std::fs::read_to_string(crate::root().join(file)).expect("transcription");
-    let table = appendix::parse(file, &text, &symbols).expect("parses");
+    let (_, derived) = modelgen::derive_file(&dir, "vehicle_23dof.model").expect("derives");
     let d = &derived[0];
     let b0 = Expr::symbol("b0");
     let (row19, row21) = (18, 20);

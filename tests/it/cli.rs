@@ -1,19 +1,7 @@
 //! The command line as a user runs it: JSON shapes, and bad input that exits
 //! non-zero with one line naming the offending value and no other output.
 
-use std::process::Command;
-
-fn run(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_railstab"))
-        .args(args)
-        .output()
-        .expect("run railstab");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
-}
+use crate::run;
 
 fn json(args: &[&str]) -> serde_json::Value {
     let (code, out, err) = run(args);

@@ -5,7 +5,6 @@
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 use std::sync::OnceLock;
 
 use railstab::analysis;
@@ -16,17 +15,7 @@ use railstab::reproduce::{WHEELSET, WHEELSET_SET, WHEELSET_SPEEDS_MPH};
 use railstab::speed::mph_to_fps;
 use railstab::track::{self, Candidate};
 
-fn run(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_railstab"))
-        .args(args)
-        .output()
-        .expect("run railstab");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
-}
+use crate::run;
 
 /// Equal but for the last bit: serde_json's default float parser may read a
 /// printed f64 one ulp off (the CSV side is read exactly by Rust's parser).
