@@ -1966,6 +1966,225 @@ pub const SETS: &[crate::model::ParamSet] = &[
         ],
     },
     crate::model::ParamSet {
+        name: "tofc_uniform",
+        base: Some("flat_loaded_new"),
+        source: "Figure 5.10, p. 141: TOFC car uniformly loaded (Table 5.1's loaded flat car)",
+        values: &[
+            crate::model::SetValue {
+                value: 76.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 53.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 448.5,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.46,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 1.375,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 29000000.0,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2260000.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 1617000.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 15740.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 170.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 1748000.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 55000.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 24.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 77.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 36.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.8,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 3.25,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 32.174,
+                source: "standard gravity (not printed in the report)",
+            },
+            crate::model::SetValue {
+                value: 38000000.0,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 111600.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 12645.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 265800.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 7587.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 4610000.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 45189.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 50.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 13898.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
+            },
+            crate::model::SetValue {
+                value: 6358.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 4240000.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 312200.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 7.36,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.665,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 16.52,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 33.04,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 100000000000.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 10020000.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 5033000.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 36365.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+        ],
+    },
+    crate::model::ParamSet {
         name: "tofc_top_loaded",
         base: Some("flat_loaded_new"),
         source: "Figure 5.10, p. 141: TOFC car loaded in the top half only",
@@ -2145,6 +2364,225 @@ pub const SETS: &[crate::model::ParamSet] = &[
             crate::model::SetValue {
                 value: 9.27,
                 source: "Figure 5.10, p. 141: TOFC car loaded in the top half only",
+            },
+            crate::model::SetValue {
+                value: 0.665,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 16.52,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 33.04,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 100000000000.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 10020000.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 5033000.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 36365.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+        ],
+    },
+    crate::model::ParamSet {
+        name: "cofc_uniform",
+        base: Some("flat_loaded_new"),
+        source: "Figure 5.10, p. 141: COFC car uniformly loaded (roll inertia printed; centroid height reconstructed, see blocks/table_5_1.inc)",
+        values: &[
+            crate::model::SetValue {
+                value: 76.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 53.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 448.5,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.46,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 1.375,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 29000000.0,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2260000.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 0.05,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 1617000.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 15740.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 170.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 1748000.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 55000.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 24.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 77.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 36.1,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 178.6,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 2.8,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 3.25,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 32.174,
+                source: "standard gravity (not printed in the report)",
+            },
+            crate::model::SetValue {
+                value: 38000000.0,
+                source: "Table 5.1, pp. 124-126 (with Table 4.1)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 111600.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 12645.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 265800.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 7587.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 4610000.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 45189.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 50.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 13898.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 4.1, pp. 83-84",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "not printed in Table 4.1: no interconnection",
+            },
+            crate::model::SetValue {
+                value: 6358.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 4240000.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 239000.0,
+                source: "Figure 5.10, p. 141: COFC car uniformly loaded (roll inertia printed; centroid height reconstructed, see blocks/table_5_1.inc)",
+            },
+            crate::model::SetValue {
+                value: 0.0,
+                source: "Table 5.1, pp. 124-126: ACF 70 ton 89 ft TOFC flat car, loaded, new wheels",
+            },
+            crate::model::SetValue {
+                value: 4.28,
+                source: "Figure 5.10, p. 141: COFC car uniformly loaded (roll inertia printed; centroid height reconstructed, see blocks/table_5_1.inc)",
             },
             crate::model::SetValue {
                 value: 0.665,

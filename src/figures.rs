@@ -1,5 +1,5 @@
 //! The report's figure set for `railstab reproduce --figures DIR`: Figures 3.3-3.9,
-//! 4.10, 5.4 and 5.9, Chapter 3's and Table 4.2's mode shapes, each as SVG, PNG and CSV, and an index.html
+//! 4.10, 5.4, 5.9 and 5.10, Chapter 3's and Table 4.2's mode shapes, each as SVG, PNG and CSV, and an index.html
 //! that shows each figure with the report's numbers (the `reproduce` cases that
 //! cite it) beside it. Which model, set and values reproduce which figure is
 //! `reproduce`'s knowledge (its constants); this module only draws them.
@@ -16,9 +16,10 @@ use crate::plot::{Mark, Series};
 use crate::reproduce::{
     self, CAR_BODY_STIFFNESS_RATIOS, CarBodyFigure, FIGURE_3_5_RATIOS, FIGURE_3_5_SPEEDS_MPH,
     FIGURE_3_7_CONICITIES, FIGURE_3_8_YAW_RATIOS, FIGURE_3_9_CREEP, FIGURE_3_9_CREEP_RATIOS,
-    FIGURE_5_4, FIGURE_5_9, FIGURE_5_MODES, INTERCONNECTED_K_XL, INTERCONNECTED_MAX_MPH,
-    INTERCONNECTED_SET, RIGID_WHEELSET, SPIN_COORDINATE, TABLE_4_2, TRUCK_MAX_MPH, TRUCK_MODEL,
-    VEHICLE_MAX_MPH, WHEELSET, WHEELSET_SET, WHEELSET_SPEEDS_MPH,
+    FIGURE_5_4, FIGURE_5_9, FIGURE_5_10, FIGURE_5_10_HEIGHTS_FT, FIGURE_5_MODES,
+    INTERCONNECTED_K_XL, INTERCONNECTED_MAX_MPH, INTERCONNECTED_SET, RIGID_WHEELSET,
+    SPIN_COORDINATE, TABLE_4_2, TRUCK_MAX_MPH, TRUCK_MODEL, VEHICLE_MAX_MPH, WHEELSET,
+    WHEELSET_SET, WHEELSET_SPEEDS_MPH,
 };
 use crate::speed::{fps_to_mph, mph_to_fps};
 use crate::sweep::{self, Family, Vary};
@@ -317,37 +318,7 @@ fn car_body_figure(
         "Figure {number}: critical speed of the complete vehicle against {what} ({model_name})"
     );
     let x_label = format!("{what}, ratio to nominal ({}; 0.01 = 1 %)", vary.label());
-    // The report plots the critical speed: each point's crossings up to the first
-    // to unstable are drawn (the CSV keeps every crossing), without shading.
-    let critical: Vec<(String, sweep::BoundaryCurve)> = curves
-        .iter()
-        .map(|(name, c)| {
-            let points = c
-                .points
-                .iter()
-                .map(|(x, abs, st)| {
-                    let mut st = st.clone();
-                    if st.unstable_at_lo > 0 {
-                        st.crossings.clear();
-                    } else if let Some(k) = st
-                        .crossings
-                        .iter()
-                        .position(|c| c.direction == analysis::Direction::Unstable)
-                    {
-                        st.crossings = vec![st.crossings[k].clone()];
-                    }
-                    (*x, *abs, st)
-                })
-                .collect();
-            (
-                name.clone(),
-                sweep::BoundaryCurve {
-                    family_value: c.family_value,
-                    points,
-                },
-            )
-        })
-        .collect();
+    let critical = critical_only(&curves);
     let mut fig = figure::boundary_figure(
         &title,
         &format!(
@@ -381,6 +352,134 @@ fn car_body_figure(
             }
         ),
         references: vec![format!("Figure {number}")],
+    })
+}
+
+/// The report plots the critical speed: each point keeps its crossings up to the
+/// first to unstable (the CSV keeps every crossing), for a figure drawn without
+/// shading.
+fn critical_only(curves: &[(String, sweep::BoundaryCurve)]) -> Vec<(String, sweep::BoundaryCurve)> {
+    curves
+        .iter()
+        .map(|(name, c)| {
+            let points = c
+                .points
+                .iter()
+                .map(|(x, abs, st)| {
+                    let mut st = st.clone();
+                    if st.unstable_at_lo > 0 {
+                        st.crossings.clear();
+                    } else if let Some(k) = st
+                        .crossings
+                        .iter()
+                        .position(|c| c.direction == analysis::Direction::Unstable)
+                    {
+                        st.crossings = vec![st.crossings[k].clone()];
+                    }
+                    (*x, *abs, st)
+                })
+                .collect();
+            (
+                name.clone(),
+                sweep::BoundaryCurve {
+                    family_value: c.family_value,
+                    points,
+                },
+            )
+        })
+        .collect()
+}
+
+/// Points along Figure 5.10's centroid-height axis.
+pub const CENTROID_POINTS: usize = 17;
+
+/// Figure 5.10: the heavy flat car's critical speed against the car body's
+/// centroid height above the hinge, one curve for each of the four printed roll
+/// inertias, with the four loadings marked where they sit.
+fn fig_5_10(dir: &Path) -> Result<Written, Error> {
+    let id = "fig_5_10";
+    let m = model::find("vehicle_23dof")?;
+    let (lo, hi) = FIGURE_5_10_HEIGHTS_FT;
+    let vary = Vary {
+        name: "h_cg".into(),
+        ratio: false,
+        lo,
+        hi,
+        log: false,
+    };
+    let xs = vary.points(CENTROID_POINTS);
+    let range = (mph_to_fps(1.0), mph_to_fps(VEHICLE_MAX_MPH));
+    let sets: Vec<params::Values> = FIGURE_5_10
+        .iter()
+        .map(|(set, _)| params::resolve(m, Some(set), &[]))
+        .collect::<Result<_, _>>()?;
+    let i_c3 = m.parameter_index("i_c3").expect("vehicle_23dof has i_c3");
+    let h_cg = m.parameter_index("h_cg").expect("vehicle_23dof has h_cg");
+    let family = Family {
+        name: "i_c3".into(),
+        ratio: false,
+        values: sets.iter().map(|v| v.values[i_c3]).collect(),
+    };
+    // The loadings differ from tofc_uniform only in i_c3 and h_cg, so the family's
+    // curves through it hold each loading at its own height.
+    let base = &sets[0];
+    let curves: Vec<(String, sweep::BoundaryCurve)> =
+        sweep::boundary(m, base, &vary, &xs, Some(&family), range, id)?
+            .into_iter()
+            .zip(FIGURE_5_10)
+            .map(|(c, (set, label))| (format!("I_C3 of {label} ({set})"), c))
+            .collect();
+    let mut marks = Vec::new();
+    let mut about = Vec::new();
+    for (k, ((set, label), v)) in FIGURE_5_10.iter().zip(&sets).enumerate() {
+        let st = analysis::stability(m, v, range.0, range.1)?;
+        if let Some(c) = st.critical() {
+            let mph = fps_to_mph(c.speed_fps);
+            marks.push(Series {
+                name: Some(format!("{label}: {:.2} ft, {mph:.1} mph", v.values[h_cg])),
+                points: vec![(v.values[h_cg], mph)],
+                mark: Mark::Points,
+                color: k,
+            });
+            about.push(format!(
+                "{label} ({set}, h_CG {:.2} ft): {mph:.2} mph",
+                v.values[h_cg]
+            ));
+        }
+    }
+    let title = "Figure 5.10: critical speed of the heavy flat car against the car body's centroid height above the hinge (vehicle_23dof)".to_string();
+    let mut fig = figure::boundary_figure(
+        &title,
+        &format!(
+            "One curve for each printed roll inertia; the four loadings marked. Critical speed over 1..{VEHICLE_MAX_MPH} mph; every crossing is in the CSV. The uniform COFC car's centroid height is reconstructed (blocks/table_5_1.inc)."
+        ),
+        &format!(
+            "car body centroid height above the hinge, h_CG − h ({}; h = 0 for the flat car)",
+            vary.label()
+        ),
+        false,
+        &critical_only(&curves),
+        marks,
+    );
+    for chart in &mut fig.charts {
+        chart.bands.clear();
+    }
+    let unit = m.parameters[h_cg].unit;
+    let files = figure::write_figure(
+        dir,
+        id,
+        &fig,
+        &figure::boundary_csv(&vary.label(), unit, &curves),
+    )?;
+    Ok(Written {
+        id: id.into(),
+        title,
+        files,
+        about: format!(
+            "{CENTROID_POINTS} heights from {lo} to {hi} ft for each roll inertia, each a full crossing search over 1..{VEHICLE_MAX_MPH} mph. Marked: {}.",
+            about.join("; ")
+        ),
+        references: vec!["Figure 5.10".into()],
     })
 }
 
@@ -758,6 +857,7 @@ pub fn write_all(dir: &Path) -> Result<String, Error> {
         fig_4_10(dir)?,
         car_body_figure(dir, FIGURE_5_4)?,
         car_body_figure(dir, FIGURE_5_9)?,
+        fig_5_10(dir)?,
     ];
     written.extend(chapter3_modes(dir)?);
     written.extend(table_4_2(dir)?);

@@ -163,6 +163,19 @@ pub const FIGURE_5_9: CarBodyFigure = (
     ],
     None,
 );
+/// Figure 5.10: the heavy flat car's four loadings (set, label), in the text's
+/// order (p. 140): TOFC uniform, TOFC top-loaded, COFC uniform, COFC bottom-loaded.
+pub const FIGURE_5_10: [(&str, &str); 4] = [
+    ("tofc_uniform", "TOFC uniformly loaded"),
+    ("tofc_top_loaded", "TOFC loaded in the top half only"),
+    ("cofc_uniform", "COFC uniformly loaded"),
+    ("cofc_bottom_loaded", "COFC loaded in the bottom half only"),
+];
+/// Figure 5.10's axis, centroid height above the hinge (ft), and the COFC
+/// car's reconstructed centroid height when the TOFC car's load width is taken
+/// instead (blocks/table_5_1.inc): the reconstruction's other end.
+pub const FIGURE_5_10_HEIGHTS_FT: (f64, f64) = (2.0, 10.0);
+pub const COFC_UNIFORM_H_CG_TOFC_WIDTH_FT: f64 = 4.49;
 /// Their axis: 1 % to 1000 % of nominal stiffness.
 pub const CAR_BODY_STIFFNESS_RATIOS: (f64, f64) = (0.01, 10.0);
 
@@ -1150,11 +1163,8 @@ pub fn chapter5() -> Result<Vec<Case>, Error> {
     ));
 
     // Figure 5.10: the centroid height of the heavy flat car's load.
-    let (uni, top) = (
-        v("vehicle_23dof", "flat_loaded_new", &[])?,
-        v("vehicle_23dof", "tofc_top_loaded", &[])?,
-    );
-    let bottom = v("vehicle_23dof", "cofc_bottom_loaded", &[])?;
+    let [uni, top, cofc, bottom] = FIGURE_5_10.map(|(set, _)| v("vehicle_23dof", set, &[]));
+    let (uni, top, cofc, bottom) = (uni?, top?, cofc?, bottom?);
     cases.push(relative_case(
         "5.figure-5.10-tofc",
         "Figure 5.10, p. 141",
@@ -1163,8 +1173,35 @@ pub fn chapter5() -> Result<Vec<Case>, Error> {
         "about 2 % higher",
         2.0,
         (uni, top),
-        vec![Hypothesis { name: "bottom-loaded COFC car (centroid 2.43 ft)".into(), result: format!("{bottom:.2} mph") }],
-        "The report's other pair (uniform COFC 3.5 % below bottom-loaded COFC) needs the uniform COFC car's centroid height, which this copy does not show.",
+        vec![],
+        "Agrees, but not for the report's reason: our uniformly loaded TOFC car's critical mode is the in-phase one (trucks and half bodies in phase, car lateral as large as truck lateral), where the report's is the out-of-phase mode for all four loadings (p. 140). See the COFC case.",
+    ));
+    let cofc_wide = v(
+        "vehicle_23dof",
+        "cofc_uniform",
+        &set_overrides(&[("h_cg", COFC_UNIFORM_H_CG_TOFC_WIDTH_FT)]),
+    )?;
+    let cofc_rigid = v("vehicle_23dof", "cofc_uniform", &rigid_axle)?;
+    let bottom_rigid = v("vehicle_23dof", "cofc_bottom_loaded", &rigid_axle)?;
+    cases.push(relative_case(
+        "5.figure-5.10-cofc",
+        "Figure 5.10, p. 141",
+        "uniformly loaded COFC car against the bottom-loaded one (centroid 4.28, reconstructed, against 2.43 ft)".into(),
+        -3.5,
+        "about 3.5 % lower",
+        2.0,
+        (cofc, bottom),
+        vec![
+            Hypothesis {
+                name: format!("uniform COFC centroid {COFC_UNIFORM_H_CG_TOFC_WIDTH_FT} ft (the TOFC load's width)"),
+                result: format!("{:+.1} % ({cofc_wide:.2} mph)", 100.0 * (cofc_wide / bottom - 1.0)),
+            },
+            Hypothesis {
+                name: "rigid axles".into(),
+                result: format!("{:+.1} % ({cofc_rigid:.2} against {bottom_rigid:.2} mph)", 100.0 * (cofc_rigid / bottom_rigid - 1.0)),
+            },
+        ],
+        "Opposite in sign. The uniform COFC car's centroid height is reconstructed from the printed loadings (blocks/table_5_1.inc); either end of the reconstruction gives the same sign. The report's four loadings lie close together, falling slightly with centroid height, all with the out-of-phase mode (trucks 180° apart; out-of-phase half-body roll only about 10 % larger or smaller from one loading to the next, p. 140). Ours rise from the bottom-loaded car's 66 mph (the out-of-phase mode, near the rigid 9 DOF car's 71) to the uniform cars' 78-83 mph, where the in-phase mode is critical: between 2.43 and 4.28 ft the out-of-phase mode's half-body roll grows threefold (0.04-0.05 to 0.11 of truck lateral) and its onset moves from 66 to 92 mph. At constant roll inertia the trend is the same (2.43 ft: 64.0 mph, 5 ft: 74.1, 7.36 ft: 82.6). So in our model the out-of-phase mode depends strongly on how much the half bodies roll; in the report it hardly does. The heavy hopper at 1 % stiffness, whose out-of-phase mode stops going unstable once the half bodies roll freely, shows the same kind of difference. Where that comes from is not found; the car body's damping rows are lost from this copy.",
     ));
 
     // Heavy against light cars (p. 137).
@@ -1195,17 +1232,29 @@ pub fn chapter5() -> Result<Vec<Case>, Error> {
         } else {
             Verdict::NotReproduced
         },
-        hypotheses: vec![Hypothesis {
-            name: "rigid axles, hopper".into(),
-            result: format!(
-                "{:+.1} %",
-                100.0
-                    * (v("vehicle_23dof", "hopper_loaded_new", &rigid_axle)?
-                        / v("vehicle_23dof", "hopper_empty_new", &rigid_axle)?
-                        - 1.0)
-            ),
-        }],
-        note: "The loaded hopper gains about 52 %; the report's 75 % is its largest gain over all its cases, some of which (Figure 5.10's loadings) railstab does not yet run.".into(),
+        hypotheses: vec![
+            Hypothesis {
+                name: "rigid axles, hopper".into(),
+                result: format!(
+                    "{:+.1} %",
+                    100.0
+                        * (v("vehicle_23dof", "hopper_loaded_new", &rigid_axle)?
+                            / v("vehicle_23dof", "hopper_empty_new", &rigid_axle)?
+                            - 1.0)
+                ),
+            },
+            Hypothesis {
+                name: "rigid 9 DOF hopper (vehicle_9dof)".into(),
+                result: format!(
+                    "{:+.1} %",
+                    100.0
+                        * (v("vehicle_9dof", "hopper_loaded_new", &[])?
+                            / v("vehicle_9dof", "hopper_empty_new", &[])?
+                            - 1.0)
+                ),
+            },
+        ],
+        note: "The report cites Figures 5.4 and 5.7, the hopper car's curves. It puts both flexible hoppers about 2 % below their rigid cars at nominal stiffness (p. 128), so its nominal heavy-to-light ratio is its rigid cars' ratio; ours for the rigid 9 DOF hopper is the second hypothesis, 13 points short of 75 %. Over the rest of Figure 5.4's range ours depends on the heavy hopper at 1 % stiffness, which is not reproduced (+170 % there).".into(),
     });
     Ok(cases)
 }

@@ -146,11 +146,35 @@ set flat_loaded_new : table_5_1_common "Table 5.1, pp. 124-126: ACF 70 ton 89 ft
 # 2.39 × 10^n slug·ft², the exponent lost; 10^5, since the uniformly loaded TOFC
 # car is Table 5.1's loaded flat car, 3.122e5). Centroid heights: the text gives
 # the range 2.43 to 9.27 ft above the hinge; the top-loaded TOFC car takes the
-# highest and the bottom-loaded COFC car the lowest. The uniformly loaded COFC
-# car's height is not legible in this copy, so it has no set.
+# highest and the bottom-loaded COFC car the lowest.
+#
+# The uniformly loaded COFC car's centroid height is not legible in this copy; it
+# is reconstructed from the text's description of the loadings (p. 140: the same
+# load in every case, "load density for cases 2 and 4 ... twice that for cases 1
+# and 3"). Model: the loaded car is the empty car (flat_empty_new: 1718 slug,
+# centroid 0 ft, roll inertia 1.17e5 slug·ft²) plus a load of 6358 − 1718 = 4640
+# slug, a uniform box of height H and width w whose base is at height b; the
+# uniform case fills the box, the bottom-loaded case its lower half at twice the
+# density. The COFC car's three printed numbers (bottom-loaded 2.43 ft and
+# 1.80e5, uniform 2.39e5) fix b, H and w: b = 0.80 ft, H = 10.14 ft, w = 10.07 ft
+# (about the deck's width), and the uniform car's centroid is then 2.43 + μH/4 =
+# 4.28 ft (μ = 4640/6358). Test `chapter5::cofc_uniform_centroid_follows_from_the_
+# printed_loadings` solves this again from the sets. The same model fitted to the
+# TOFC car (7.36 ft, 9.27 ft, 3.12e5) gives w = 8.09 ft (a highway trailer's
+# width) and predicts the top-loaded inertia 3.55e5 against the printed 3.68e5
+# (−3.5 %); taking the TOFC width for the COFC car instead gives 4.49 ft. So the
+# reconstruction stands to about ±0.2 ft.
+set tofc_uniform : flat_loaded_new "Figure 5.10, p. 141: TOFC car uniformly loaded (Table 5.1's loaded flat car)" {
+}
+
 set tofc_top_loaded : flat_loaded_new "Figure 5.10, p. 141: TOFC car loaded in the top half only" {
   i_c3      = 3.68e5    slug*ft^2
   h_cg      = 9.27      ft
+}
+
+set cofc_uniform : flat_loaded_new "Figure 5.10, p. 141: COFC car uniformly loaded (roll inertia printed; centroid height reconstructed, see blocks/table_5_1.inc)" {
+  i_c3      = 2.39e5    slug*ft^2
+  h_cg      = 4.28      ft
 }
 
 set cofc_bottom_loaded : flat_loaded_new "Figure 5.10, p. 141: COFC car loaded in the bottom half only" {

@@ -81,6 +81,7 @@ fn reproduce_figures_writes_the_set_and_an_index() {
         "fig_3_7",
         "fig_3_8",
         "fig_4_10",
+        "fig_5_10",
         "ch3_hunting_mode",
         "ch3_spin_mode_0_088",
         "table_4_2_rbt",
@@ -543,6 +544,40 @@ fn figures_5_4_and_5_9_hold_the_vehicle_crossings() {
                 .collect();
             assert!(!theirs.is_empty(), "{file} {set}");
             assert_eq!(ours, theirs, "{file} {set} at {ratio}");
+        }
+    }
+}
+
+/// Figure 5.10's CSV holds, for each printed roll inertia at a height on its axis,
+/// the crossings `stability` gives for that loading moved to that height.
+#[test]
+fn figure_5_10_holds_the_crossings_of_each_loading() {
+    use railstab::reproduce::{FIGURE_5_10, VEHICLE_MAX_MPH};
+    let rows = csv(&std::fs::read_to_string(figures().join("fig_5_10.csv")).expect("csv"));
+    let m = model::find("vehicle_23dof").expect("model");
+    for (set, label) in FIGURE_5_10 {
+        for h in ["3", "6.5"] {
+            let ours: Vec<f64> = rows
+                .iter()
+                .filter(|r| r["curve"].contains(label) && r["h_cg"] == h)
+                .filter(|r| !r["speed_mph"].is_empty())
+                .map(|r| r["speed_mph"].parse().expect("speed"))
+                .collect();
+            let v = params::resolve(
+                m,
+                Some(set),
+                &[Override::Set("h_cg".into(), h.parse().expect("height"))],
+            )
+            .expect("values");
+            let st = analysis::stability(m, &v, mph_to_fps(1.0), mph_to_fps(VEHICLE_MAX_MPH))
+                .expect("stability");
+            let theirs: Vec<f64> = st
+                .crossings
+                .iter()
+                .map(|c| railstab::speed::fps_to_mph(c.speed_fps))
+                .collect();
+            assert!(!theirs.is_empty(), "{set} at {h} ft");
+            assert_eq!(ours, theirs, "{set} at {h} ft");
         }
     }
 }
