@@ -1,5 +1,5 @@
 //! The report's figure set for `railstab reproduce --figures DIR`: Figures 3.3-3.9,
-//! 4.10, 5.4, 5.9 and 5.10, Chapter 3's and Table 4.2's mode shapes, each as SVG, PNG and CSV, and an index.html
+//! 4.10, 5.4, 5.7, 5.9 and 5.10, Chapter 3's and Table 4.2's mode shapes, each as SVG, PNG and CSV, and an index.html
 //! that shows each figure with the report's numbers (the `reproduce` cases that
 //! cite it) beside it. Which model, set and values reproduce which figure is
 //! `reproduce`'s knowledge (its constants); this module only draws them.
@@ -16,7 +16,7 @@ use crate::plot::{Mark, Series};
 use crate::reproduce::{
     self, CAR_BODY_STIFFNESS_RATIOS, CarBodyFigure, FIGURE_3_5_RATIOS, FIGURE_3_5_SPEEDS_MPH,
     FIGURE_3_7_CONICITIES, FIGURE_3_8_YAW_RATIOS, FIGURE_3_9_CREEP, FIGURE_3_9_CREEP_RATIOS,
-    FIGURE_5_4, FIGURE_5_9, FIGURE_5_10, FIGURE_5_10_HEIGHTS_FT, FIGURE_5_MODES,
+    FIGURE_5_4, FIGURE_5_7, FIGURE_5_9, FIGURE_5_10, FIGURE_5_10_HEIGHTS_FT, FIGURE_5_MODES,
     INTERCONNECTED_K_XL, INTERCONNECTED_MAX_MPH, INTERCONNECTED_SET, RIGID_WHEELSET,
     SPIN_COORDINATE, TABLE_4_2, TRUCK_MAX_MPH, TRUCK_MODEL, VEHICLE_MAX_MPH, WHEELSET,
     WHEELSET_SET, WHEELSET_SPEEDS_MPH,
@@ -263,10 +263,10 @@ fn kax_family(
     })
 }
 
-/// Points along the car-body stiffness axis of Figures 5.4 and 5.9.
+/// Points along the car-body stiffness axis of Figures 5.4, 5.7 and 5.9.
 pub const CAR_BODY_POINTS: usize = 25;
 
-/// Figures 5.4 and 5.9: every crossing speed of the complete vehicle against car
+/// Figures 5.4, 5.7 and 5.9: every crossing speed of the complete vehicle against car
 /// body stiffness (as a percentage of nominal), one curve per loading, with the
 /// rigid car's critical speed dashed beside them where the figure has it.
 fn car_body_figure(
@@ -856,6 +856,7 @@ pub fn write_all(dir: &Path) -> Result<String, Error> {
         )?,
         fig_4_10(dir)?,
         car_body_figure(dir, FIGURE_5_4)?,
+        car_body_figure(dir, FIGURE_5_7)?,
         car_body_figure(dir, FIGURE_5_9)?,
         fig_5_10(dir)?,
     ];

@@ -134,7 +134,7 @@ pub const FIGURE_5_MODES: [(&str, &str, &str); 8] = [
     ("5.8", "vehicle_9dof", "hopper_loaded_heumann"),
 ];
 
-/// Figures 5.4 and 5.9: (figure, model, stiffnesses varied together as ratios to
+/// Figures 5.4, 5.7 and 5.9: (figure, model, stiffnesses varied together as ratios to
 /// nominal, the sets with their labels, the rigid-car model drawn beside them).
 pub type CarBodyFigure = (
     &'static str,
@@ -150,6 +150,16 @@ pub const FIGURE_5_4: CarBodyFigure = (
     [
         ("hopper_empty_new", "light hopper car"),
         ("hopper_loaded_new", "heavy hopper car"),
+    ],
+    Some("vehicle_9dof"),
+);
+pub const FIGURE_5_7: CarBodyFigure = (
+    "5.7",
+    "vehicle_23dof",
+    "k_flex+k_tor",
+    [
+        ("hopper_empty_heumann", "light hopper car, Heumann wheels"),
+        ("hopper_loaded_heumann", "heavy hopper car, Heumann wheels"),
     ],
     Some("vehicle_9dof"),
 );

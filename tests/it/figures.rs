@@ -51,20 +51,34 @@ fn files(dir: &Path) -> BTreeMap<String, Vec<u8>> {
         .collect()
 }
 
+/// One CSV record's fields: commas inside double quotes belong to the field, and
+/// `""` inside quotes is one quote (how the figure writers quote a curve's name).
+fn fields(line: &str) -> Vec<String> {
+    let (mut out, mut cur, mut quoted) = (Vec::new(), String::new(), false);
+    let mut chars = line.chars().peekable();
+    while let Some(c) = chars.next() {
+        match c {
+            '"' if quoted && chars.peek() == Some(&'"') => {
+                cur.push('"');
+                chars.next();
+            }
+            '"' => quoted = !quoted,
+            ',' if !quoted => out.push(std::mem::take(&mut cur)),
+            c => cur.push(c),
+        }
+    }
+    out.push(cur);
+    out
+}
+
 fn csv(text: &str) -> Vec<BTreeMap<String, String>> {
     let mut lines = text.lines();
-    let head: Vec<String> = lines
-        .next()
-        .expect("header")
-        .split(',')
-        .map(String::from)
-        .collect();
+    let head = fields(lines.next().expect("header"));
     lines
         .map(|l| {
-            head.iter()
-                .cloned()
-                .zip(l.split(',').map(String::from))
-                .collect()
+            let f = fields(l);
+            assert_eq!(f.len(), head.len(), "a record of {} fields: {l}", f.len());
+            head.iter().cloned().zip(f).collect()
         })
         .collect()
 }
@@ -81,6 +95,9 @@ fn reproduce_figures_writes_the_set_and_an_index() {
         "fig_3_7",
         "fig_3_8",
         "fig_4_10",
+        "fig_5_4",
+        "fig_5_7",
+        "fig_5_9",
         "fig_5_10",
         "ch3_hunting_mode",
         "ch3_spin_mode_0_088",
@@ -500,16 +517,17 @@ fn files_are_written_atomically() {
     assert!(err.contains("l.svg"), "{err}");
 }
 
-/// Figure 5.9's CSV (torsional stiffness of the flat cars) holds, at nominal
-/// stiffness, the crossings `stability` gives for each loading; Figure 5.4 varies
-/// bending and torsion together (`k_flex+k_tor*=`), so its 1 % point is the
-/// `reproduce` case's 1 % car body.
+/// Figure 5.9's CSV (torsional stiffness of the flat cars) and Figure 5.7's
+/// (Heumann wheels) hold, at nominal stiffness, the crossings `stability` gives for
+/// each loading; Figure 5.4 varies bending and torsion together
+/// (`k_flex+k_tor*=`), so its 1 % point is the `reproduce` case's 1 % car body.
 #[test]
-fn figures_5_4_and_5_9_hold_the_vehicle_crossings() {
-    use railstab::reproduce::{FIGURE_5_4, FIGURE_5_9, VEHICLE_MAX_MPH};
+fn figures_5_4_5_7_and_5_9_hold_the_vehicle_crossings() {
+    use railstab::reproduce::{FIGURE_5_4, FIGURE_5_7, FIGURE_5_9, VEHICLE_MAX_MPH};
     for ((_, model_name, names, sets, _), file, ratio) in [
         (FIGURE_5_9, "fig_5_9.csv", "1"),
         (FIGURE_5_4, "fig_5_4.csv", "0.01"),
+        (FIGURE_5_7, "fig_5_7.csv", "1"),
     ] {
         let text = std::fs::read_to_string(figures().join(file)).expect("csv");
         let rows = csv(&text);
