@@ -1,5 +1,5 @@
 //! The report's figure set for `railstab reproduce --figures DIR`: Figures 3.3-3.9,
-//! 4.10, 5.4, 5.7, 5.9 and 5.10, Chapter 3's and Table 4.2's mode shapes, each as SVG, PNG and CSV, and an index.html
+//! 4.4, 4.5, 4.7-4.10, 5.4, 5.7, 5.9 and 5.10, Chapter 3's and Table 4.2's mode shapes, each as SVG, PNG and CSV, and an index.html
 //! that shows each figure with the report's numbers (the `reproduce` cases that
 //! cite it) beside it. Which model, set and values reproduce which figure is
 //! `reproduce`'s knowledge (its constants); this module only draws them.
@@ -14,12 +14,12 @@ use crate::model;
 use crate::params::{self, Override};
 use crate::plot::{Mark, Series};
 use crate::reproduce::{
-    self, CAR_BODY_STIFFNESS_RATIOS, CarBodyFigure, FIGURE_3_5_RATIOS, FIGURE_3_5_SPEEDS_MPH,
-    FIGURE_3_7_CONICITIES, FIGURE_3_8_YAW_RATIOS, FIGURE_3_9_CREEP, FIGURE_3_9_CREEP_RATIOS,
-    FIGURE_5_4, FIGURE_5_7, FIGURE_5_9, FIGURE_5_10, FIGURE_5_10_HEIGHTS_FT, FIGURE_5_MODES,
-    INTERCONNECTED_K_XL, INTERCONNECTED_MAX_MPH, INTERCONNECTED_SET, RIGID_WHEELSET,
-    SPIN_COORDINATE, TABLE_4_2, TRUCK_MAX_MPH, TRUCK_MODEL, VEHICLE_MAX_MPH, WHEELSET,
-    WHEELSET_SET, WHEELSET_SPEEDS_MPH,
+    self, FIGURE_3_5_RATIOS, FIGURE_3_5_SPEEDS_MPH, FIGURE_3_7_CONICITIES, FIGURE_3_8_YAW_RATIOS,
+    FIGURE_3_9_CREEP, FIGURE_3_9_CREEP_RATIOS, FIGURE_4_4, FIGURE_4_5, FIGURE_4_7, FIGURE_4_8,
+    FIGURE_4_9, FIGURE_5_4, FIGURE_5_7, FIGURE_5_9, FIGURE_5_10, FIGURE_5_10_HEIGHTS_FT,
+    FIGURE_5_MODES, INTERCONNECTED_K_XL, INTERCONNECTED_MAX_MPH, INTERCONNECTED_SET,
+    RIGID_WHEELSET, SPIN_COORDINATE, StudyFigure, TABLE_4_2, TRUCK_MAX_MPH, TRUCK_MODEL,
+    VEHICLE_MAX_MPH, WHEELSET, WHEELSET_SET, WHEELSET_SPEEDS_MPH,
 };
 use crate::speed::{fps_to_mph, mph_to_fps};
 use crate::sweep::{self, Family, Vary};
@@ -263,70 +263,71 @@ fn kax_family(
     })
 }
 
-/// Points along the car-body stiffness axis of Figures 5.4, 5.7 and 5.9.
-pub const CAR_BODY_POINTS: usize = 25;
+/// Points per decade along a parameter study's axis.
+pub const STUDY_POINTS_PER_DECADE: usize = 8;
 
-/// Figures 5.4, 5.7 and 5.9: every crossing speed of the complete vehicle against car
-/// body stiffness (as a percentage of nominal), one curve per loading, with the
-/// rigid car's critical speed dashed beside them where the figure has it.
-fn car_body_figure(
-    dir: &Path,
-    (number, model_name, names, sets, rigid): CarBodyFigure,
-) -> Result<Written, Error> {
-    let id = format!("fig_{}", number.replace('.', "_"));
-    let m = model::find(model_name)?;
-    let (lo_r, hi_r) = CAR_BODY_STIFFNESS_RATIOS;
+/// A parameter study (Figures 4.4-4.9, 5.4, 5.7, 5.9): every crossing speed against
+/// the parameters varied, one curve per set, with the reference model's critical
+/// speed dashed beside them where the figure has one.
+fn study_figure(dir: &Path, f: &StudyFigure) -> Result<Written, Error> {
+    let id = format!("fig_{}", f.number.replace('.', "_"));
+    let m = model::find(f.model)?;
     let vary = Vary {
-        name: names.into(),
+        name: f.vary.into(),
         ratio: true,
-        lo: lo_r,
-        hi: hi_r,
+        lo: f.ratios.0,
+        hi: f.ratios.1,
         log: true,
     };
-    let xs = vary.points(CAR_BODY_POINTS);
-    let range = (mph_to_fps(1.0), mph_to_fps(VEHICLE_MAX_MPH));
+    let decades = (f.ratios.1 / f.ratios.0).log10().round() as usize;
+    let n = STUDY_POINTS_PER_DECADE * decades + 1;
+    let xs = vary.points(n);
+    let hi_mph = if f.model == TRUCK_MODEL {
+        TRUCK_MAX_MPH
+    } else {
+        VEHICLE_MAX_MPH
+    };
+    let range = (mph_to_fps(1.0), mph_to_fps(hi_mph));
+    let base: Vec<Override> = f
+        .base
+        .iter()
+        .map(|(name, r)| Override::Scale((*name).into(), *r))
+        .collect();
     let mut curves = Vec::new();
     let mut extra = Vec::new();
     let mut about = Vec::new();
-    for (i, (set, label)) in sets.iter().enumerate() {
-        let v = params::resolve(m, Some(set), &[])?;
+    for (i, (set, label)) in f.sets.iter().enumerate() {
+        let v = params::resolve(m, Some(set), &base)?;
         let c = sweep::boundary(m, &v, &vary, &xs, None, range, &id)?.remove(0);
         curves.push((format!("{label} ({set})"), c));
-        if let Some(rm) = rigid {
+        if let Some(rm) = f.reference {
             let r = model::find(rm)?;
-            let rv = params::resolve(r, Some(set), &[])?;
+            let rv = params::resolve(r, Some(set), &base)?;
             if let Some(c) = analysis::stability(r, &rv, range.0, range.1)?.critical() {
                 let mph = fps_to_mph(c.speed_fps);
                 extra.push(Series {
-                    name: Some(format!("{label}, rigid car body ({rm}): {mph:.1} mph")),
+                    name: Some(format!("{label}: {rm}, {mph:.1} mph")),
                     points: vec![(vary.lo, mph), (vary.hi, mph)],
                     mark: Mark::Dashed,
                     color: 6 + i,
                 });
-                about.push(format!(
-                    "{label} with a rigid car body ({rm}): {mph:.2} mph"
-                ));
+                about.push(format!("{label}, {rm}: {mph:.2} mph"));
             }
         }
     }
-    let what = if names.contains('+') {
-        "car body stiffness (bending and torsion together)"
-    } else {
-        "car body torsional stiffness"
-    };
     let title = format!(
-        "Figure {number}: critical speed of the complete vehicle against {what} ({model_name})"
+        "Figure {}: critical speed against {} ({})",
+        f.number, f.what, f.model
     );
-    let x_label = format!("{what}, ratio to nominal ({}; 0.01 = 1 %)", vary.label());
-    let critical = critical_only(&curves);
+    let x_label = format!("{}, ratio to the set's value ({})", f.what, vary.label());
     let mut fig = figure::boundary_figure(
         &title,
         &format!(
-            "Critical speed (the lowest speed at which an eigenvalue's real part turns positive), 1..{VEHICLE_MAX_MPH} mph; every crossing is in the CSV."
+            "Critical speed (the lowest speed at which an eigenvalue's real part turns positive), 1..{hi_mph} mph; every crossing is in the CSV."
         ),
         &x_label,
         true,
-        &critical,
+        &critical_only(&curves),
         extra,
     );
     for chart in &mut fig.charts {
@@ -339,19 +340,27 @@ fn car_body_figure(
         &fig,
         &figure::boundary_csv(&vary.label(), unit, &curves),
     )?;
+    let base_text = if f.base.is_empty() {
+        String::new()
+    } else {
+        let b: Vec<String> = f.base.iter().map(|(n, r)| format!("{n} × {r}")).collect();
+        format!(" Every curve with {}.", b.join(", "))
+    };
     Ok(Written {
         id: id.clone(),
         title,
         files,
         about: format!(
-            "{CAR_BODY_POINTS} ratios from 1 % to 1000 % of nominal (logarithmic), each a full crossing search over 1..{VEHICLE_MAX_MPH} mph.{}",
+            "{n} ratios from {} to {} (logarithmic), each a full crossing search over 1..{hi_mph} mph.{base_text}{}",
+            f.ratios.0,
+            f.ratios.1,
             if about.is_empty() {
                 String::new()
             } else {
                 format!(" Dashed: {}.", about.join("; "))
             }
         ),
-        references: vec![format!("Figure {number}")],
+        references: vec![format!("Figure {}", f.number)],
     })
 }
 
@@ -854,10 +863,15 @@ pub fn write_all(dir: &Path) -> Result<String, Error> {
             },
             vec!["Figure 3.9".into()],
         )?,
+        study_figure(dir, &FIGURE_4_4)?,
+        study_figure(dir, &FIGURE_4_5)?,
+        study_figure(dir, &FIGURE_4_7)?,
+        study_figure(dir, &FIGURE_4_8)?,
+        study_figure(dir, &FIGURE_4_9)?,
         fig_4_10(dir)?,
-        car_body_figure(dir, FIGURE_5_4)?,
-        car_body_figure(dir, FIGURE_5_7)?,
-        car_body_figure(dir, FIGURE_5_9)?,
+        study_figure(dir, &FIGURE_5_4)?,
+        study_figure(dir, &FIGURE_5_7)?,
+        study_figure(dir, &FIGURE_5_9)?,
         fig_5_10(dir)?,
     ];
     written.extend(chapter3_modes(dir)?);

@@ -134,45 +134,127 @@ pub const FIGURE_5_MODES: [(&str, &str, &str); 8] = [
     ("5.8", "vehicle_9dof", "hopper_loaded_heumann"),
 ];
 
-/// Figures 5.4, 5.7 and 5.9: (figure, model, stiffnesses varied together as ratios to
-/// nominal, the sets with their labels, the rigid-car model drawn beside them).
-pub type CarBodyFigure = (
-    &'static str,
-    &'static str,
-    &'static str,
-    [(&'static str, &'static str); 2],
-    Option<&'static str>,
-);
-pub const FIGURE_5_4: CarBodyFigure = (
-    "5.4",
-    "vehicle_23dof",
-    "k_flex+k_tor",
-    [
+/// A parameter study the report plots: the critical speed against parameters
+/// varied together as ratios to a set's values (logarithmic axis), one curve per
+/// set, with a reference model's critical speed dashed beside each where the
+/// figure has one.
+pub struct StudyFigure {
+    pub number: &'static str,
+    pub model: &'static str,
+    /// The parameters varied together, `NAME+NAME` (as `--vary`).
+    pub vary: &'static str,
+    /// The axis, as ratios to the set's values.
+    pub ratios: (f64, f64),
+    /// Changes every curve shares before the axis is applied (scale factors).
+    pub base: &'static [(&'static str, f64)],
+    /// (set, label) of each curve.
+    pub sets: &'static [(&'static str, &'static str)],
+    /// The model drawn dashed beside the curves (the figure's reference).
+    pub reference: Option<&'static str>,
+    /// The axis in words.
+    pub what: &'static str,
+}
+
+/// Figure 4.4 (p. 85): the primary suspension, lateral and longitudinal together
+/// (k_XP/k_ZP constant), nominal warp, from 0.1 to 100 × nominal; the 5 DOF
+/// ball-joint truck dashed.
+pub const FIGURE_4_4: StudyFigure = StudyFigure {
+    number: "4.4",
+    model: "half_car_11dof",
+    vary: "k_xp+k_zp",
+    ratios: (0.1, 100.0),
+    base: &[],
+    sets: &[("mft", "11 DOF model, nominal warp stiffness")],
+    reference: Some("ball_joint_5dof"),
+    what: "primary suspension stiffness, lateral and longitudinal together",
+};
+/// Figure 4.5 (p. 87): the plain bearing truck's lateral primary damping, k_XP = 0,
+/// stiff longitudinal primary; D_XP from 450 to 4.5e5 lb·s/ft.
+pub const FIGURE_4_5: StudyFigure = StudyFigure {
+    number: "4.5",
+    model: "half_car_11dof",
+    vary: "d_xp",
+    ratios: (0.01, 10.0),
+    base: &[],
+    sets: &[("pbt", "plain bearing truck (k_XP = 0, k_ZP 100 × nominal)")],
+    reference: None,
+    what: "lateral primary damping D_XP",
+};
+/// Figure 4.7 (p. 92): the plain bearing truck's warp stiffness.
+pub const FIGURE_4_7: StudyFigure = StudyFigure {
+    number: "4.7",
+    model: "half_car_11dof",
+    vary: "k_theta_w",
+    ratios: (0.1, 10.0),
+    base: &[],
+    sets: &[("pbt", "plain bearing truck")],
+    reference: None,
+    what: "warp stiffness k_θW",
+};
+/// Figure 4.8 (p. 93): the lateral primary stiffness alone, with a stiff
+/// longitudinal primary (k_ZP 100 × nominal) and nominal warp.
+pub const FIGURE_4_8: StudyFigure = StudyFigure {
+    number: "4.8",
+    model: "half_car_11dof",
+    vary: "k_xp",
+    ratios: (1e-4, 100.0),
+    base: &[("k_zp", 100.0)],
+    sets: &[("mft", "k_ZP 100 × nominal, nominal warp")],
+    reference: None,
+    what: "lateral primary stiffness k_XP",
+};
+/// Figure 4.9 (p. 96): the primary suspension with a rigid truck frame (warp
+/// stiffness 1e4 × nominal, the passenger truck's).
+pub const FIGURE_4_9: StudyFigure = StudyFigure {
+    number: "4.9",
+    model: "half_car_11dof",
+    vary: "k_xp+k_zp",
+    ratios: (0.01, 100.0),
+    base: &[],
+    sets: &[("pt", "warp stiffness 1e4 × nominal")],
+    reference: None,
+    what: "primary suspension stiffness, lateral and longitudinal together",
+};
+/// Figures 5.4, 5.7 and 5.9: the car body's stiffness, 1 % to 1000 % of nominal.
+pub const FIGURE_5_4: StudyFigure = StudyFigure {
+    number: "5.4",
+    model: "vehicle_23dof",
+    vary: "k_flex+k_tor",
+    ratios: CAR_BODY_STIFFNESS_RATIOS,
+    base: &[],
+    sets: &[
         ("hopper_empty_new", "light hopper car"),
         ("hopper_loaded_new", "heavy hopper car"),
     ],
-    Some("vehicle_9dof"),
-);
-pub const FIGURE_5_7: CarBodyFigure = (
-    "5.7",
-    "vehicle_23dof",
-    "k_flex+k_tor",
-    [
+    reference: Some("vehicle_9dof"),
+    what: "car body stiffness (bending and torsion together)",
+};
+pub const FIGURE_5_7: StudyFigure = StudyFigure {
+    number: "5.7",
+    model: "vehicle_23dof",
+    vary: "k_flex+k_tor",
+    ratios: CAR_BODY_STIFFNESS_RATIOS,
+    base: &[],
+    sets: &[
         ("hopper_empty_heumann", "light hopper car, Heumann wheels"),
         ("hopper_loaded_heumann", "heavy hopper car, Heumann wheels"),
     ],
-    Some("vehicle_9dof"),
-);
-pub const FIGURE_5_9: CarBodyFigure = (
-    "5.9",
-    "vehicle_23dof",
-    "k_tor",
-    [
+    reference: Some("vehicle_9dof"),
+    what: "car body stiffness (bending and torsion together)",
+};
+pub const FIGURE_5_9: StudyFigure = StudyFigure {
+    number: "5.9",
+    model: "vehicle_23dof",
+    vary: "k_tor",
+    ratios: CAR_BODY_STIFFNESS_RATIOS,
+    base: &[],
+    sets: &[
         ("flat_empty_new", "light flat car"),
         ("flat_loaded_new", "heavy flat car"),
     ],
-    None,
-);
+    reference: None,
+    what: "car body torsional stiffness",
+};
 /// Figure 5.10: the heavy flat car's four loadings (set, label), in the text's
 /// order (p. 140): TOFC uniform, TOFC top-loaded, COFC uniform, COFC bottom-loaded.
 pub const FIGURE_5_10: [(&str, &str); 4] = [
@@ -500,6 +582,262 @@ fn wrap_deg(x: f64) -> f64 {
     y
 }
 
+/// The 11 DOF model's critical speed (mph) with a set and changes: 0 when it is
+/// unstable from the lowest speed, NaN when stable over the range.
+fn truck_critical(set: &str, ov: &[Override]) -> Result<f64, Error> {
+    Ok(match critical_of(TRUCK_MODEL, set, ov, TRUCK_MAX_MPH)? {
+        None => f64::NAN,
+        Some((_, _, None)) => 0.0,
+        Some((v, _, Some(_))) => v,
+    })
+}
+
+/// A study's changes at `ratio` along its axis, with `extra` after them.
+fn study_overrides(f: &StudyFigure, ratio: f64, extra: &[Override]) -> Vec<Override> {
+    let mut ov = scale_overrides(f.base);
+    ov.extend(f.vary.split('+').map(|n| Override::Scale(n.into(), ratio)));
+    ov.extend_from_slice(extra);
+    ov
+}
+
+/// Chapter 4's parameter studies (Figures 4.4-4.9, pp. 82-99): the statements the
+/// text makes about each curve, each against the printed parameters and the
+/// rigid-axle hypothesis.
+fn parameter_studies() -> Result<Vec<Case>, Error> {
+    let mut cases = Vec::new();
+    let rigid_axle = scale_overrides(&[("k_ax", RIGID_AXLE)]);
+    let pct = |a: f64, b: f64| 100.0 * (a / b - 1.0);
+    let at = |f: &StudyFigure, r: f64, extra: &[Override]| {
+        truck_critical(f.sets[0].0, &study_overrides(f, r, extra))
+    };
+    let (rbt, rbt_r) = (
+        truck_critical("rbt", &[])?,
+        truck_critical("rbt", &rigid_axle)?,
+    );
+
+    // Figure 4.4: the primary suspension against the RBT (100 × nominal).
+    let f = &FIGURE_4_4;
+    for (id, ratio, report, tol, text) in [
+        ("4.figure-4.4-tenth", 0.1, -50.0, 5.0, "about 50 % lower"),
+        ("4.figure-4.4-half", 0.5, 15.5, 3.0, "about 15.5 % higher"),
+        ("4.figure-4.4-nominal", 1.0, 8.5, 3.0, "about 8.5 % higher"),
+    ] {
+        let (ours, ours_r) = (at(f, ratio, &[])?, at(f, ratio, &rigid_axle)?);
+        let (d, d_r) = (pct(ours, rbt), pct(ours_r, rbt_r));
+        let mut hypotheses = vec![Hypothesis {
+            name: "rigid axles".into(),
+            result: format!("{d_r:+.1} % ({ours_r:.2} against {rbt_r:.2} mph)"),
+        }];
+        let mut verdict = if (d - report).abs() <= tol {
+            Verdict::Reproduced
+        } else {
+            Verdict::NotReproduced
+        };
+        let note = match id {
+            "4.figure-4.4-nominal" => {
+                // The nominal model is Table 4.2's MFT: its own pair gives the ratio.
+                let table = pct(93.2, 83.2);
+                hypotheses.push(Hypothesis {
+                    name: "Table 4.2's own MFT and RBT (93.2 and 83.2 mph)".into(),
+                    result: format!("{table:+.1} %"),
+                });
+                if verdict == Verdict::NotReproduced
+                    && ((d - table).abs() <= tol || (d_r - table).abs() <= tol)
+                {
+                    verdict = Verdict::Explained;
+                }
+                format!(
+                    "The nominal primary suspension is Table 4.2's MFT, so the report's own Table 4.2 gives its ratio to the RBT: {table:+.1} %, not the text's 8.5 %. Ours matches the table's ratio with either axle; the text's figure does not follow from the report's table."
+                )
+            }
+            "4.figure-4.4-half" => {
+                let grid: Vec<f64> = (0..=12)
+                    .map(|k| 0.4 + 0.1 * f64::from(k) * 2.0 / 3.0)
+                    .collect();
+                let vals: Vec<f64> = grid
+                    .iter()
+                    .map(|&r| at(f, r, &rigid_axle).map(|v| pct(v, rbt_r)))
+                    .collect::<Result<_, _>>()?;
+                let (lo, hi) = vals
+                    .iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                        (a.min(v), b.max(v))
+                    });
+                format!(
+                    "The text also says 40 % to 120 % of nominal gives +5 % to +16 % over the RBT; ours (rigid axles) gives {lo:+.1} % to {hi:+.1} % there. The text's 1/10 × point is reproduced and its nominal point follows Table 4.2's ratio, so between them the text's curve rises sooner than ours: it is 15.5 % above the RBT at 0.5 ×, where ours is level with the RBT. No reading of the parameters was found that moves only this part."
+                )
+            }
+            _ => String::new(),
+        };
+        cases.push(Case {
+            chapter: 4,
+            id,
+            reference: "Figure 4.4, p. 85",
+            quantity: format!("primary suspension at {ratio} × nominal (k_XP/k_ZP constant) against the RBT (100 ×)"),
+            report: text.into(),
+            ours: format!("{d:+.1} % ({ours:.2} against {rbt:.2} mph)"),
+            difference: format!("{:+.1} points", d - report),
+            tolerance: if tol > 3.0 { "±5 points ('about')" } else { "±3 points ('about')" },
+            verdict,
+            hypotheses,
+            note,
+        });
+    }
+
+    // p. 90: the plain bearing truck with the "reasonable" damping 3.3e3 lb·s/ft
+    // reaches a PBT-like critical speed for k_XP/k_XP0 above about 0.2.
+    let (pbt, pbt_r) = (
+        truck_critical("pbt", &[])?,
+        truck_critical("pbt", &rigid_axle)?,
+    );
+    let reach = |target: f64, axles: &[Override]| -> Result<f64, Error> {
+        // Log bisection on k_XP/k_XP0 in [0.01, 10]: where the critical speed first
+        // reaches the target (it rises with k_XP there).
+        let k_xp0 = 2.9e5;
+        let speed = |r: f64| {
+            let mut ov = scale_overrides(&[("k_zp", 100.0)]);
+            ov.extend(set_overrides(&[("d_xp", 3.3e3), ("k_xp", r * k_xp0)]));
+            ov.extend_from_slice(axles);
+            truck_critical("mft", &ov)
+        };
+        let (mut lo, mut hi) = (0.01_f64, 10.0_f64);
+        for _ in 0..30 {
+            let mid = (lo * hi).sqrt();
+            if speed(mid)? >= target {
+                hi = mid
+            } else {
+                lo = mid
+            }
+        }
+        Ok((lo * hi).sqrt())
+    };
+    let (r, r_r) = (reach(pbt, &[])?, reach(pbt_r, &rigid_axle)?);
+    cases.push(Case {
+        chapter: 4,
+        id: "4.pbt-reasonable-damping",
+        reference: "p. 90",
+        quantity: "plain bearing truck with D_XP = 3.3e3 lb·s/ft: the k_XP/k_XP0 above which the critical speed reaches the PBT's".into(),
+        report: "about 0.2".into(),
+        ours: format!("{r:.2} (the PBT's {pbt:.2} mph)"),
+        difference: format!("× {:.2}", r / 0.2),
+        tolerance: "0.13 to 0.3 ('about 0.2', read off a logarithmic axis)",
+        verdict: if (0.13..=0.3).contains(&r) { Verdict::Reproduced } else { Verdict::NotReproduced },
+        hypotheses: vec![Hypothesis { name: "rigid axles".into(), result: format!("{r_r:.2} (the PBT's {pbt_r:.2} mph)") }],
+        note: String::new(),
+    });
+
+    // Figure 4.7: the PBT's warp stiffness; the text puts the maximum at nominal.
+    let f = &FIGURE_4_7;
+    let warp = |r: f64, ax: &[Override]| at(f, r, ax);
+    let (w_half, w_one, w_two) = (warp(0.5, &[])?, warp(1.0, &[])?, warp(2.0, &[])?);
+    let (wr_half, wr_one, wr_two) = (
+        warp(0.5, &rigid_axle)?,
+        warp(1.0, &rigid_axle)?,
+        warp(2.0, &rigid_axle)?,
+    );
+    let falls = |h: f64, o: f64, t: f64| h < o && t < o;
+    cases.push(Case {
+        chapter: 4,
+        id: "4.figure-4.7-pbt-warp",
+        reference: "Figure 4.7, p. 92",
+        quantity: "plain bearing truck: critical speed at 0.5, 1 and 2 × the nominal warp stiffness".into(),
+        report: "highest at nominal; falls rapidly as the warp stiffness is decreased or increased".into(),
+        ours: format!("{w_half:.1}, {w_one:.1} and {w_two:.1} mph"),
+        difference: if falls(w_half, w_one, w_two) { "none".into() } else { "not highest at nominal".into() },
+        tolerance: "both neighbours below the nominal point",
+        verdict: if falls(w_half, w_one, w_two) { Verdict::Reproduced } else { Verdict::NotReproduced },
+        hypotheses: vec![Hypothesis { name: "rigid axles".into(), result: format!("{wr_half:.1}, {wr_one:.1} and {wr_two:.1} mph") }],
+        note: "It falls as the warp stiffness grows (with the printed k_AX the PBT is unstable from the lowest speed at 2 ×), but it rises as the warp stiffness falls, to a maximum near half the nominal value, before it falls. As for Figure 4.4 below nominal, our curve lies at other stiffnesses than the text describes.".into(),
+    });
+
+    // Figure 4.8: the lateral primary stiffness with a stiff longitudinal primary.
+    let f = &FIGURE_4_8;
+    let (thousandth, one, hundred) = (at(f, 1e-3, &[])?, at(f, 1.0, &[])?, at(f, 100.0, &[])?);
+    let grid: Vec<f64> = (0..=24)
+        .map(|k| 10f64.powf(-2.0 + f64::from(k) / 8.0))
+        .collect();
+    let mut peak = (0.0, f64::NEG_INFINITY);
+    for &r in &grid {
+        let v = at(f, r, &[])?;
+        if v > peak.1 {
+            peak = (r, v);
+        }
+    }
+    let ok =
+        thousandth < 10.0 && (0.3..=3.0).contains(&peak.0) && hundred < one && hundred / one > 0.85;
+    cases.push(Case {
+        chapter: 4,
+        id: "4.figure-4.8-lateral-primary",
+        reference: "Figure 4.8, p. 93",
+        quantity: "k_ZP 100 × nominal, nominal warp: critical speed against k_XP/k_XP0".into(),
+        report: "zero below about 1/1000; rises to a maximum at nominal; above it falls slightly toward the RBT's".into(),
+        ours: format!("{thousandth:.1} mph at 1/1000; highest {:.1} mph at {:.2}; {one:.1} at 1, {hundred:.1} at 100 (RBT {rbt:.1})", peak.1, peak.0),
+        difference: if ok { "none".into() } else { "see the values".into() },
+        tolerance: "'zero' below 10 mph on the figure's 0-120 mph axis; maximum within a factor 3 of nominal; 100 × within 15 % below nominal",
+        verdict: if ok { Verdict::Reproduced } else { Verdict::NotReproduced },
+        hypotheses: vec![Hypothesis { name: "rigid axles".into(), result: format!("{:.1} mph at 1/1000, {:.1} at 1, {:.1} at 100", at(f, 1e-3, &rigid_axle)?, at(f, 1.0, &rigid_axle)?, at(f, 100.0, &rigid_axle)?) }],
+        note: "Ours falls toward zero continuously (2 mph at 1/10,000) rather than reaching it.".into(),
+    });
+
+    // Figure 4.9: the primary suspension with a rigid truck frame (the PT's warp).
+    let f = &FIGURE_4_9;
+    let (pt, pt_r) = (at(f, 1.0, &[])?, at(f, 1.0, &rigid_axle)?);
+    let (d, d_r) = (pct(pt, rbt), pct(pt_r, rbt_r));
+    cases.push(Case {
+        chapter: 4,
+        id: "4.figure-4.9-pt-nominal",
+        reference: "Figure 4.9, p. 95",
+        quantity: "rigid truck frame, nominal primary (the PT) against \"the nominal model\"".into(),
+        report: "about 4.5 % higher".into(),
+        ours: format!("{d:+.1} % against the RBT ({pt:.2} against {rbt:.2} mph)"),
+        difference: format!("{:+.1} points", d - 4.5),
+        tolerance: "±2 points ('about')",
+        verdict: if (d - 4.5).abs() <= 2.0 { Verdict::Reproduced } else { Verdict::NotReproduced },
+        hypotheses: vec![Hypothesis { name: "rigid axles".into(), result: format!("{d_r:+.1} %") }],
+        note: "\"The nominal model\" here must be the RBT: Table 4.2's own pair gives 87.0/83.2 = +4.6 %, while against the MFT (93.2) the PT is 6.7 % lower.".into(),
+    });
+    let (stiff, stiff_r) = (at(f, 50.0, &[])?, at(f, 50.0, &rigid_axle)?);
+    cases.push(Case {
+        chapter: 4,
+        id: "4.figure-4.9-stiff-zero",
+        reference: "Figure 4.9, p. 95",
+        quantity: "rigid truck frame, primary 50 × nominal: critical speed".into(),
+        report: "zero".into(),
+        ours: if stiff == 0.0 { "zero (unstable from the lowest speed)".into() } else { format!("{stiff:.2} mph") },
+        difference: if stiff == 0.0 { "none".into() } else { format!("{stiff:+.2} mph") },
+        tolerance: "unstable from the lowest speed",
+        verdict: if stiff == 0.0 { Verdict::Reproduced } else { Verdict::NotReproduced },
+        hypotheses: vec![Hypothesis { name: "rigid axles".into(), result: if stiff_r == 0.0 { "zero".into() } else { format!("{stiff_r:.2} mph") } }],
+        note: "Like the rigid truck of p. 95, this follows from the printed k_AX and not from rigid axles.".into(),
+    });
+    let (soft, soft_r) = (at(f, 0.5, &[])?, at(f, 0.5, &rigid_axle)?);
+    let (mft, mft_r) = (
+        truck_critical("mft", &[])?,
+        truck_critical("mft", &rigid_axle)?,
+    );
+    let mut best = f64::NEG_INFINITY;
+    for k in 0..=16 {
+        best = best.max(at(f, 10f64.powf(-1.0 + f64::from(k) / 16.0), &rigid_axle)?);
+    }
+    cases.push(Case {
+        chapter: 4,
+        id: "4.pt-half-primary",
+        reference: "p. 99",
+        quantity: "the PT with its primary stiffnesses halved against the MFT".into(),
+        report: "about 37 % higher".into(),
+        ours: format!("{:+.1} % ({soft:.2} against {mft:.2} mph)", pct(soft, mft)),
+        difference: format!("{:+.1} points", pct(soft, mft) - 37.0),
+        tolerance: "±5 points ('about')",
+        verdict: if (pct(soft, mft) - 37.0).abs() <= 5.0 { Verdict::Reproduced } else { Verdict::NotReproduced },
+        hypotheses: vec![
+            Hypothesis { name: "rigid axles".into(), result: format!("{:+.1} % ({soft_r:.2} against {mft_r:.2} mph)", pct(soft_r, mft_r)) },
+            Hypothesis { name: "the highest point of the PT's curve, 0.1 to 1 × nominal primary (rigid axles)".into(), result: format!("{:+.1} % ({best:.2} mph)", pct(best, mft_r)) },
+        ],
+        note: "37 % above the MFT's 93.2 mph would be about 128 mph; no point of our PT curve comes near it.".into(),
+    });
+    Ok(cases)
+}
+
 /// Chapter 4: the general truck under the pseudo car body (half_car_11dof), the
 /// ball-joint truck (ball_joint_5dof), Tables 4.1-4.3.
 pub fn chapter4() -> Result<Vec<Case>, Error> {
@@ -558,7 +896,7 @@ pub fn chapter4() -> Result<Vec<Case>, Error> {
             note: match (set, verdict) {
                 ("mft", _) => "With rigid axles the speed agrees (93.15 against 93.2 mph) but the frequency stays 0.06 Hz low, beyond the ±0.03 Hz a printed 2.08 allows; no hypothesis tested closes it.".into(),
                 ("pbt", _) => "The text (p. 87) puts the PBT about 10 mph below the RBT; the printed parameters give 10.2 mph below it, rigid axles 9.6 mph, while Table 4.2's own pair (83.2, 76.4) is 6.8 mph apart: the report's table and text disagree.".into(),
-                (_, Verdict::Explained) => "With the printed k_AX = 2.26e6 lb·ft/rad the axles' torsion lowers the critical speed by 3-4 %; Table 4.2 follows from torsionally rigid axles. The report calls the effect of nominal axle stiffness on the 11 DOF model \"practically negligible\" (p. 114), which holds for its runs only if their axles were stiff.".into(),
+                (_, Verdict::Explained) => "With the printed k_AX = 2.26e6 lb·ft/rad the axles' torsion lowers the critical speed by 3-4 %; Table 4.2 follows from torsionally rigid axles. The report calls the effect of nominal axle stiffness on the 11 DOF model \"practically negligible\" (p. 114), which holds for its runs only if their axles were stiff. Against it: the rigid truck's zero and 30 mph (p. 95) follow from the printed k_AX and not from rigid axles (see those cases).".into(),
                 _ => String::new(),
             },
         });
@@ -647,6 +985,33 @@ pub fn chapter4() -> Result<Vec<Case>, Error> {
     // Rigid trucks (p. 95).
     let rigid = critical_of("half_car_11dof", "rigid", &[], 200.0)?;
     let rigid_cp = critical_of("half_car_11dof", "rigid_k_cp", &[], 200.0)?;
+    let rigid_r = critical_of("half_car_11dof", "rigid", &rigid_axle, 200.0)?;
+    let rigid_cp_r = critical_of("half_car_11dof", "rigid_k_cp", &rigid_axle, 200.0)?;
+    // The same axle stiffness for Table 4.2's RBT and the two rigid trucks: does
+    // any make all three agree with the report?
+    let mut scan = Vec::new();
+    let mut any = false;
+    for f in [1.0, 2.0, 4.0, 10.0, 100.0, RIGID_AXLE] {
+        let ax = scale_overrides(&[("k_ax", f)]);
+        let (b, r, c) = (
+            truck_critical("rbt", &ax)?,
+            truck_critical("rigid", &ax)?,
+            truck_critical("rigid_k_cp", &ax)?,
+        );
+        any |= (b - 83.2).abs() <= 1.0 && r == 0.0 && (c - 30.0).abs() <= 3.0;
+        scan.push(format!("× {f}: {b:.1}, {r:.1}, {c:.1}"));
+    }
+    let against = format!(
+        "Against the rigid-axle hypothesis that explains Table 4.2's RBT and PT: with rigid axles the rigid truck's critical speed is {} and with the stiff centre plate {}, where the printed k_AX gives the report's zero and about 30 mph. {} (k_AX scaled, then the RBT, the rigid truck and the rigid truck with the centre plate, mph; 0 = unstable from the lowest speed: {}).",
+        crit_text(&rigid_r),
+        crit_text(&rigid_cp_r),
+        if any {
+            "Some single axle stiffness gives all three"
+        } else {
+            "No single axle stiffness gives all three"
+        },
+        scan.join("; ")
+    );
     let zero = matches!(rigid, Some((_, _, None)));
     cases.push(Case {
         chapter: 4,
@@ -666,8 +1031,11 @@ pub fn chapter4() -> Result<Vec<Case>, Error> {
         } else {
             Verdict::NotReproduced
         },
-        hypotheses: vec![],
-        note: String::new(),
+        hypotheses: vec![Hypothesis {
+            name: "rigid axles".into(),
+            result: crit_text(&rigid_r),
+        }],
+        note: against.clone(),
     });
     let vcp = rigid_cp.as_ref().map(|c| c.0).unwrap_or(f64::NAN);
     cases.push(Case {
@@ -684,9 +1052,14 @@ pub fn chapter4() -> Result<Vec<Case>, Error> {
         } else {
             Verdict::NotReproduced
         },
-        hypotheses: vec![],
-        note: String::new(),
+        hypotheses: vec![Hypothesis {
+            name: "rigid axles".into(),
+            result: crit_text(&rigid_cp_r),
+        }],
+        note: against,
     });
+
+    cases.extend(parameter_studies()?);
 
     // Interconnected wheelsets (p. 108): k_XL = 1e10 lb/ft.
     let mut inter = Vec::new();

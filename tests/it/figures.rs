@@ -94,6 +94,11 @@ fn reproduce_figures_writes_the_set_and_an_index() {
         "fig_3_6",
         "fig_3_7",
         "fig_3_8",
+        "fig_4_4",
+        "fig_4_5",
+        "fig_4_7",
+        "fig_4_8",
+        "fig_4_9",
         "fig_4_10",
         "fig_5_4",
         "fig_5_7",
@@ -517,51 +522,70 @@ fn files_are_written_atomically() {
     assert!(err.contains("l.svg"), "{err}");
 }
 
-/// Figure 5.9's CSV (torsional stiffness of the flat cars) and Figure 5.7's
-/// (Heumann wheels) hold, at nominal stiffness, the crossings `stability` gives for
-/// each loading; Figure 5.4 varies bending and torsion together
-/// (`k_flex+k_tor*=`), so its 1 % point is the `reproduce` case's 1 % car body.
+/// Each parameter study's CSV (Figures 4.4-4.9, 5.4, 5.7, 5.9) holds, at the
+/// nominal point and at the axis's lower end, the crossings `stability` gives for
+/// each set with the figure's changes; Figure 5.4 varies bending and torsion
+/// together (`k_flex+k_tor*=`), so its lower end is the `reproduce` case's 1 %
+/// car body.
 #[test]
-fn figures_5_4_5_7_and_5_9_hold_the_vehicle_crossings() {
-    use railstab::reproduce::{FIGURE_5_4, FIGURE_5_7, FIGURE_5_9, VEHICLE_MAX_MPH};
-    for ((_, model_name, names, sets, _), file, ratio) in [
-        (FIGURE_5_9, "fig_5_9.csv", "1"),
-        (FIGURE_5_4, "fig_5_4.csv", "0.01"),
-        (FIGURE_5_7, "fig_5_7.csv", "1"),
+fn study_figures_hold_the_crossings_of_stability() {
+    use railstab::reproduce::{
+        FIGURE_4_4, FIGURE_4_5, FIGURE_4_7, FIGURE_4_8, FIGURE_4_9, FIGURE_5_4, FIGURE_5_7,
+        FIGURE_5_9, TRUCK_MAX_MPH, TRUCK_MODEL, VEHICLE_MAX_MPH,
+    };
+    for f in [
+        FIGURE_4_4, FIGURE_4_5, FIGURE_4_7, FIGURE_4_8, FIGURE_4_9, FIGURE_5_4, FIGURE_5_7,
+        FIGURE_5_9,
     ] {
-        let text = std::fs::read_to_string(figures().join(file)).expect("csv");
-        let rows = csv(&text);
+        let file = format!("fig_{}.csv", f.number.replace('.', "_"));
+        let rows = csv(&std::fs::read_to_string(figures().join(&file)).expect("csv"));
         let column = railstab::sweep::Vary {
-            name: names.into(),
+            name: f.vary.into(),
             ratio: true,
-            lo: 0.01,
-            hi: 10.0,
+            lo: f.ratios.0,
+            hi: f.ratios.1,
             log: true,
         }
         .label();
-        let m = model::find(model_name).expect("model");
-        for (set, label) in sets {
-            let ours: Vec<f64> = rows
-                .iter()
-                .filter(|r| r["curve"].starts_with(label) && r[&column] == ratio)
-                .filter(|r| !r["speed_mph"].is_empty())
-                .map(|r| r["speed_mph"].parse().expect("speed"))
-                .collect();
-            let x: f64 = ratio.parse().expect("ratio");
-            let ov: Vec<Override> = names
-                .split('+')
-                .map(|n| Override::Scale(n.into(), x))
-                .collect();
-            let v = params::resolve(m, Some(set), &ov).expect("values");
-            let st = analysis::stability(m, &v, mph_to_fps(1.0), mph_to_fps(VEHICLE_MAX_MPH))
-                .expect("stability");
-            let theirs: Vec<f64> = st
-                .crossings
-                .iter()
-                .map(|c| railstab::speed::fps_to_mph(c.speed_fps))
-                .collect();
-            assert!(!theirs.is_empty(), "{file} {set}");
-            assert_eq!(ours, theirs, "{file} {set} at {ratio}");
+        let hi = if f.model == TRUCK_MODEL {
+            TRUCK_MAX_MPH
+        } else {
+            VEHICLE_MAX_MPH
+        };
+        let m = model::find(f.model).expect("model");
+        for (set, label) in f.sets {
+            for target in [1.0, f.ratios.0] {
+                let at: Vec<&BTreeMap<String, String>> = rows
+                    .iter()
+                    .filter(|r| r["curve"].starts_with(label))
+                    .filter(|r| {
+                        let x: f64 = r[&column].parse().expect("ratio");
+                        (x / target - 1.0).abs() < 1e-9
+                    })
+                    .collect();
+                assert!(!at.is_empty(), "{file}: no point at {target}");
+                let x: f64 = at[0][&column].parse().expect("ratio");
+                let ours: Vec<f64> = at
+                    .iter()
+                    .filter(|r| !r["speed_mph"].is_empty())
+                    .map(|r| r["speed_mph"].parse().expect("speed"))
+                    .collect();
+                let mut ov: Vec<Override> = f
+                    .base
+                    .iter()
+                    .map(|(n, r)| Override::Scale((*n).into(), *r))
+                    .collect();
+                ov.extend(f.vary.split('+').map(|n| Override::Scale(n.into(), x)));
+                let v = params::resolve(m, Some(set), &ov).expect("values");
+                let st =
+                    analysis::stability(m, &v, mph_to_fps(1.0), mph_to_fps(hi)).expect("stability");
+                let theirs: Vec<f64> = st
+                    .crossings
+                    .iter()
+                    .map(|c| railstab::speed::fps_to_mph(c.speed_fps))
+                    .collect();
+                assert_eq!(ours, theirs, "{file} {set} at {x}");
+            }
         }
     }
 }
