@@ -1,5 +1,5 @@
 //! The report's figure set for `railstab reproduce --figures DIR`: Figures 3.3-3.9,
-//! 4.4, 4.5, 4.7-4.10, 5.4, 5.7, 5.9 and 5.10, Chapter 3's and Table 4.2's mode shapes, each as SVG, PNG and CSV, and an index.html
+//! 4.4, 4.5, 4.7-4.10, 4.13, 5.4, 5.7, 5.9 and 5.10, Chapter 3's and Table 4.2's mode shapes, each as SVG, PNG and CSV, and an index.html
 //! that shows each figure with the report's numbers (the `reproduce` cases that
 //! cite it) beside it. Which model, set and values reproduce which figure is
 //! `reproduce`'s knowledge (its constants); this module only draws them.
@@ -16,10 +16,10 @@ use crate::plot::{Mark, Series};
 use crate::reproduce::{
     self, FIGURE_3_5_RATIOS, FIGURE_3_5_SPEEDS_MPH, FIGURE_3_7_CONICITIES, FIGURE_3_8_YAW_RATIOS,
     FIGURE_3_9_CREEP, FIGURE_3_9_CREEP_RATIOS, FIGURE_4_4, FIGURE_4_5, FIGURE_4_7, FIGURE_4_8,
-    FIGURE_4_9, FIGURE_5_4, FIGURE_5_7, FIGURE_5_9, FIGURE_5_10, FIGURE_5_10_HEIGHTS_FT,
-    FIGURE_5_MODES, INTERCONNECTED_K_XL, INTERCONNECTED_MAX_MPH, INTERCONNECTED_SET,
-    RIGID_WHEELSET, SPIN_COORDINATE, StudyFigure, TABLE_4_2, TRUCK_MAX_MPH, TRUCK_MODEL,
-    VEHICLE_MAX_MPH, WHEELSET, WHEELSET_SET, WHEELSET_SPEEDS_MPH,
+    FIGURE_4_9, FIGURE_4_13, FIGURE_5_4, FIGURE_5_7, FIGURE_5_9, FIGURE_5_10,
+    FIGURE_5_10_HEIGHTS_FT, FIGURE_5_MODES, INTERCONNECTED_K_XL, INTERCONNECTED_MAX_MPH,
+    INTERCONNECTED_SET, RIGID_WHEELSET, SPIN_COORDINATE, StudyFigure, TABLE_4_2, TRUCK_MAX_MPH,
+    TRUCK_MODEL, VEHICLE_MAX_MPH, WHEELSET, WHEELSET_SET, WHEELSET_SPEEDS_MPH,
 };
 use crate::speed::{fps_to_mph, mph_to_fps};
 use crate::sweep::{self, Family, Vary};
@@ -266,40 +266,61 @@ fn kax_family(
 /// Points per decade along a parameter study's axis.
 pub const STUDY_POINTS_PER_DECADE: usize = 8;
 
-/// A parameter study (Figures 4.4-4.9, 5.4, 5.7, 5.9): every crossing speed against
-/// the parameters varied, one curve per set, with the reference model's critical
-/// speed dashed beside them where the figure has one.
+/// The name of a parameter study's curve for a set (and a family value): the CSV's
+/// `curve` column.
+pub fn study_curve_name(label: &str, set: &str, family: Option<(&str, f64)>) -> String {
+    match family {
+        None => format!("{label} ({set})"),
+        Some((name, v)) => {
+            let v = if v == 0.0 {
+                "0".to_string()
+            } else {
+                format!("{v:e}")
+            };
+            format!("{label} ({set}), {name} = {v}")
+        }
+    }
+}
+
+/// A parameter study (Figures 4.4-4.9, 4.13, 5.4, 5.7, 5.9): every crossing speed
+/// against the parameters varied, one curve per set (and family value), with the
+/// reference model's critical speed dashed beside them where the figure has one.
 fn study_figure(dir: &Path, f: &StudyFigure) -> Result<Written, Error> {
     let id = format!("fig_{}", f.number.replace('.', "_"));
     let m = model::find(f.model)?;
     let vary = Vary {
         name: f.vary.into(),
-        ratio: true,
-        lo: f.ratios.0,
-        hi: f.ratios.1,
+        ratio: f.ratio,
+        lo: f.range.0,
+        hi: f.range.1,
         log: true,
     };
-    let decades = (f.ratios.1 / f.ratios.0).log10().round() as usize;
+    let decades = (f.range.1 / f.range.0).log10().round() as usize;
     let n = STUDY_POINTS_PER_DECADE * decades + 1;
     let xs = vary.points(n);
-    let hi_mph = if f.model == TRUCK_MODEL {
-        TRUCK_MAX_MPH
-    } else {
-        VEHICLE_MAX_MPH
-    };
+    let hi_mph = f.max_mph;
     let range = (mph_to_fps(1.0), mph_to_fps(hi_mph));
     let base: Vec<Override> = f
         .base
         .iter()
         .map(|(name, r)| Override::Scale((*name).into(), *r))
         .collect();
+    let family = f.family.map(|(name, values)| Family {
+        name: name.into(),
+        ratio: false,
+        values: values.to_vec(),
+    });
     let mut curves = Vec::new();
     let mut extra = Vec::new();
     let mut about = Vec::new();
     for (i, (set, label)) in f.sets.iter().enumerate() {
         let v = params::resolve(m, Some(set), &base)?;
-        let c = sweep::boundary(m, &v, &vary, &xs, None, range, &id)?.remove(0);
-        curves.push((format!("{label} ({set})"), c));
+        for c in sweep::boundary(m, &v, &vary, &xs, family.as_ref(), range, &id)? {
+            let fam = f
+                .family
+                .map(|(name, _)| (name, c.family_value.unwrap_or(f64::NAN)));
+            curves.push((study_curve_name(label, set, fam), c));
+        }
         if let Some(rm) = f.reference {
             let r = model::find(rm)?;
             let rv = params::resolve(r, Some(set), &base)?;
@@ -319,7 +340,12 @@ fn study_figure(dir: &Path, f: &StudyFigure) -> Result<Written, Error> {
         "Figure {}: critical speed against {} ({})",
         f.number, f.what, f.model
     );
-    let x_label = format!("{}, ratio to the set's value ({})", f.what, vary.label());
+    let unit = m.parameters[m.parameter_index(vary.first()).expect("parameter")].unit;
+    let x_label = if f.ratio {
+        format!("{}, ratio to the set's value ({})", f.what, vary.label())
+    } else {
+        format!("{} ({unit})", f.what)
+    };
     let mut fig = figure::boundary_figure(
         &title,
         &format!(
@@ -333,7 +359,6 @@ fn study_figure(dir: &Path, f: &StudyFigure) -> Result<Written, Error> {
     for chart in &mut fig.charts {
         chart.bands.clear();
     }
-    let unit = m.parameters[m.parameter_index(vary.first()).expect("parameter")].unit;
     let files = figure::write_figure(
         dir,
         &id,
@@ -351,9 +376,10 @@ fn study_figure(dir: &Path, f: &StudyFigure) -> Result<Written, Error> {
         title,
         files,
         about: format!(
-            "{n} ratios from {} to {} (logarithmic), each a full crossing search over 1..{hi_mph} mph.{base_text}{}",
-            f.ratios.0,
-            f.ratios.1,
+            "{n} {} from {} to {} (logarithmic), each a full crossing search over 1..{hi_mph} mph.{base_text}{}",
+            if f.ratio { "ratios" } else { "values" },
+            f.range.0,
+            f.range.1,
             if about.is_empty() {
                 String::new()
             } else {
@@ -869,6 +895,7 @@ pub fn write_all(dir: &Path) -> Result<String, Error> {
         study_figure(dir, &FIGURE_4_8)?,
         study_figure(dir, &FIGURE_4_9)?,
         fig_4_10(dir)?,
+        study_figure(dir, &FIGURE_4_13)?,
         study_figure(dir, &FIGURE_5_4)?,
         study_figure(dir, &FIGURE_5_7)?,
         study_figure(dir, &FIGURE_5_9)?,

@@ -119,6 +119,8 @@ pub const TRUCK_MAX_MPH: f64 = 200.0;
 pub const INTERCONNECTED_SET: &str = "interconnected";
 pub const INTERCONNECTED_K_XL: f64 = 1e10;
 pub const INTERCONNECTED_MAX_MPH: f64 = 300.0;
+/// Figure 4.13's bending stiffnesses k_θL (lb·ft/rad), one curve each.
+pub const FIGURE_4_13_BENDING: [f64; 3] = [0.0, 1.67e6, 3.34e6];
 
 /// Chapter 5's searches run from 1 mph to this; Figures 5.5, 5.6 and 5.8 show the
 /// least-damped modes of these (figure, model, set).
@@ -143,8 +145,14 @@ pub struct StudyFigure {
     pub model: &'static str,
     /// The parameters varied together, `NAME+NAME` (as `--vary`).
     pub vary: &'static str,
-    /// The axis, as ratios to the set's values.
-    pub ratios: (f64, f64),
+    /// The axis, logarithmic: ratios to the set's values, or absolute values in the
+    /// parameter's unit when `ratio` is false.
+    pub range: (f64, f64),
+    pub ratio: bool,
+    /// A parameter given each of these absolute values in turn, one curve each.
+    pub family: Option<(&'static str, &'static [f64])>,
+    /// The crossing search's upper end, mph.
+    pub max_mph: f64,
     /// Changes every curve shares before the axis is applied (scale factors).
     pub base: &'static [(&'static str, f64)],
     /// (set, label) of each curve.
@@ -162,7 +170,10 @@ pub const FIGURE_4_4: StudyFigure = StudyFigure {
     number: "4.4",
     model: "half_car_11dof",
     vary: "k_xp+k_zp",
-    ratios: (0.1, 100.0),
+    range: (0.1, 100.0),
+    ratio: true,
+    family: None,
+    max_mph: TRUCK_MAX_MPH,
     base: &[],
     sets: &[("mft", "11 DOF model, nominal warp stiffness")],
     reference: Some("ball_joint_5dof"),
@@ -174,7 +185,10 @@ pub const FIGURE_4_5: StudyFigure = StudyFigure {
     number: "4.5",
     model: "half_car_11dof",
     vary: "d_xp",
-    ratios: (0.01, 10.0),
+    range: (0.01, 10.0),
+    ratio: true,
+    family: None,
+    max_mph: TRUCK_MAX_MPH,
     base: &[],
     sets: &[("pbt", "plain bearing truck (k_XP = 0, k_ZP 100 × nominal)")],
     reference: None,
@@ -185,7 +199,10 @@ pub const FIGURE_4_7: StudyFigure = StudyFigure {
     number: "4.7",
     model: "half_car_11dof",
     vary: "k_theta_w",
-    ratios: (0.1, 10.0),
+    range: (0.1, 10.0),
+    ratio: true,
+    family: None,
+    max_mph: TRUCK_MAX_MPH,
     base: &[],
     sets: &[("pbt", "plain bearing truck")],
     reference: None,
@@ -197,7 +214,10 @@ pub const FIGURE_4_8: StudyFigure = StudyFigure {
     number: "4.8",
     model: "half_car_11dof",
     vary: "k_xp",
-    ratios: (1e-4, 100.0),
+    range: (1e-4, 100.0),
+    ratio: true,
+    family: None,
+    max_mph: TRUCK_MAX_MPH,
     base: &[("k_zp", 100.0)],
     sets: &[("mft", "k_ZP 100 × nominal, nominal warp")],
     reference: None,
@@ -209,18 +229,39 @@ pub const FIGURE_4_9: StudyFigure = StudyFigure {
     number: "4.9",
     model: "half_car_11dof",
     vary: "k_xp+k_zp",
-    ratios: (0.01, 100.0),
+    range: (0.01, 100.0),
+    ratio: true,
+    family: None,
+    max_mph: TRUCK_MAX_MPH,
     base: &[],
     sets: &[("pt", "warp stiffness 1e4 × nominal")],
     reference: None,
     what: "primary suspension stiffness, lateral and longitudinal together",
+};
+/// Figure 4.13 (p. 106): interconnected wheelsets (Table 4.3), the shear stiffness
+/// k_XL from 1e3 to 1e10 lb/ft, one curve for each bending stiffness.
+pub const FIGURE_4_13: StudyFigure = StudyFigure {
+    number: "4.13",
+    model: "half_car_11dof",
+    vary: "k_xl",
+    range: (1e3, 1e10),
+    ratio: false,
+    family: Some(("k_theta_l", &FIGURE_4_13_BENDING)),
+    max_mph: INTERCONNECTED_MAX_MPH,
+    base: &[],
+    sets: &[(INTERCONNECTED_SET, "interconnected wheelsets")],
+    reference: None,
+    what: "interconnection shear stiffness k_XL",
 };
 /// Figures 5.4, 5.7 and 5.9: the car body's stiffness, 1 % to 1000 % of nominal.
 pub const FIGURE_5_4: StudyFigure = StudyFigure {
     number: "5.4",
     model: "vehicle_23dof",
     vary: "k_flex+k_tor",
-    ratios: CAR_BODY_STIFFNESS_RATIOS,
+    range: CAR_BODY_STIFFNESS_RATIOS,
+    ratio: true,
+    family: None,
+    max_mph: VEHICLE_MAX_MPH,
     base: &[],
     sets: &[
         ("hopper_empty_new", "light hopper car"),
@@ -233,7 +274,10 @@ pub const FIGURE_5_7: StudyFigure = StudyFigure {
     number: "5.7",
     model: "vehicle_23dof",
     vary: "k_flex+k_tor",
-    ratios: CAR_BODY_STIFFNESS_RATIOS,
+    range: CAR_BODY_STIFFNESS_RATIOS,
+    ratio: true,
+    family: None,
+    max_mph: VEHICLE_MAX_MPH,
     base: &[],
     sets: &[
         ("hopper_empty_heumann", "light hopper car, Heumann wheels"),
@@ -246,7 +290,10 @@ pub const FIGURE_5_9: StudyFigure = StudyFigure {
     number: "5.9",
     model: "vehicle_23dof",
     vary: "k_tor",
-    ratios: CAR_BODY_STIFFNESS_RATIOS,
+    range: CAR_BODY_STIFFNESS_RATIOS,
+    ratio: true,
+    family: None,
+    max_mph: VEHICLE_MAX_MPH,
     base: &[],
     sets: &[
         ("flat_empty_new", "light flat car"),
@@ -1107,6 +1154,119 @@ pub fn chapter4() -> Result<Vec<Case>, Error> {
             ),
         });
     }
+    // Figure 4.13 (p. 107): with bending stiffness, the curves against shear
+    // stiffness have maxima "of 98 and 92 mph ... near a shear stiffness value of
+    // 1e5 lb/ft".
+    let peak = |model_name: &str, ktl: f64| -> Result<(f64, f64), Error> {
+        let mut best = (f64::NAN, f64::NEG_INFINITY);
+        for k in 0..=32 {
+            let kxl = 10f64.powf(3.0 + f64::from(k) / 8.0);
+            let ov = set_overrides(&[("k_xl", kxl), ("k_theta_l", ktl)]);
+            let v = match critical_of(model_name, INTERCONNECTED_SET, &ov, INTERCONNECTED_MAX_MPH)?
+            {
+                Some((v, _, Some(_))) => v,
+                _ => f64::NAN,
+            };
+            if v > best.1 {
+                best = (kxl, v);
+            }
+        }
+        Ok(best)
+    };
+    let peaks = [
+        peak(TRUCK_MODEL, FIGURE_4_13_BENDING[1])?,
+        peak(TRUCK_MODEL, FIGURE_4_13_BENDING[2])?,
+    ];
+    let consistent = [
+        peak("half_car_11dof/consistent", FIGURE_4_13_BENDING[1])?,
+        peak("half_car_11dof/consistent", FIGURE_4_13_BENDING[2])?,
+    ];
+    let ok = peaks
+        .iter()
+        .zip([98.0, 92.0])
+        .all(|((k, v), r)| (v - r).abs() <= 1.0 && (k / 1e5).log10().abs() <= 0.5);
+    cases.push(Case {
+        chapter: 4,
+        id: "4.figure-4.13-peaks",
+        reference: "Figure 4.13, p. 107",
+        quantity: "interconnected wheelsets, k_θL = 1.67e6 and 3.34e6 lb·ft/rad: highest critical speed against k_XL (1e3 to 1e7 lb/ft)".into(),
+        report: "98 and 92 mph, near k_XL = 1e5 lb/ft".into(),
+        ours: format!(
+            "{:.1} mph at {:.1e} lb/ft, {:.1} mph at {:.1e} lb/ft",
+            peaks[0].1, peaks[0].0, peaks[1].1, peaks[1].0
+        ),
+        difference: format!("{:+.1}, {:+.1} mph", peaks[0].1 - 98.0, peaks[1].1 - 92.0),
+        tolerance: "±1 mph (computed values); within a factor 3 of 1e5 lb/ft",
+        verdict: if ok { Verdict::Reproduced } else { Verdict::NotReproduced },
+        hypotheses: vec![Hypothesis {
+            name: "consistent (Lagrange rows)".into(),
+            result: format!(
+                "{:.1} mph at {:.1e} lb/ft, {:.1} mph at {:.1e} lb/ft",
+                consistent[0].1, consistent[0].0, consistent[1].1, consistent[1].0
+            ),
+        }],
+        note: format!(
+            "Table 4.3's axles are already rigid. The first peak is {:+.1} % off, as the k_XL = 1e10 lb/ft cases are about 3 % low; the second is {:+.1} % off.",
+            100.0 * (peaks[0].1 / 98.0 - 1.0),
+            100.0 * (peaks[1].1 / 92.0 - 1.0)
+        ),
+    });
+
+    // p. 108: with k_θL = 0 and k_ZP = 0 (no bending stiffness between the axles at
+    // all), "two unstable oscillatory modes are present at all speeds investigated
+    // from 5 to 105 mph ... each mode has a frequency very close to the kinematic
+    // frequency of a single isolated wheelset"; with k_XL = 1e8 lb/ft only one.
+    let m = model::find("half_car_11dof")?;
+    for (id, kxl, kxl_text, report_n) in [
+        ("4.interconnected-no-bending", 0.0, "0", 2usize),
+        ("4.interconnected-no-bending-shear", 1e8, "1e8", 1usize),
+    ] {
+        let v = params::resolve(
+            m,
+            Some(INTERCONNECTED_SET),
+            &set_overrides(&[("k_zp", 0.0), ("k_theta_l", 0.0), ("k_xl", kxl)]),
+        )?;
+        let value = |name: &str| v.values[m.parameter_index(name).expect("parameter")];
+        // Klingel's kinematic frequency of a free wheelset: V sqrt(λ1/(r0 a)) / 2π.
+        let kinematic =
+            (value("lambda1") / (value("r0") * value("a"))).sqrt() / (2.0 * std::f64::consts::PI);
+        let mut counts = Vec::new();
+        let mut ratios: Vec<f64> = Vec::new();
+        for mph in [5.0, 25.0, 55.0, 85.0, 105.0] {
+            let fps = mph_to_fps(mph);
+            let unstable: Vec<f64> = analysis::modes(m, &v, fps)?
+                .iter()
+                .filter(|md| {
+                    md.kind == analysis::ModeKind::Oscillatory
+                        && md.damping_ratio.is_some_and(|z| z < -1e-9)
+                })
+                .filter_map(|md| md.frequency_hz)
+                .collect();
+            counts.push(unstable.len());
+            ratios.extend(unstable.iter().map(|f| f / (kinematic * fps)));
+        }
+        let (lo, hi) = ratios
+            .iter()
+            .fold((f64::INFINITY, 0.0_f64), |(a, b), &r| (a.min(r), b.max(r)));
+        let ok = counts.iter().all(|&n| n == report_n) && lo >= 0.8 && hi <= 1.2;
+        cases.push(Case {
+            chapter: 4,
+            id,
+            reference: "p. 108",
+            quantity: format!("k_ZP = 0, k_θL = 0, k_XL = {kxl_text} lb/ft: unstable oscillatory modes at 5, 25, 55, 85 and 105 mph"),
+            report: format!("{report_n} at every speed, at about the kinematic frequency of a single wheelset"),
+            ours: format!(
+                "{} unstable; frequencies {lo:.2} to {hi:.2} × the kinematic frequency",
+                counts.iter().map(|n| n.to_string()).collect::<Vec<_>>().join(", ")
+            ),
+            difference: if ok { "none".into() } else { "see railstab".into() },
+            tolerance: "the same count at every speed; frequencies within 20 % ('very close')",
+            verdict: if ok { Verdict::Reproduced } else { Verdict::NotReproduced },
+            hypotheses: vec![],
+            note: String::new(),
+        });
+    }
+
     // Figure 4.14 (p. 109): the least-damped mode with k_θL = 0 and stiff shear,
     // phases relative to truck lateral.
     let ov = set_overrides(&[("k_xl", INTERCONNECTED_K_XL), ("k_theta_l", 0.0)]);
@@ -1394,7 +1554,7 @@ pub fn chapter5() -> Result<Vec<Case>, Error> {
                     result: format!("{:+.1} %", 100.0 * (v19 / rigid - 1.0)),
                 },
             ],
-            "With rigid axles the flexible car is within 2 % of the rigid 9 DOF car, light and heavy, as Chapter 6 states (p. 146: the effect of axle flexibility is \"practically nil\", and the nominally flexible car body is \"within two percent\" of the rigid car); with Table 4.1's k_AX the axles' torsion lowers the heavy car's critical speed by 7 %. As in Chapter 4, the report's runs behave as if the axles were rigid.",
+            "With rigid axles the flexible car is within 2 % of the rigid 9 DOF car, light and heavy, as Chapter 6 states (p. 146: the effect of axle flexibility is \"practically nil\", and the nominally flexible car body is \"within two percent\" of the rigid car); with Table 4.1's k_AX the axles' torsion lowers the heavy car's critical speed by 7 %. As for most of Chapter 4's cases (not its rigid trucks, which follow from the printed k_AX), the report's runs behave as if the axles were rigid.",
         );
         // The hypothesis explains the case where it lands within the tolerance.
         let pct_r = 100.0 * (flex_r / rigid - 1.0);
@@ -1519,7 +1679,7 @@ pub fn chapter5() -> Result<Vec<Case>, Error> {
             result: format!("{:.1}, {:.1} and {:.1} mph", rigid_axles[0], rigid_axles[1], rigid_axles[2]),
         }],
         note: format!(
-            "The shape follows the report's, an optimum near nominal torsional stiffness (ours relative to nominal {:.3} and {:.3}, the report's {:.3} and {:.3}), {:.0} to {:.0} % low throughout. Table 5.1 lists no secondary vertical change for the loaded flat car, so Table 4.1's k_Y stands. Rigid axles (as the report's runs in Chapter 4 and Figure 5.4 behave) raise the curve by 5 mph; the nominal point is then the in-phase mode, which caps it near 87 mph, while the report's critical mode at 93 mph is the out-of-phase one (pp. 139-140: truck lateral displacements about 180° out of phase), so its in-phase mode lies higher than ours.",
+            "The shape follows the report's, an optimum near nominal torsional stiffness (ours relative to nominal {:.3} and {:.3}, the report's {:.3} and {:.3}), {:.0} to {:.0} % low throughout. Table 5.1 lists no secondary vertical change for the loaded flat car, so Table 4.1's k_Y stands. Rigid axles (as most of the report's Chapter 4 runs and Figure 5.4 behave) raise the curve by 5 mph; the nominal point is then the in-phase mode, which caps it near 87 mph, while the report's critical mode at 93 mph is the out-of-phase one (pp. 139-140: truck lateral displacements about 180° out of phase), so its in-phase mode lies higher than ours.",
             heavy[0] / heavy[1],
             heavy[2] / heavy[1],
             87.0 / 93.0,

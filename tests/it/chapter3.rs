@@ -125,6 +125,8 @@ fn reproduce_snapshot() {
             "4.figure-4.8-lateral-primary",
             "4.figure-4.9-pt-nominal",
             "4.figure-4.9-stiff-zero",
+            "4.interconnected-no-bending",
+            "4.interconnected-no-bending-shear",
             "4.figure-4.14-mode-shape",
             "4.figure-4.11-axle",
             "5.figure-5.4-light",

@@ -100,6 +100,7 @@ fn reproduce_figures_writes_the_set_and_an_index() {
         "fig_4_8",
         "fig_4_9",
         "fig_4_10",
+        "fig_4_13",
         "fig_5_4",
         "fig_5_7",
         "fig_5_9",
@@ -522,69 +523,87 @@ fn files_are_written_atomically() {
     assert!(err.contains("l.svg"), "{err}");
 }
 
-/// Each parameter study's CSV (Figures 4.4-4.9, 5.4, 5.7, 5.9) holds, at the
-/// nominal point and at the axis's lower end, the crossings `stability` gives for
-/// each set with the figure's changes; Figure 5.4 varies bending and torsion
-/// together (`k_flex+k_tor*=`), so its lower end is the `reproduce` case's 1 %
-/// car body.
+/// Each parameter study's CSV (Figures 4.4-4.9, 4.13, 5.4, 5.7, 5.9) holds, at both
+/// ends of its axis, the crossings `stability` gives for each set (and family
+/// value) with the figure's changes; Figure 5.4 varies bending and torsion together
+/// (`k_flex+k_tor*=`), so its lower end is the `reproduce` case's 1 % car body.
 #[test]
 fn study_figures_hold_the_crossings_of_stability() {
+    use railstab::figures::study_curve_name;
     use railstab::reproduce::{
-        FIGURE_4_4, FIGURE_4_5, FIGURE_4_7, FIGURE_4_8, FIGURE_4_9, FIGURE_5_4, FIGURE_5_7,
-        FIGURE_5_9, TRUCK_MAX_MPH, TRUCK_MODEL, VEHICLE_MAX_MPH,
+        FIGURE_4_4, FIGURE_4_5, FIGURE_4_7, FIGURE_4_8, FIGURE_4_9, FIGURE_4_13, FIGURE_5_4,
+        FIGURE_5_7, FIGURE_5_9,
     };
     for f in [
-        FIGURE_4_4, FIGURE_4_5, FIGURE_4_7, FIGURE_4_8, FIGURE_4_9, FIGURE_5_4, FIGURE_5_7,
+        FIGURE_4_4,
+        FIGURE_4_5,
+        FIGURE_4_7,
+        FIGURE_4_8,
+        FIGURE_4_9,
+        FIGURE_4_13,
+        FIGURE_5_4,
+        FIGURE_5_7,
         FIGURE_5_9,
     ] {
         let file = format!("fig_{}.csv", f.number.replace('.', "_"));
         let rows = csv(&std::fs::read_to_string(figures().join(&file)).expect("csv"));
         let column = railstab::sweep::Vary {
             name: f.vary.into(),
-            ratio: true,
-            lo: f.ratios.0,
-            hi: f.ratios.1,
+            ratio: f.ratio,
+            lo: f.range.0,
+            hi: f.range.1,
             log: true,
         }
         .label();
-        let hi = if f.model == TRUCK_MODEL {
-            TRUCK_MAX_MPH
-        } else {
-            VEHICLE_MAX_MPH
-        };
         let m = model::find(f.model).expect("model");
+        let family: Vec<Option<(&str, f64)>> = match f.family {
+            None => vec![None],
+            Some((name, values)) => values.iter().map(|v| Some((name, *v))).collect(),
+        };
         for (set, label) in f.sets {
-            for target in [1.0, f.ratios.0] {
-                let at: Vec<&BTreeMap<String, String>> = rows
-                    .iter()
-                    .filter(|r| r["curve"].starts_with(label))
-                    .filter(|r| {
-                        let x: f64 = r[&column].parse().expect("ratio");
-                        (x / target - 1.0).abs() < 1e-9
-                    })
-                    .collect();
-                assert!(!at.is_empty(), "{file}: no point at {target}");
-                let x: f64 = at[0][&column].parse().expect("ratio");
-                let ours: Vec<f64> = at
-                    .iter()
-                    .filter(|r| !r["speed_mph"].is_empty())
-                    .map(|r| r["speed_mph"].parse().expect("speed"))
-                    .collect();
-                let mut ov: Vec<Override> = f
-                    .base
-                    .iter()
-                    .map(|(n, r)| Override::Scale((*n).into(), *r))
-                    .collect();
-                ov.extend(f.vary.split('+').map(|n| Override::Scale(n.into(), x)));
-                let v = params::resolve(m, Some(set), &ov).expect("values");
-                let st =
-                    analysis::stability(m, &v, mph_to_fps(1.0), mph_to_fps(hi)).expect("stability");
-                let theirs: Vec<f64> = st
-                    .crossings
-                    .iter()
-                    .map(|c| railstab::speed::fps_to_mph(c.speed_fps))
-                    .collect();
-                assert_eq!(ours, theirs, "{file} {set} at {x}");
+            for fam in &family {
+                let curve = study_curve_name(label, set, *fam);
+                for target in [f.range.0, f.range.1] {
+                    let at: Vec<&BTreeMap<String, String>> = rows
+                        .iter()
+                        .filter(|r| r["curve"] == curve)
+                        .filter(|r| {
+                            let x: f64 = r[&column].parse().expect("axis value");
+                            (x / target - 1.0).abs() < 1e-9
+                        })
+                        .collect();
+                    assert!(!at.is_empty(), "{file}: no point of {curve} at {target}");
+                    let x: f64 = at[0][&column].parse().expect("axis value");
+                    let ours: Vec<f64> = at
+                        .iter()
+                        .filter(|r| !r["speed_mph"].is_empty())
+                        .map(|r| r["speed_mph"].parse().expect("speed"))
+                        .collect();
+                    let mut ov: Vec<Override> = f
+                        .base
+                        .iter()
+                        .map(|(n, r)| Override::Scale((*n).into(), *r))
+                        .collect();
+                    if let Some((name, v)) = fam {
+                        ov.push(Override::Set((*name).into(), *v));
+                    }
+                    ov.extend(f.vary.split('+').map(|n| {
+                        if f.ratio {
+                            Override::Scale(n.into(), x)
+                        } else {
+                            Override::Set(n.into(), x)
+                        }
+                    }));
+                    let v = params::resolve(m, Some(set), &ov).expect("values");
+                    let st = analysis::stability(m, &v, mph_to_fps(1.0), mph_to_fps(f.max_mph))
+                        .expect("stability");
+                    let theirs: Vec<f64> = st
+                        .crossings
+                        .iter()
+                        .map(|c| railstab::speed::fps_to_mph(c.speed_fps))
+                        .collect();
+                    assert_eq!(ours, theirs, "{file} {curve} at {x}");
+                }
             }
         }
     }
