@@ -523,6 +523,16 @@ fn files_are_written_atomically() {
     assert!(err.contains("l.svg"), "{err}");
 }
 
+/// Every crossing speed (mph) `stability` finds from 1 mph to `hi_mph`.
+fn crossing_speeds(m: &model::Model, v: &params::Values, hi_mph: f64) -> Vec<f64> {
+    analysis::stability(m, v, mph_to_fps(1.0), mph_to_fps(hi_mph))
+        .expect("stability")
+        .crossings
+        .iter()
+        .map(|c| railstab::speed::fps_to_mph(c.speed_fps))
+        .collect()
+}
+
 /// Each parameter study's CSV (Figures 4.4-4.9, 4.13, 5.4, 5.7, 5.9) holds, at both
 /// ends of its axis, the crossings `stability` gives for each set (and family
 /// value) with the figure's changes; Figure 5.4 varies bending and torsion together
@@ -595,13 +605,7 @@ fn study_figures_hold_the_crossings_of_stability() {
                         }
                     }));
                     let v = params::resolve(m, Some(set), &ov).expect("values");
-                    let st = analysis::stability(m, &v, mph_to_fps(1.0), mph_to_fps(f.max_mph))
-                        .expect("stability");
-                    let theirs: Vec<f64> = st
-                        .crossings
-                        .iter()
-                        .map(|c| railstab::speed::fps_to_mph(c.speed_fps))
-                        .collect();
+                    let theirs = crossing_speeds(m, &v, f.max_mph);
                     assert_eq!(ours, theirs, "{file} {curve} at {x}");
                 }
             }
@@ -630,13 +634,7 @@ fn figure_5_10_holds_the_crossings_of_each_loading() {
                 &[Override::Set("h_cg".into(), h.parse().expect("height"))],
             )
             .expect("values");
-            let st = analysis::stability(m, &v, mph_to_fps(1.0), mph_to_fps(VEHICLE_MAX_MPH))
-                .expect("stability");
-            let theirs: Vec<f64> = st
-                .crossings
-                .iter()
-                .map(|c| railstab::speed::fps_to_mph(c.speed_fps))
-                .collect();
+            let theirs = crossing_speeds(m, &v, VEHICLE_MAX_MPH);
             assert!(!theirs.is_empty(), "{set} at {h} ft");
             assert_eq!(ours, theirs, "{set} at {h} ft");
         }
