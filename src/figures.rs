@@ -295,16 +295,18 @@ fn study_figure(dir: &Path, f: &StudyFigure) -> Result<Written, Error> {
         hi: f.range.1,
         log: true,
     };
-    let decades = (f.range.1 / f.range.0).log10().round() as usize;
+    if !(f.range.0 > 0.0 && f.range.1 > f.range.0) {
+        return Err(Error::new(format!(
+            "Figure {}: a logarithmic axis needs 0 < lo < hi, got {}..{}",
+            f.number, f.range.0, f.range.1
+        )));
+    }
+    let decades = (f.range.1 / f.range.0).log10().ceil().max(1.0) as usize;
     let n = STUDY_POINTS_PER_DECADE * decades + 1;
     let xs = vary.points(n);
     let hi_mph = f.max_mph;
     let range = (mph_to_fps(1.0), mph_to_fps(hi_mph));
-    let base: Vec<Override> = f
-        .base
-        .iter()
-        .map(|(name, r)| Override::Scale((*name).into(), *r))
-        .collect();
+    let base = f.base_overrides();
     let family = f.family.map(|(name, values)| Family {
         name: name.into(),
         ratio: false,

@@ -15,6 +15,7 @@ pub mod hopf;
 pub mod model;
 pub mod params;
 pub mod plot;
+pub mod reconstruct;
 pub mod reproduce;
 pub mod speed;
 pub mod sweep;

@@ -163,6 +163,30 @@ pub struct StudyFigure {
     pub what: &'static str,
 }
 
+impl StudyFigure {
+    /// The changes every curve shares (`base`), as overrides.
+    pub fn base_overrides(&self) -> Vec<Override> {
+        scale_overrides(self.base)
+    }
+
+    /// The changes at axis value `x` (with the family's parameter at `family`): the
+    /// shared changes, then the family's, then the axis's, as a sweep applies them.
+    pub fn overrides(&self, x: f64, family: Option<f64>) -> Vec<Override> {
+        let mut ov = self.base_overrides();
+        if let (Some((name, _)), Some(v)) = (self.family, family) {
+            ov.push(Override::Set(name.into(), v));
+        }
+        ov.extend(self.vary.split('+').map(|n| {
+            if self.ratio {
+                Override::Scale(n.into(), x)
+            } else {
+                Override::Set(n.into(), x)
+            }
+        }));
+        ov
+    }
+}
+
 /// Figure 4.4 (p. 85): the primary suspension, lateral and longitudinal together
 /// (k_XP/k_ZP constant), nominal warp, from 0.1 to 100 × nominal; the 5 DOF
 /// ball-joint truck dashed.
@@ -310,11 +334,8 @@ pub const FIGURE_5_10: [(&str, &str); 4] = [
     ("cofc_uniform", "COFC uniformly loaded"),
     ("cofc_bottom_loaded", "COFC loaded in the bottom half only"),
 ];
-/// Figure 5.10's axis, centroid height above the hinge (ft), and the COFC
-/// car's reconstructed centroid height when the TOFC car's load width is taken
-/// instead (blocks/table_5_1.inc): the reconstruction's other end.
+/// Figure 5.10's axis: the centroid height above the hinge (ft).
 pub const FIGURE_5_10_HEIGHTS_FT: (f64, f64) = (2.0, 10.0);
-pub const COFC_UNIFORM_H_CG_TOFC_WIDTH_FT: f64 = 4.49;
 /// Their axis: 1 % to 1000 % of nominal stiffness.
 pub const CAR_BODY_STIFFNESS_RATIOS: (f64, f64) = (0.01, 10.0);
 
@@ -629,22 +650,20 @@ fn wrap_deg(x: f64) -> f64 {
     y
 }
 
-/// The 11 DOF model's critical speed (mph) with a set and changes: 0 when it is
-/// unstable from the lowest speed, NaN when stable over the range.
+/// The 11 DOF model's critical speed (mph) with a set and changes (`critical_mph`).
 fn truck_critical(set: &str, ov: &[Override]) -> Result<f64, Error> {
-    Ok(match critical_of(TRUCK_MODEL, set, ov, TRUCK_MAX_MPH)? {
-        None => f64::NAN,
+    critical_mph(TRUCK_MODEL, set, ov, TRUCK_MAX_MPH)
+}
+
+/// A critical speed as a number to compare (mph): 0 when unstable from the lowest
+/// speed, +∞ when stable over the whole range (so a maximum search keeps it and a
+/// threshold counts it as above).
+fn critical_mph(model_name: &str, set: &str, ov: &[Override], hi_mph: f64) -> Result<f64, Error> {
+    Ok(match critical_of(model_name, set, ov, hi_mph)? {
+        None => f64::INFINITY,
         Some((_, _, None)) => 0.0,
         Some((v, _, Some(_))) => v,
     })
-}
-
-/// A study's changes at `ratio` along its axis, with `extra` after them.
-fn study_overrides(f: &StudyFigure, ratio: f64, extra: &[Override]) -> Vec<Override> {
-    let mut ov = scale_overrides(f.base);
-    ov.extend(f.vary.split('+').map(|n| Override::Scale(n.into(), ratio)));
-    ov.extend_from_slice(extra);
-    ov
 }
 
 /// Chapter 4's parameter studies (Figures 4.4-4.9, pp. 82-99): the statements the
@@ -655,7 +674,9 @@ fn parameter_studies() -> Result<Vec<Case>, Error> {
     let rigid_axle = scale_overrides(&[("k_ax", RIGID_AXLE)]);
     let pct = |a: f64, b: f64| 100.0 * (a / b - 1.0);
     let at = |f: &StudyFigure, r: f64, extra: &[Override]| {
-        truck_critical(f.sets[0].0, &study_overrides(f, r, extra))
+        let mut ov = f.overrides(r, None);
+        ov.extend_from_slice(extra);
+        critical_mph(f.model, f.sets[0].0, &ov, f.max_mph)
     };
     let (rbt, rbt_r) = (
         truck_critical("rbt", &[])?,
@@ -682,11 +703,14 @@ fn parameter_studies() -> Result<Vec<Case>, Error> {
         };
         let note = match id {
             "4.figure-4.4-nominal" => {
-                // The nominal model is Table 4.2's MFT: its own pair gives the ratio.
-                let table = pct(93.2, 83.2);
+                // The nominal model is Table 4.2's MFT: its own pair gives the ratio
+                // (the table prints 93.0 mph, the text of p. 97 says 93.2).
+                let table = pct(93.0, 83.2);
                 hypotheses.push(Hypothesis {
-                    name: "Table 4.2's own MFT and RBT (93.2 and 83.2 mph)".into(),
-                    result: format!("{table:+.1} %"),
+                    name:
+                        "Table 4.2's own MFT and RBT (93.0 and 83.2 mph; 93.2 in the text, p. 97)"
+                            .into(),
+                    result: format!("{table:+.1} % ({:+.1} % with 93.2)", pct(93.2, 83.2)),
                 });
                 if verdict == Verdict::NotReproduced
                     && ((d - table).abs() <= tol || (d_r - table).abs() <= tol)
@@ -698,9 +722,7 @@ fn parameter_studies() -> Result<Vec<Case>, Error> {
                 )
             }
             "4.figure-4.4-half" => {
-                let grid: Vec<f64> = (0..=12)
-                    .map(|k| 0.4 + 0.1 * f64::from(k) * 2.0 / 3.0)
-                    .collect();
+                let grid: Vec<f64> = (0..=12).map(|k| 0.4 + f64::from(k) / 15.0).collect();
                 let vals: Vec<f64> = grid
                     .iter()
                     .map(|&r| at(f, r, &rigid_axle).map(|v| pct(v, rbt_r)))
@@ -740,15 +762,17 @@ fn parameter_studies() -> Result<Vec<Case>, Error> {
     let reach = |target: f64, axles: &[Override]| -> Result<f64, Error> {
         // Log bisection on k_XP/k_XP0 in [0.01, 10]: where the critical speed first
         // reaches the target (it rises with k_XP there).
-        let k_xp0 = 2.9e5;
         let speed = |r: f64| {
-            let mut ov = scale_overrides(&[("k_zp", 100.0)]);
-            ov.extend(set_overrides(&[("d_xp", 3.3e3), ("k_xp", r * k_xp0)]));
+            let mut ov = scale_overrides(&[("k_zp", 100.0), ("k_xp", r)]);
+            ov.extend(set_overrides(&[("d_xp", 3.3e3)]));
             ov.extend_from_slice(axles);
             truck_critical("mft", &ov)
         };
         let (mut lo, mut hi) = (0.01_f64, 10.0_f64);
-        for _ in 0..30 {
+        if !(speed(lo)? < target && target <= speed(hi)?) {
+            return Ok(f64::NAN); // not bracketed: no crossing of the target to find
+        }
+        for _ in 0..20 {
             let mid = (lo * hi).sqrt();
             if speed(mid)? >= target {
                 hi = mid
@@ -829,19 +853,34 @@ fn parameter_studies() -> Result<Vec<Case>, Error> {
     // Figure 4.9: the primary suspension with a rigid truck frame (the PT's warp).
     let f = &FIGURE_4_9;
     let (pt, pt_r) = (at(f, 1.0, &[])?, at(f, 1.0, &rigid_axle)?);
-    let (d, d_r) = (pct(pt, rbt), pct(pt_r, rbt_r));
+    // "The nominal model" is the MFT by the report's own definition (p. 97).
+    let (mft, mft_r) = (
+        truck_critical("mft", &[])?,
+        truck_critical("mft", &rigid_axle)?,
+    );
+    let (d, d_r) = (pct(pt, mft), pct(pt_r, mft_r));
+    let (e, e_r) = (pct(pt, rbt), pct(pt_r, rbt_r));
     cases.push(Case {
         chapter: 4,
         id: "4.figure-4.9-pt-nominal",
         reference: "Figure 4.9, p. 95",
-        quantity: "rigid truck frame, nominal primary (the PT) against \"the nominal model\"".into(),
+        quantity: "rigid truck frame, nominal primary (the PT) against \"the nominal model\" (the MFT, p. 97)".into(),
         report: "about 4.5 % higher".into(),
-        ours: format!("{d:+.1} % against the RBT ({pt:.2} against {rbt:.2} mph)"),
+        ours: format!("{d:+.1} % ({pt:.2} against {mft:.2} mph)"),
         difference: format!("{:+.1} points", d - 4.5),
         tolerance: "±2 points ('about')",
-        verdict: if (d - 4.5).abs() <= 2.0 { Verdict::Reproduced } else { Verdict::NotReproduced },
-        hypotheses: vec![Hypothesis { name: "rigid axles".into(), result: format!("{d_r:+.1} %") }],
-        note: "\"The nominal model\" here must be the RBT: Table 4.2's own pair gives 87.0/83.2 = +4.6 %, while against the MFT (93.2) the PT is 6.7 % lower.".into(),
+        verdict: if (d - 4.5).abs() <= 2.0 {
+            Verdict::Reproduced
+        } else if (e - 4.5).abs() <= 2.0 || (e_r - 4.5).abs() <= 2.0 {
+            Verdict::Explained
+        } else {
+            Verdict::NotReproduced
+        },
+        hypotheses: vec![
+            Hypothesis { name: "rigid axles".into(), result: format!("{d_r:+.1} %") },
+            Hypothesis { name: "\"the nominal model\" read as the RBT".into(), result: format!("{e:+.1} % ({pt:.2} against {rbt:.2} mph); rigid axles {e_r:+.1} %") },
+        ],
+        note: "The report defines the nominal model as the MFT (p. 97), but against the MFT the PT is below it, by Table 4.2 (87.0 against 93.0 mph: −6.5 %) as by ours; Table 4.2's PT and RBT give +4.6 %. The sentence follows from the report's table only if it compares with the RBT.".into(),
     });
     let (stiff, stiff_r) = (at(f, 50.0, &[])?, at(f, 50.0, &rigid_axle)?);
     cases.push(Case {
@@ -858,29 +897,37 @@ fn parameter_studies() -> Result<Vec<Case>, Error> {
         note: "Like the rigid truck of p. 95, this follows from the printed k_AX and not from rigid axles.".into(),
     });
     let (soft, soft_r) = (at(f, 0.5, &[])?, at(f, 0.5, &rigid_axle)?);
-    let (mft, mft_r) = (
-        truck_critical("mft", &[])?,
-        truck_critical("mft", &rigid_axle)?,
-    );
-    let mut best = f64::NEG_INFINITY;
+    let mut best = (f64::NAN, f64::NEG_INFINITY);
     for k in 0..=16 {
-        best = best.max(at(f, 10f64.powf(-1.0 + f64::from(k) / 16.0), &rigid_axle)?);
+        let r = 10f64.powf(-1.0 + f64::from(k) / 16.0);
+        let v = at(f, r, &rigid_axle)?;
+        if v > best.1 {
+            best = (r, v);
+        }
     }
+    let (h, h_r) = (pct(soft, mft), pct(soft_r, mft_r));
     cases.push(Case {
         chapter: 4,
         id: "4.pt-half-primary",
         reference: "p. 99",
         quantity: "the PT with its primary stiffnesses halved against the MFT".into(),
         report: "about 37 % higher".into(),
-        ours: format!("{:+.1} % ({soft:.2} against {mft:.2} mph)", pct(soft, mft)),
-        difference: format!("{:+.1} points", pct(soft, mft) - 37.0),
+        ours: format!("{h:+.1} % ({soft:.2} against {mft:.2} mph)"),
+        difference: format!("{:+.1} points", h - 37.0),
         tolerance: "±5 points ('about')",
-        verdict: if (pct(soft, mft) - 37.0).abs() <= 5.0 { Verdict::Reproduced } else { Verdict::NotReproduced },
+        verdict: if (h - 37.0).abs() <= 5.0 {
+            Verdict::Reproduced
+        } else if (h - 3.7).abs() <= 2.0 || (h_r - 3.7).abs() <= 2.0 {
+            Verdict::Explained
+        } else {
+            Verdict::NotReproduced
+        },
         hypotheses: vec![
-            Hypothesis { name: "rigid axles".into(), result: format!("{:+.1} % ({soft_r:.2} against {mft_r:.2} mph)", pct(soft_r, mft_r)) },
-            Hypothesis { name: "the highest point of the PT's curve, 0.1 to 1 × nominal primary (rigid axles)".into(), result: format!("{:+.1} % ({best:.2} mph)", pct(best, mft_r)) },
+            Hypothesis { name: "rigid axles".into(), result: format!("{h_r:+.1} % ({soft_r:.2} against {mft_r:.2} mph)") },
+            Hypothesis { name: "the highest point of the PT's curve, 0.1 to 1 × nominal primary (rigid axles)".into(), result: format!("{:+.1} % ({:.2} mph at {:.2} ×)", pct(best.1, mft_r), best.1, best.0) },
+            Hypothesis { name: "\"3.7 percent\" (a decimal point lost in the OCR)".into(), result: format!("ours {h:+.1} %, rigid axles {h_r:+.1} %, against 3.7 %") },
         ],
-        note: "37 % above the MFT's 93.2 mph would be about 128 mph; no point of our PT curve comes near it.".into(),
+        note: "37 % above the MFT's 93 mph would be about 128 mph; no point of our PT curve between 0.1 and 1 × nominal primary comes near it, while 3.7 % is within the tolerance of ours. Our PT curve rises from 0.1 × to its highest point and falls after it; the text describes Figure 4.9 as decreasing with primary stiffness, which ours does only above that point.".into(),
     });
     Ok(cases)
 }
@@ -941,7 +988,7 @@ pub fn chapter4() -> Result<Vec<Case>, Error> {
             verdict,
             hypotheses,
             note: match (set, verdict) {
-                ("mft", _) => "With rigid axles the speed agrees (93.15 against 93.2 mph) but the frequency stays 0.06 Hz low, beyond the ±0.03 Hz a printed 2.08 allows; no hypothesis tested closes it.".into(),
+                ("mft", _) => "With rigid axles the speed agrees (93.15 against 93.2 mph) but the frequency stays 0.06 Hz low, beyond the ±0.03 Hz a printed 2.08 allows; no hypothesis tested closes it. Table 4.2 prints 93.0 mph; the text (p. 97) gives 93.2, the value compared here (either is within 1 mph of ours with rigid axles).".into(),
                 ("pbt", _) => "The text (p. 87) puts the PBT about 10 mph below the RBT; the printed parameters give 10.2 mph below it, rigid axles 9.6 mph, while Table 4.2's own pair (83.2, 76.4) is 6.8 mph apart: the report's table and text disagree.".into(),
                 (_, Verdict::Explained) => "With the printed k_AX = 2.26e6 lb·ft/rad the axles' torsion lowers the critical speed by 3-4 %; Table 4.2 follows from torsionally rigid axles. The report calls the effect of nominal axle stiffness on the 11 DOF model \"practically negligible\" (p. 114), which holds for its runs only if their axles were stiff. Against it: the rigid truck's zero and 30 mph (p. 95) follow from the printed k_AX and not from rigid axles (see those cases).".into(),
                 _ => String::new(),
@@ -1162,11 +1209,7 @@ pub fn chapter4() -> Result<Vec<Case>, Error> {
         for k in 0..=32 {
             let kxl = 10f64.powf(3.0 + f64::from(k) / 8.0);
             let ov = set_overrides(&[("k_xl", kxl), ("k_theta_l", ktl)]);
-            let v = match critical_of(model_name, INTERCONNECTED_SET, &ov, INTERCONNECTED_MAX_MPH)?
-            {
-                Some((v, _, Some(_))) => v,
-                _ => f64::NAN,
-            };
+            let v = critical_mph(model_name, INTERCONNECTED_SET, &ov, INTERCONNECTED_MAX_MPH)?;
             if v > best.1 {
                 best = (kxl, v);
             }
@@ -1248,6 +1291,11 @@ pub fn chapter4() -> Result<Vec<Case>, Error> {
         let (lo, hi) = ratios
             .iter()
             .fold((f64::INFINITY, 0.0_f64), |(a, b), &r| (a.min(r), b.max(r)));
+        let band = if ratios.is_empty() {
+            "none unstable".to_string()
+        } else {
+            format!("frequencies {lo:.2} to {hi:.2} × the kinematic frequency")
+        };
         let ok = counts.iter().all(|&n| n == report_n) && lo >= 0.8 && hi <= 1.2;
         cases.push(Case {
             chapter: 4,
@@ -1256,7 +1304,7 @@ pub fn chapter4() -> Result<Vec<Case>, Error> {
             quantity: format!("k_ZP = 0, k_θL = 0, k_XL = {kxl_text} lb/ft: unstable oscillatory modes at 5, 25, 55, 85 and 105 mph"),
             report: format!("{report_n} at every speed, at about the kinematic frequency of a single wheelset"),
             ours: format!(
-                "{} unstable; frequencies {lo:.2} to {hi:.2} × the kinematic frequency",
+                "{} unstable; {band}",
                 counts.iter().map(|n| n.to_string()).collect::<Vec<_>>().join(", ")
             ),
             difference: if ok { "none".into() } else { "see railstab".into() },
@@ -1708,43 +1756,92 @@ pub fn chapter5() -> Result<Vec<Case>, Error> {
     // Figure 5.10: the centroid height of the heavy flat car's load.
     let [uni, top, cofc, bottom] = FIGURE_5_10.map(|(set, _)| v("vehicle_23dof", set, &[]));
     let (uni, top, cofc, bottom) = (uni?, top?, cofc?, bottom?);
-    cases.push(relative_case(
+    // The report's critical mode for all four loadings has the trucks about 180°
+    // apart (p. 140, "similar to those for the nominal heavy TOFC car").
+    let out_of_phase = |set: &str| -> Result<bool, Error> {
+        Ok(match critical_of("vehicle_23dof", set, &[], hi)? {
+            Some((_, _, Some(mode))) => {
+                wrap_deg(phase_of(&mode, "x_t2") - phase_of(&mode, "x_t1")).abs() > 90.0
+            }
+            _ => false,
+        })
+    };
+    let modes = [
+        out_of_phase("tofc_uniform")?,
+        out_of_phase("tofc_top_loaded")?,
+    ];
+    let mode_text = |o: bool| {
+        if o {
+            "trucks out of phase"
+        } else {
+            "trucks in phase"
+        }
+    };
+    let (uni_r, top_r) = (
+        v("vehicle_23dof", "tofc_uniform", &rigid_axle)?,
+        v("vehicle_23dof", "tofc_top_loaded", &rigid_axle)?,
+    );
+    let mut case = relative_case(
         "5.figure-5.10-tofc",
         "Figure 5.10, p. 141",
-        "uniformly loaded TOFC car against the top-loaded one (centroid 7.36 against 9.27 ft)".into(),
+        "uniformly loaded TOFC car against the top-loaded one (centroid 7.36 against 9.27 ft)"
+            .into(),
         2.0,
-        "about 2 % higher",
+        "about 2 % higher, both with the trucks about 180° apart",
         2.0,
         (uni, top),
-        vec![],
-        "Agrees, but not for the report's reason: our uniformly loaded TOFC car's critical mode is the in-phase one (trucks and half bodies in phase, car lateral as large as truck lateral), where the report's is the out-of-phase mode for all four loadings (p. 140). See the COFC case.",
-    ));
-    let cofc_wide = v(
-        "vehicle_23dof",
-        "cofc_uniform",
-        &set_overrides(&[("h_cg", COFC_UNIFORM_H_CG_TOFC_WIDTH_FT)]),
-    )?;
+        vec![Hypothesis {
+            name: "rigid axles".into(),
+            result: format!("{:+.1} %", 100.0 * (uni_r / top_r - 1.0)),
+        }],
+        &format!(
+            "Critical modes: uniform {}, top-loaded {}. The percentage agrees, but where the report's critical mode is the out-of-phase one for all four loadings, ours for the uniformly loaded car is the in-phase mode (car lateral as large as truck lateral), and over centroid height our trend is the opposite of the report's (see the COFC case). So the agreement is not counted as a reproduction.",
+            mode_text(modes[0]),
+            mode_text(modes[1])
+        ),
+    );
+    if case.verdict == Verdict::Reproduced && !(modes[0] && modes[1]) {
+        case.verdict = Verdict::NotReproduced;
+    }
+    cases.push(case);
+    let r = crate::reconstruct::figure_5_10()?;
+    let at_height = |h: f64| {
+        v(
+            "vehicle_23dof",
+            "cofc_uniform",
+            &set_overrides(&[("h_cg", h)]),
+        )
+    };
+    let (wide, wide_b) = (
+        at_height(r.h_uniform_tofc_width)?,
+        at_height(r.h_uniform_tofc_width_bottom)?,
+    );
     let cofc_rigid = v("vehicle_23dof", "cofc_uniform", &rigid_axle)?;
     let bottom_rigid = v("vehicle_23dof", "cofc_bottom_loaded", &rigid_axle)?;
+    let pct_b = |a: f64| 100.0 * (a / bottom - 1.0);
     cases.push(relative_case(
         "5.figure-5.10-cofc",
         "Figure 5.10, p. 141",
-        "uniformly loaded COFC car against the bottom-loaded one (centroid 4.28, reconstructed, against 2.43 ft)".into(),
+        format!("uniformly loaded COFC car against the bottom-loaded one (centroid {:.2}, reconstructed, against 2.43 ft)", r.h_uniform),
         -3.5,
         "about 3.5 % lower",
         2.0,
         (cofc, bottom),
         vec![
             Hypothesis {
-                name: format!("uniform COFC centroid {COFC_UNIFORM_H_CG_TOFC_WIDTH_FT} ft (the TOFC load's width)"),
-                result: format!("{:+.1} % ({cofc_wide:.2} mph)", 100.0 * (cofc_wide / bottom - 1.0)),
+                name: format!("uniform COFC centroid {:.2} ft (the TOFC load's width, fitted to the uniform roll inertia; the bottom-loaded one then comes out {:.3e} against 1.80e5)", r.h_uniform_tofc_width, r.bottom_inertia_tofc_width),
+                result: format!("{:+.1} % ({wide:.2} mph)", pct_b(wide)),
+            },
+            Hypothesis {
+                name: format!("uniform COFC centroid {:.2} ft (the TOFC load's width, fitted to the bottom-loaded roll inertia; the box's base then lies {:.2} ft {} the hinge)", r.h_uniform_tofc_width_bottom, r.base_tofc_width_bottom.abs(), if r.base_tofc_width_bottom < 0.0 { "below" } else { "above" }),
+                result: format!("{:+.1} % ({wide_b:.2} mph)", pct_b(wide_b)),
             },
             Hypothesis {
                 name: "rigid axles".into(),
                 result: format!("{:+.1} % ({cofc_rigid:.2} against {bottom_rigid:.2} mph)", 100.0 * (cofc_rigid / bottom_rigid - 1.0)),
             },
         ],
-        "Opposite in sign. The uniform COFC car's centroid height is reconstructed from the printed loadings (blocks/table_5_1.inc); either end of the reconstruction gives the same sign. The report's four loadings lie close together, falling slightly with centroid height, all with the out-of-phase mode (trucks 180° apart; out-of-phase half-body roll only about 10 % larger or smaller from one loading to the next, p. 140). Ours rise from the bottom-loaded car's 66 mph (the out-of-phase mode, near the rigid 9 DOF car's 71) to the uniform cars' 78-83 mph, where the in-phase mode is critical: between 2.43 and 4.28 ft the out-of-phase mode's half-body roll grows threefold (0.04-0.05 to 0.11 of truck lateral) and its onset moves from 66 to 92 mph. At constant roll inertia the trend is the same (2.43 ft: 64.0 mph, 5 ft: 74.1, 7.36 ft: 82.6). So in our model the out-of-phase mode depends strongly on how much the half bodies roll; in the report it hardly does. The heavy hopper at 1 % stiffness, whose out-of-phase mode stops going unstable once the half bodies roll freely, shows the same kind of difference. Where that comes from is not found; the car body's damping rows are lost from this copy.",
+        "Opposite in sign. The uniform COFC car's centroid height is reconstructed from the printed loadings (src/reconstruct.rs, blocks/table_5_1.inc); every variant of the reconstruction gives the same sign. The report's four loadings lie close together, falling slightly with centroid height, all with the out-of-phase mode (trucks 180° apart; out-of-phase half-body roll only about 10 % larger or smaller from one loading to the next, p. 140). Ours rise from the bottom-loaded car's 66 mph (the out-of-phase mode, near the rigid 9 DOF car's 71) to the uniform cars' 78-83 mph, where the in-phase mode is critical: between 2.43 and 4.28 ft the out-of-phase mode's half-body roll grows threefold (0.04-0.05 to 0.11 of truck lateral) and its onset moves from 66 to 92 mph. At constant roll inertia the trend is the same (2.43 ft: 64.0 mph, 5 ft: 74.1, 7.36 ft: 82.6). So in our model the out-of-phase mode depends strongly on how much the half bodies roll; in the report it hardly does. The heavy hopper at 1 % stiffness, whose out-of-phase mode stops going unstable once the half bodies roll freely, shows the same kind of difference. Where that comes from is not found; the car body's damping rows are lost from this copy.",
     ));
 
     // Heavy against light cars (p. 137).

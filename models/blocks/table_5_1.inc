@@ -151,19 +151,25 @@ set flat_loaded_new : table_5_1_common "Table 5.1, pp. 124-126: ACF 70 ton 89 ft
 # The uniformly loaded COFC car's centroid height is not legible in this copy; it
 # is reconstructed from the text's description of the loadings (p. 140: the same
 # load in every case, "load density for cases 2 and 4 ... twice that for cases 1
-# and 3"). Model: the loaded car is the empty car (flat_empty_new: 1718 slug,
-# centroid 0 ft, roll inertia 1.17e5 slug·ft²) plus a load of 6358 − 1718 = 4640
-# slug, a uniform box of height H and width w whose base is at height b; the
-# uniform case fills the box, the bottom-loaded case its lower half at twice the
-# density. The COFC car's three printed numbers (bottom-loaded 2.43 ft and
-# 1.80e5, uniform 2.39e5) fix b, H and w: b = 0.80 ft, H = 10.14 ft, w = 10.07 ft
-# (about the deck's width), and the uniform car's centroid is then 2.43 + μH/4 =
-# 4.28 ft (μ = 4640/6358). Test `chapter5::cofc_uniform_centroid_follows_from_the_
-# printed_loadings` solves this again from the sets. The same model fitted to the
-# TOFC car (7.36 ft, 9.27 ft, 3.12e5) gives w = 8.09 ft (a highway trailer's
-# width) and predicts the top-loaded inertia 3.55e5 against the printed 3.68e5
-# (−3.5 %); taking the TOFC width for the COFC car instead gives 4.49 ft. So the
-# reconstruction stands to about ±0.2 ft.
+# and 3"), in src/reconstruct.rs. Model: the loaded car is the empty car
+# (flat_empty_new: 1718 slug, centroid 0 ft, roll inertia 1.17e5 slug·ft²) plus a
+# load of 6358 − 1718 = 4640 slug, a uniform box of depth H and width w whose
+# base is at height b; the uniform case fills the box, the bottom-loaded case its
+# lower half at twice the density. The COFC car's three printed numbers
+# (bottom-loaded 2.43 ft and 1.80e5, uniform 2.39e5) fix b, H and w: b = 0.80 ft,
+# H = 10.14 ft, w = 10.07 ft (wider than an 8 ft container: the box stands for the
+# load's distribution, not its outline; an 89 ft flat car's deck is about 10.5 ft
+# wide), and the uniform car's centroid is then 2.43 + μH/4 = 4.28 ft
+# (μ = 4640/6358). Test `chapter5::cofc_uniform_centroid_follows_from_the_printed_
+# loadings` checks it. The same model fitted to the TOFC car (7.36 ft, 9.27 ft,
+# 3.12e5) gives w = 8.09 ft (a highway trailer's width) and predicts the
+# top-loaded inertia 3.55e5 against the printed 3.68e5 (−3.5 %), so it is close
+# to, not the same as, the report's. With the TOFC load's width for the COFC car
+# one printed inertia must be dropped: fitted to the uniform one the centroid is
+# 4.49 ft (the bottom-loaded inertia then comes out 1.69e5, −6.4 %), fitted to the
+# bottom-loaded one 5.29 ft (but the box's base then lies 0.6 ft below the hinge).
+# So the value stands at 4.28 ft, with 4.49-5.3 ft as its alternatives; `railstab
+# reproduce` shows what each gives.
 set tofc_uniform : flat_loaded_new "Figure 5.10, p. 141: TOFC car uniformly loaded (Table 5.1's loaded flat car)" {
 }
 

@@ -123,7 +123,6 @@ fn reproduce_snapshot() {
             "4.figure-4.4-tenth",
             "4.pbt-reasonable-damping",
             "4.figure-4.8-lateral-primary",
-            "4.figure-4.9-pt-nominal",
             "4.figure-4.9-stiff-zero",
             "4.interconnected-no-bending",
             "4.interconnected-no-bending-shear",
@@ -131,7 +130,6 @@ fn reproduce_snapshot() {
             "4.figure-4.11-axle",
             "5.figure-5.4-light",
             "5.figure-5.9-light-flat",
-            "5.figure-5.10-tofc",
         ]
     );
     let explained: Vec<&str> = cases
@@ -147,6 +145,8 @@ fn reproduce_snapshot() {
             "4.table-4.1-vc",
             "4.figure-4.4-ball-joint",
             "4.figure-4.4-nominal",
+            "4.figure-4.9-pt-nominal",
+            "4.pt-half-primary",
             "5.figure-5.4-heavy",
             "5.figure-5.7-flexible-light",
             "5.figure-5.7-flexible-heavy",

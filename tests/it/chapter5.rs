@@ -5,6 +5,7 @@
 use railstab::analysis;
 use railstab::model;
 use railstab::params::{self, Override};
+use railstab::reconstruct::{self, Body, with_load};
 use railstab::speed::mph_to_fps;
 
 fn critical(name: &str, set: &str, ov: &[Override]) -> f64 {
@@ -109,84 +110,73 @@ fn value(set: &str, name: &str) -> f64 {
     v.values[m.parameter_index(name).expect("parameter")]
 }
 
-/// The empty car plus a box load of mass `m_l`, centroid height `y`, height `depth`
-/// and width `w`: the combined centroid height and roll inertia about it.
-fn with_load((m_e, h_e, i_e): (f64, f64, f64), m_l: f64, y: f64, depth: f64, w: f64) -> (f64, f64) {
-    let h = (m_e * h_e + m_l * y) / (m_e + m_l);
-    let i =
-        i_e + m_e * (h_e - h).powi(2) + m_l * ((depth * depth + w * w) / 12.0 + (y - h).powi(2));
-    (h, i)
+fn body(set: &str) -> Body {
+    Body {
+        m: value(set, "m_c"),
+        h: value(set, "h_cg"),
+        i: value(set, "i_c3"),
+    }
 }
 
 /// The uniformly loaded COFC car's centroid height (not legible in this copy) is
 /// reconstructed in blocks/table_5_1.inc from the text's loadings (p. 140: the same
-/// load throughout, twice the density in the half-loaded cases): the empty flat
-/// car plus a box load. This solves the COFC car's three printed numbers again for
-/// the box (base, depth, width) and checks the set's 4.28 ft to its two decimals;
-/// the box's width must be about the deck's (a 10.5 ft deck, 8-12 ft), and the
-/// same model fitted to the TOFC car predicts its top-loaded roll inertia within
-/// 5 % of the printed 3.68e5 (it gives −3.5 %: the model is not the report's
-/// exactly, hence the set's provenance gives the reconstruction ±0.2 ft).
+/// load throughout, twice the density in the half-loaded cases), the empty flat
+/// car plus a box load (`railstab::reconstruct`). Checked here:
+/// - the box, put back on the empty car, gives the three printed COFC numbers it
+///   was fitted to (a forward computation, independent of the solution);
+/// - the set's 4.28 ft is the reconstruction to its two decimals;
+/// - the box is physical: its width is positive and no wider than an 89 ft flat
+///   car's deck (about 10.5 ft; not in the report), its base above the hinge;
+/// - the same model fitted to the TOFC car predicts the top-loaded roll inertia
+///   within 5 % of the printed 3.68e5 (it gives −3.5 %: the model is not the
+///   report's exactly), and fitted with the TOFC load's width the uniform COFC
+///   centroid lies between 4.28 and 5.3 ft (the set's provenance gives the range).
 #[test]
 fn cofc_uniform_centroid_follows_from_the_printed_loadings() {
-    let empty = (
-        value("flat_empty_new", "m_c"),
-        value("flat_empty_new", "h_cg"),
-        value("flat_empty_new", "i_c3"),
-    );
-    let (m_e, h_e, _) = empty;
-    let m = value("flat_loaded_new", "m_c");
-    let m_l = m - m_e;
-    let mu = m_l / m;
-    // COFC: bottom-loaded (h_b, I_b) fills the lower half of the box (centroid at
-    // base + depth/4, depth/2 deep); uniform (I_u) the whole box. With q = depth/4
-    // the uniform centroid is h_b + mu q, and I_u - I_b is a quadratic in q.
-    let (h_b, i_b) = (
-        value("cofc_bottom_loaded", "h_cg"),
-        value("cofc_bottom_loaded", "i_c3"),
-    );
-    let i_u = value("cofc_uniform", "i_c3");
-    let y_b = (m * h_b - m_e * h_e) / m_l;
-    let s_b = y_b - h_b;
-    let qa = m_e * mu * mu + m_l * (1.0 + (1.0 - mu).powi(2));
-    let qb = 2.0 * m_e * mu * (h_b - h_e) + 2.0 * m_l * s_b * (1.0 - mu);
-    let q = (-qb + (qb * qb + 4.0 * qa * (i_u - i_b)).sqrt()) / (2.0 * qa);
-    let depth = 4.0 * q;
-    let w2 = 12.0 * ((i_b - empty.2 - m_e * (h_e - h_b).powi(2)) / m_l - s_b * s_b) - q * q * 4.0;
-    let w = w2.sqrt();
-    let h_u = h_b + mu * q;
-    // The fit reproduces its inputs.
-    let base = y_b - q;
-    let (hb2, ib2) = with_load(empty, m_l, base + q, 2.0 * q, w);
-    let (hu2, iu2) = with_load(empty, m_l, base + 2.0 * q, depth, w);
-    assert!((hb2 - h_b).abs() < 1e-9 && rel(ib2, i_b) < 1e-9 && rel(iu2, i_u) < 1e-9);
-    assert!((hu2 - h_u).abs() < 1e-9);
-    assert!((8.0..12.0).contains(&w), "load width {w} ft");
+    let r = reconstruct::figure_5_10().expect("reconstruction");
+    let empty = body("flat_empty_new");
+    let m_l = value("flat_loaded_new", "m_c") - empty.m;
+    let q = r.depth / 4.0;
+    let bottom = with_load(empty, m_l, r.base + q, r.depth / 2.0, r.width);
+    let uniform = with_load(empty, m_l, r.base + 2.0 * q, r.depth, r.width);
+    let (cb, cu) = (body("cofc_bottom_loaded"), body("cofc_uniform"));
+    assert!((bottom.h - cb.h).abs() < 1e-9, "{bottom:?}");
+    assert!(rel(bottom.i, cb.i) < 1e-9 && rel(uniform.i, cu.i) < 1e-9);
+    assert!((uniform.h - r.h_uniform).abs() < 1e-9);
     assert!(
-        (h_u - value("cofc_uniform", "h_cg")).abs() < 0.005,
-        "reconstructed {h_u:.3} ft against the set's {}",
-        value("cofc_uniform", "h_cg")
-    );
-    // TOFC: uniform (h_u, I_u) and top-loaded (h_t) fix depth and width; the
-    // top-loaded inertia is then predicted.
-    let (h_tu, i_tu) = (value("tofc_uniform", "h_cg"), value("tofc_uniform", "i_c3"));
-    let (h_tt, i_tt) = (
-        value("tofc_top_loaded", "h_cg"),
-        value("tofc_top_loaded", "i_c3"),
-    );
-    let depth_t = 4.0 * (h_tt - h_tu) / mu;
-    let y_tu = (m * h_tu - m_e * h_e) / m_l;
-    let w_t2 = 12.0 * ((i_tu - empty.2 - m_e * (h_e - h_tu).powi(2)) / m_l - (y_tu - h_tu).powi(2))
-        - depth_t * depth_t;
-    let (h_top, i_top) = with_load(empty, m_l, y_tu + depth_t / 4.0, depth_t / 2.0, w_t2.sqrt());
-    assert!((h_top - h_tt).abs() < 1e-9);
-    assert!(
-        rel(i_top, i_tt) < 0.05,
-        "predicted top-loaded I {i_top:.4e} against {i_tt:.4e}"
+        (r.h_uniform - cu.h).abs() < 0.005,
+        "reconstructed {:.3} ft against the set's {}",
+        r.h_uniform,
+        cu.h
     );
     assert!(
-        (7.0..10.0).contains(&w_t2.sqrt()),
-        "trailer width {} ft",
-        w_t2.sqrt()
+        r.width > 0.0 && r.width <= 10.5,
+        "load width {} ft",
+        r.width
     );
+    assert!(r.base > 0.0, "box base {} ft", r.base);
+    // The TOFC fit, forward: uniform centroid and inertia, top-loaded centroid.
+    let (tu, tt) = (body("tofc_uniform"), body("tofc_top_loaded"));
+    let y_u = (tu.m * tu.h - empty.m * empty.h) / m_l;
+    let t_uni = with_load(empty, m_l, y_u, r.tofc_depth, r.tofc_width);
+    let t_top = with_load(
+        empty,
+        m_l,
+        y_u + r.tofc_depth / 4.0,
+        r.tofc_depth / 2.0,
+        r.tofc_width,
+    );
+    assert!((t_uni.h - tu.h).abs() < 1e-9 && rel(t_uni.i, tu.i) < 1e-9);
+    assert!((t_top.h - tt.h).abs() < 1e-9 && rel(t_top.i, r.tofc_top_inertia) < 1e-12);
+    assert!(
+        rel(r.tofc_top_inertia, tt.i) < 0.05,
+        "predicted top-loaded I {:.4e} against {:.4e}",
+        r.tofc_top_inertia,
+        tt.i
+    );
+    assert!(
+        r.h_uniform < r.h_uniform_tofc_width
+            && r.h_uniform_tofc_width < r.h_uniform_tofc_width_bottom
+    );
+    assert!(r.h_uniform_tofc_width_bottom < 5.3, "{r:?}");
 }

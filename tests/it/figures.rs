@@ -523,14 +523,16 @@ fn files_are_written_atomically() {
     assert!(err.contains("l.svg"), "{err}");
 }
 
-/// Every crossing speed (mph) `stability` finds from 1 mph to `hi_mph`.
-fn crossing_speeds(m: &model::Model, v: &params::Values, hi_mph: f64) -> Vec<f64> {
-    analysis::stability(m, v, mph_to_fps(1.0), mph_to_fps(hi_mph))
-        .expect("stability")
+/// Whether `stability` finds the model unstable at 1 mph, and every crossing speed
+/// (mph) it finds from there to `hi_mph`.
+fn crossing_speeds(m: &model::Model, v: &params::Values, hi_mph: f64) -> (bool, Vec<f64>) {
+    let st = analysis::stability(m, v, mph_to_fps(1.0), mph_to_fps(hi_mph)).expect("stability");
+    let speeds = st
         .crossings
         .iter()
         .map(|c| railstab::speed::fps_to_mph(c.speed_fps))
-        .collect()
+        .collect();
+    (st.unstable_at_lo > 0, speeds)
 }
 
 /// Each parameter study's CSV (Figures 4.4-4.9, 4.13, 5.4, 5.7, 5.9) holds, at both
@@ -589,24 +591,18 @@ fn study_figures_hold_the_crossings_of_stability() {
                         .filter(|r| !r["speed_mph"].is_empty())
                         .map(|r| r["speed_mph"].parse().expect("speed"))
                         .collect();
-                    let mut ov: Vec<Override> = f
-                        .base
-                        .iter()
-                        .map(|(n, r)| Override::Scale((*n).into(), *r))
-                        .collect();
-                    if let Some((name, v)) = fam {
-                        ov.push(Override::Set((*name).into(), *v));
-                    }
-                    ov.extend(f.vary.split('+').map(|n| {
-                        if f.ratio {
-                            Override::Scale(n.into(), x)
-                        } else {
-                            Override::Set(n.into(), x)
-                        }
-                    }));
+                    let ov = f.overrides(x, fam.map(|(_, v)| v));
                     let v = params::resolve(m, Some(set), &ov).expect("values");
-                    let theirs = crossing_speeds(m, &v, f.max_mph);
+                    let (unstable_at_lo, theirs) = crossing_speeds(m, &v, f.max_mph);
                     assert_eq!(ours, theirs, "{file} {curve} at {x}");
+                    // A point unstable from the lowest speed has no crossing: the
+                    // CSV must say so rather than pass with nothing to compare.
+                    let flagged = at.iter().all(|r| r["unstable_at_lower_end"] == "true");
+                    assert_eq!(flagged, unstable_at_lo, "{file} {curve} at {x}");
+                    assert!(
+                        unstable_at_lo || !theirs.is_empty(),
+                        "{file} {curve} at {x}: nothing to compare"
+                    );
                 }
             }
         }
@@ -634,7 +630,7 @@ fn figure_5_10_holds_the_crossings_of_each_loading() {
                 &[Override::Set("h_cg".into(), h.parse().expect("height"))],
             )
             .expect("values");
-            let theirs = crossing_speeds(m, &v, VEHICLE_MAX_MPH);
+            let (_, theirs) = crossing_speeds(m, &v, VEHICLE_MAX_MPH);
             assert!(!theirs.is_empty(), "{set} at {h} ft");
             assert_eq!(ours, theirs, "{set} at {h} ft");
         }
