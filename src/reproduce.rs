@@ -1184,7 +1184,10 @@ pub fn chapter4() -> Result<Vec<Case>, Error> {
             chapter: 4,
             id,
             reference: "p. 108, Figure 4.13",
-            quantity: format!("interconnected wheelsets, k_XL = 1e10 lb/ft, k_θL = {ktl:e} lb·ft/rad"),
+            quantity: format!(
+                "interconnected wheelsets, k_XL = 1e10 lb/ft, k_θL = {} lb·ft/rad",
+                if ktl == 0.0 { "0".to_string() } else { format!("{ktl:e}") }
+            ),
             report: format!("{rv} mph"),
             ours: crit_text(&ours),
             difference: format!("{:+.2} mph ({:+.1} %)", v - rv, 100.0 * (v / rv - 1.0)),
