@@ -1522,13 +1522,6 @@ pub fn run(json: bool) -> Result<String, Error> {
     })
 }
 
-fn speed_of(c: &Option<(f64, f64, Option<analysis::Mode>)>) -> f64 {
-    match c {
-        Some((v, _, Some(_))) => *v,
-        _ => f64::NAN,
-    }
-}
-
 /// A relative change (per cent) stated by the report, computed from two runs.
 #[allow(clippy::too_many_arguments)]
 fn relative_case(
@@ -1573,9 +1566,7 @@ pub fn chapter5() -> Result<Vec<Case>, Error> {
     let hi = VEHICLE_MAX_MPH;
     let stiff = |r: f64| scale_overrides(&[("k_flex", r), ("k_tor", r)]);
     let rigid_axle = scale_overrides(&[("k_ax", RIGID_AXLE)]);
-    let v = |m: &str, set: &str, ov: &[Override]| -> Result<f64, Error> {
-        Ok(speed_of(&critical_of(m, set, ov, hi)?))
-    };
+    let v = |m: &str, set: &str, ov: &[Override]| critical_mph(m, set, ov, hi);
 
     for (id, set, name) in [
         ("5.figure-5.4-light", "hopper_empty_new", "light"),
