@@ -85,12 +85,82 @@ pub struct Mode {
     pub shape: Vec<ShapeEntry>,
 }
 
-fn eigen_error(model: &Model, v: f64, e: eigen::EigenError) -> Error {
+fn eigen_error(model: &Model, values: &Values, v: f64, e: eigen::EigenError) -> Error {
+    let why = match e {
+        eigen::EigenError::NonFinite => {
+            let mx = matrices(model, values, v);
+            first_non_finite(model, values, &[('M', &mx.m), ('C', &mx.c), ('K', &mx.k)])
+                .unwrap_or_else(|| e.to_string())
+        }
+        eigen::EigenError::SingularMass => {
+            let zero: Vec<&str> = model
+                .parameters
+                .iter()
+                .zip(&values.values)
+                .filter(|(p, x)| crate::params::is_inertia(p) && **x == 0.0)
+                .map(|(p, _)| p.name)
+                .collect();
+            if zero.is_empty() {
+                e.to_string()
+            } else {
+                format!("{e} (masses and inertias at zero: {})", zero.join(", "))
+            }
+        }
+        _ => e.to_string(),
+    };
     Error::new(format!(
-        "eigen solution failed for {} at {:.3} mph: {e}",
+        "eigen solution failed for {} at {:.3} mph: {why}",
         model.name,
         fps_to_mph(v)
     ))
+}
+
+/// The first element of `parts` (matrix letter, row-major n × n values) that is
+/// not finite, described: where it stands, its expression, and the parameters in
+/// it that are zero (a division by zero is the usual cause). None if all are finite.
+pub fn first_non_finite(
+    model: &Model,
+    values: &Values,
+    parts: &[(char, &[f64])],
+) -> Option<String> {
+    let n = model.n();
+    let (matrix, index, x) = parts.iter().find_map(|(mat, a)| {
+        a.iter()
+            .position(|x| !x.is_finite())
+            .map(|i| (*mat, i, a[i]))
+    })?;
+    let (i, j) = (index / n, index % n);
+    let text = model
+        .elements
+        .iter()
+        .find(|e| e.matrix == matrix && e.row == i && e.col == j)
+        .map(|e| e.text)
+        .unwrap_or("");
+    let words: Vec<&str> = text
+        .split(|c: char| !(c.is_alphanumeric() || c == '_'))
+        .collect();
+    let zero: Vec<String> = model
+        .parameters
+        .iter()
+        .zip(&values.values)
+        .filter(|(p, v)| **v == 0.0 && words.contains(&p.symbol))
+        .map(|(p, _)| format!("{} = 0", p.name))
+        .collect();
+    let mut o = format!(
+        "{matrix}[{}, {}] ({}{},{}) = {x}",
+        model.coordinates[i].name,
+        model.coordinates[j].name,
+        matrix.to_ascii_lowercase(),
+        i + 1,
+        j + 1
+    );
+    if !text.is_empty() {
+        o.push_str(&format!(" = {text}"));
+    }
+    if !zero.is_empty() {
+        o.push_str(&format!(", with {}", zero.join(", ")));
+    }
+    Some(o)
 }
 
 fn check_finite(model: &Model, values: &Values) -> Result<(), Error> {
@@ -110,8 +180,8 @@ fn check_finite(model: &Model, values: &Values) -> Result<(), Error> {
 pub fn modes(model: &Model, values: &Values, speed_fps: f64) -> Result<Vec<Mode>, Error> {
     check_finite(model, values)?;
     let mx = matrices(model, values, speed_fps);
-    let sols =
-        eigen::eigen(mx.n, &mx.m, &mx.c, &mx.k).map_err(|e| eigen_error(model, speed_fps, e))?;
+    let sols = eigen::eigen(mx.n, &mx.m, &mx.c, &mx.k)
+        .map_err(|e| eigen_error(model, values, speed_fps, e))?;
     let scale = sols
         .iter()
         .map(|s| s.re.hypot(s.im))
@@ -341,7 +411,8 @@ fn is_unstable(s: (f64, f64), scale: f64) -> bool {
 /// The eigenvalues at speed `v` and their scale.
 fn spectrum(model: &Model, values: &Values, v: f64) -> Result<(Vec<(f64, f64)>, f64), Error> {
     let mx = matrices(model, values, v);
-    let ev = eigen::eigenvalues(mx.n, &mx.m, &mx.c, &mx.k).map_err(|e| eigen_error(model, v, e))?;
+    let ev = eigen::eigenvalues(mx.n, &mx.m, &mx.c, &mx.k)
+        .map_err(|e| eigen_error(model, values, v, e))?;
     let scale = spectrum_scale(&ev);
     Ok((ev, scale))
 }
@@ -520,8 +591,8 @@ fn refine_hopf(
         // the axis (Im > 0) and its eigenvector start Newton's method.
         let side = if dir == Direction::Unstable { b.0 } else { a.0 };
         let mx = matrices(model, values, side);
-        let ev =
-            eigen::eigen(mx.n, &mx.m, &mx.c, &mx.k).map_err(|e| eigen_error(model, side, e))?;
+        let ev = eigen::eigen(mx.n, &mx.m, &mx.c, &mx.k)
+            .map_err(|e| eigen_error(model, values, side, e))?;
         let scale = spectrum_scale(&ev.iter().map(|e| (e.re, e.im)).collect::<Vec<_>>());
         let start = ev
             .iter()

@@ -845,11 +845,20 @@ fn index_html(written: &[Written], cases: &[reproduce::Case]) -> String {
     o
 }
 
-/// Writes the figure set into `dir` (created if missing) and returns the list of
+/// Writes the figure set into `dir` (created if missing) as one step: a failure
+/// midway leaves `dir` as it was (`plot::write_dir_atomic`). Returns the list of
 /// files written, one per line.
 pub fn write_all(dir: &Path) -> Result<String, Error> {
-    std::fs::create_dir_all(dir)
-        .map_err(|e| Error::new(format!("cannot create `{}`: {e}", dir.display())))?;
+    let files = crate::plot::write_dir_atomic(dir, write_into)?;
+    let mut o = String::new();
+    for f in files {
+        let _ = writeln!(o, "{}", dir.join(f).display());
+    }
+    Ok(o)
+}
+
+/// Writes the figure set into `dir` (a staging directory); the file names written.
+fn write_into(dir: &Path) -> Result<Vec<String>, Error> {
     let mut written = vec![
         fig_3_3_4(dir, "fig_3_3", "3.3", 100.0)?,
         fig_3_3_4(dir, "fig_3_4", "3.4", 300.0)?,
@@ -911,14 +920,9 @@ pub fn write_all(dir: &Path) -> Result<String, Error> {
         &dir.join("index.html"),
         index_html(&written, &cases).as_bytes(),
     )?;
-    let mut o = String::new();
-    for w in &written {
-        for f in &w.files {
-            let _ = writeln!(o, "{}", dir.join(f).display());
-        }
-    }
-    let _ = writeln!(o, "{}", dir.join("index.html").display());
-    Ok(o)
+    let mut files: Vec<String> = written.iter().flat_map(|w| w.files.clone()).collect();
+    files.push("index.html".into());
+    Ok(files)
 }
 
 /// The override a figure's k_ax ratio means (for tests and callers that check a CSV).

@@ -31,6 +31,10 @@ impl Error {
     pub fn new(msg: impl Into<String>) -> Error {
         Error(msg.into())
     }
+    /// The same error, said of `place` (e.g. the point of a sweep where it arose).
+    pub fn at(self, place: impl fmt::Display) -> Error {
+        Error(format!("{place}: {}", self.0))
+    }
 }
 
 impl fmt::Display for Error {

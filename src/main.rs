@@ -102,7 +102,7 @@ enum Command {
     },
     /// The report's cases built so far: the report's figure, ours, the difference.
     Reproduce {
-        #[arg(long)]
+        #[arg(long, conflicts_with = "figures")]
         json: bool,
         /// Write the report's figure set (SVG, PNG, CSV) and an index.html into DIR instead.
         #[arg(long, value_name = "DIR")]
@@ -115,7 +115,12 @@ enum Command {
         #[command(flatten)]
         p: ParamArgs,
         /// Speed range LO..HI (mph by default) of a locus against speed.
-        #[arg(long, default_value = "25..300mph", allow_hyphen_values = true)]
+        #[arg(
+            long,
+            default_value = "25..300mph",
+            allow_hyphen_values = true,
+            conflicts_with = "vary"
+        )]
         speeds: String,
         /// Vary a parameter instead: NAME=LO..HI[:log] in its unit, NAME*=LO..HI[:log] as a
         /// ratio to the set's value (needs --speed).
@@ -199,16 +204,42 @@ struct OutArgs {
     json: bool,
 }
 
+/// The data file beside the figure: `.csv`, or `.json` with --json.
+fn data_path(figure: &std::path::Path, o: &OutArgs) -> std::path::PathBuf {
+    figure.with_extension(if o.json { "json" } else { "csv" })
+}
+
+/// Checks --out before any computation: a name ending in .svg or .png, in a
+/// directory that exists, where neither the figure nor its data file is a directory.
 fn check_out(o: &OutArgs) -> Result<(), Error> {
-    if let Some(p) = &o.out {
-        match p.extension().and_then(|e| e.to_str()) {
-            Some("svg") | Some("png") => {}
-            _ => {
-                return Err(Error::new(format!(
-                    "output file `{}` must end in .svg or .png",
-                    p.display()
-                )));
-            }
+    let Some(p) = &o.out else { return Ok(()) };
+    let stem_ok = p
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .is_some_and(|s| !s.is_empty() && s != "." && s != "..");
+    if !stem_ok || !matches!(p.extension().and_then(|e| e.to_str()), Some("svg" | "png")) {
+        return Err(Error::new(format!(
+            "output file `{}` must be a file name ending in .svg or .png",
+            p.display()
+        )));
+    }
+    let dir = match p.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => std::path::Path::new("."),
+    };
+    if !dir.is_dir() {
+        return Err(Error::new(format!(
+            "cannot write `{}`: directory `{}` does not exist",
+            p.display(),
+            dir.display()
+        )));
+    }
+    for f in [p.clone(), data_path(p, o)] {
+        if f.is_dir() {
+            return Err(Error::new(format!(
+                "cannot write `{}`: it is a directory",
+                f.display()
+            )));
         }
     }
     Ok(())
@@ -231,9 +262,8 @@ fn emit(fig: &plot::Figure, csv: String, o: &OutArgs) -> Result<String, Error> {
     } else {
         plot::svg(fig)?.into_bytes()
     };
-    let data_path = path.with_extension(if o.json { "json" } else { "csv" });
-    plot::write_atomic(path, &pic)?;
-    plot::write_atomic(&data_path, data.as_bytes())?;
+    let data_path = data_path(path, o);
+    plot::write_files_atomic(&[(path, &pic), (&data_path, data.as_bytes())])?;
     Ok(format!(
         "wrote {} and {}\n",
         path.display(),
@@ -313,10 +343,10 @@ fn cmd_locus(
             .values
             .iter()
             .map(|x| {
-                Ok((
-                    f.describe(*x),
-                    sweep::with_overrides(m, &v, &f.overrides_at(*x))?,
-                ))
+                let name = f.describe(*x);
+                let vals =
+                    sweep::with_overrides(m, &v, &f.overrides_at(*x)).map_err(|e| e.at(&name))?;
+                Ok((name, vals))
             })
             .collect::<Result<_, Error>>()?,
         None => vec![(describe_values(&v), v.clone())],
@@ -337,7 +367,8 @@ fn cmd_locus(
         for (name, vals) in &members {
             curves.push(figure::LocusCurve {
                 name: name.clone(),
-                locus: sweep::locus_param(m, vals, &vary, &xs, fps, "locus")?,
+                locus: sweep::locus_param(m, vals, &vary, &xs, fps, "locus")
+                    .map_err(|e| if fam.is_some() { e.at(name) } else { e })?,
             });
         }
         (
@@ -367,7 +398,8 @@ fn cmd_locus(
         for (name, vals) in &members {
             curves.push(figure::LocusCurve {
                 name: name.clone(),
-                locus: sweep::locus_speed(m, vals, &grid, "locus")?,
+                locus: sweep::locus_speed(m, vals, &grid, "locus")
+                    .map_err(|e| if fam.is_some() { e.at(name) } else { e })?,
             });
         }
         (
@@ -524,7 +556,12 @@ fn cmd_mode_shape(
             })?;
             (c.speed_fps, vec![c.mode.clone()])
         }
-        _ => {
+        (Some(_), Some(_)) => {
+            return Err(Error::new(
+                "mode-shape takes --speed V or --critical LO..HI, not both",
+            ));
+        }
+        (None, None) => {
             return Err(Error::new(
                 "mode-shape needs one of --speed V and --critical LO..HI",
             ));
@@ -568,13 +605,23 @@ fn cmd_mode_shape(
     emit(&fig, figure::mode_csv(m, md), o)
 }
 
+/// The set with the command line's overrides. clap does not keep the order of
+/// `--set` and `--scale` between them, so a parameter may be named once only.
 fn values(m: &Model, p: &ParamArgs) -> Result<Values, Error> {
-    let mut ov = Vec::new();
-    for s in &p.sets {
-        ov.push(Override::parse(s, false)?);
-    }
-    for s in &p.scales {
-        ov.push(Override::parse(s, true)?);
+    let mut ov: Vec<Override> = Vec::new();
+    for (texts, scale) in [(&p.sets, false), (&p.scales, true)] {
+        for s in texts {
+            let o = Override::parse(s, scale)?;
+            if let Some(first) = ov.iter().find(|x| x.name() == o.name()) {
+                return Err(Error::new(format!(
+                    "parameter `{}` is given twice ({} and {}): give it once",
+                    o.name(),
+                    first.as_argument(),
+                    o.as_argument()
+                )));
+            }
+            ov.push(o);
+        }
     }
     params::resolve(m, p.set.as_deref(), &ov)
 }
@@ -733,15 +780,13 @@ fn cmd_matrices(
     let v = values(m, p)?;
     let fps = speed::parse(sp)?;
     let mx = analysis::matrices(m, &v, fps);
-    if let Some(x) =
-        mx.m.iter()
-            .chain(&mx.c)
-            .chain(&mx.k)
-            .find(|x| !x.is_finite())
+    if let Some(why) =
+        analysis::first_non_finite(m, &v, &[('M', &mx.m), ('C', &mx.c), ('K', &mx.k)])
     {
         return Err(Error::new(format!(
-            "the matrices of {} hold a non-finite element ({x}) with these parameters",
-            m.name
+            "the matrices of {} at {} are not finite: {why}",
+            m.name,
+            sp.trim()
         )));
     }
     if json {
@@ -786,6 +831,14 @@ fn cmd_split(
     let v = values(m, p)?;
     let parts = analysis::split_matrices(m, &v);
     let n = m.n();
+    for ((mat, pw), a) in &parts {
+        if let Some(why) = analysis::first_non_finite(m, &v, &[(*mat, a)]) {
+            return Err(Error::new(format!(
+                "the matrices of {} are not finite (in the part of V^{pw}): {why}",
+                m.name
+            )));
+        }
+    }
     if json {
         let mut doc = serde_json::Map::new();
         doc.insert("model".into(), json!(m.name));

@@ -1,7 +1,7 @@
 //! Parameter values: a model's set plus the user's overrides.
 
 use crate::Error;
-use crate::model::Model;
+use crate::model::{Model, Parameter};
 
 /// `--set NAME=VALUE` (in the parameter's unit) or `--scale NAME=FACTOR`.
 #[derive(Clone, Debug, PartialEq)]
@@ -41,11 +41,28 @@ impl Override {
             Override::Set(n, _) | Override::Scale(n, _) => n,
         }
     }
+    /// As it is written on the command line: `--set k_ax=1.5e5`, `--scale k_ax=2`.
+    pub fn as_argument(&self) -> String {
+        match self {
+            Override::Set(n, v) => format!("--set {n}={}", short(*v)),
+            Override::Scale(n, v) => format!("--scale {n}={}", short(*v)),
+        }
+    }
     pub fn describe(&self) -> String {
         match self {
-            Override::Set(n, v) => format!("{n}={v}"),
-            Override::Scale(n, v) => format!("{n}*={v}"),
+            Override::Set(n, v) => format!("{n}={}", short(*v)),
+            Override::Scale(n, v) => format!("{n}*={}", short(*v)),
         }
+    }
+}
+
+/// A value as a user would write it: `0.5`, `2900`, but `1e10` and `1.5e-7` rather
+/// than all their digits.
+pub fn short(v: f64) -> String {
+    if v != 0.0 && !(1e-4..1e7).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
     }
 }
 
@@ -99,8 +116,30 @@ pub fn apply(model: &Model, values: &mut [f64], overrides: &[Override]) -> Resul
             Override::Set(_, v) => values[i] = *v,
             Override::Scale(_, f) => values[i] *= f,
         }
+        let (p, v) = (&model.parameters[i], values[i]);
+        if !v.is_finite() {
+            return Err(Error::new(format!(
+                "{} makes `{}` = {v}, not a finite number",
+                o.describe(),
+                p.name
+            )));
+        }
+        if is_inertia(p) && v < 0.0 {
+            return Err(Error::new(format!(
+                "{} makes the {} `{}` = {v} {}: a mass or inertia cannot be negative",
+                o.describe(),
+                p.description,
+                p.name,
+                p.unit
+            )));
+        }
     }
     Ok(())
+}
+
+/// A mass or a moment of inertia (slug, slug·ft²: seconds squared in the unit).
+pub fn is_inertia(p: &Parameter) -> bool {
+    p.dim[2] == 2
 }
 
 /// A declared consistency relation that a set's values break.
@@ -114,6 +153,12 @@ pub struct CheckWarning {
 
 impl CheckWarning {
     pub fn message(&self) -> String {
+        if self.expected == 0.0 {
+            return format!(
+                "{} = {} against 0 ({})",
+                self.parameter, self.value, self.doc
+            );
+        }
         format!(
             "{} = {} differs by {:+.1} % from {:.6} ({})",
             self.parameter,

@@ -475,7 +475,48 @@ pub fn png(f: &Figure) -> Result<Vec<u8>, Error> {
 /// Writes `bytes` to `path` through a temporary file in the same directory and a
 /// rename, so that `path` holds either its old content or all of the new.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
+    write_files_atomic(&[(path, bytes)])
+}
+
+/// Writes several files as one: each goes to a temporary file beside it first, and
+/// only when all are written are they renamed into place; on an error none of them
+/// is touched and the temporary files are removed.
+pub fn write_files_atomic(files: &[(&Path, &[u8])]) -> Result<(), Error> {
     use std::io::Write as _;
+    // A rename onto a directory fails: find that before anything is written.
+    if let Some((path, _)) = files.iter().find(|(p, _)| p.is_dir()) {
+        return Err(Error::new(format!(
+            "cannot write `{}`: it is a directory",
+            path.display()
+        )));
+    }
+    let mut staged: Vec<(std::path::PathBuf, &Path)> = Vec::new();
+    let result = (|| {
+        for (path, bytes) in files {
+            let tmp = temporary_beside(path)?;
+            staged.push((tmp.clone(), path));
+            let fail =
+                |e: std::io::Error| Error::new(format!("cannot write `{}`: {e}", path.display()));
+            let mut f = std::fs::File::create(&tmp).map_err(fail)?;
+            f.write_all(bytes).map_err(fail)?;
+            f.sync_all().map_err(fail)?;
+        }
+        for (tmp, path) in &staged {
+            std::fs::rename(tmp, path)
+                .map_err(|e| Error::new(format!("cannot write `{}`: {e}", path.display())))?;
+        }
+        Ok(())
+    })();
+    if result.is_err() {
+        for (tmp, _) in &staged {
+            let _ = std::fs::remove_file(tmp);
+        }
+    }
+    result
+}
+
+/// `dir/.NAME.tmp-PID` for `dir/NAME`.
+fn temporary_beside(path: &Path) -> Result<std::path::PathBuf, Error> {
     let name = path
         .file_name()
         .ok_or_else(|| Error::new(format!("output path `{}` names no file", path.display())))?;
@@ -483,23 +524,56 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => std::path::PathBuf::from("."),
     };
-    let tmp = dir.join(format!(
+    Ok(dir.join(format!(
         ".{}.tmp-{}",
         name.to_string_lossy(),
         std::process::id()
-    ));
-    let fail = |e: std::io::Error| Error::new(format!("cannot write `{}`: {e}", path.display()));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(fail(e));
+    )))
+}
+
+/// Fills directory `dir` as one step: `fill` writes into a staging directory beside
+/// it, and only when it succeeds are its files moved into `dir` (created if need
+/// be; files already there that `fill` did not write are left alone). On an error
+/// `dir` is as it was and the staging directory is removed.
+pub fn write_dir_atomic<T>(
+    dir: &Path,
+    fill: impl FnOnce(&Path) -> Result<T, Error>,
+) -> Result<T, Error> {
+    if dir.exists() && !dir.is_dir() {
+        return Err(Error::new(format!(
+            "`{}` is not a directory",
+            dir.display()
+        )));
     }
-    Ok(())
+    let stage = temporary_beside(dir)?;
+    let parent = stage.parent().map(Path::to_path_buf).unwrap_or_default();
+    std::fs::create_dir_all(&parent)
+        .and_then(|_| std::fs::create_dir(&stage))
+        .map_err(|e| Error::new(format!("cannot create `{}`: {e}", dir.display())))?;
+    // Errors from `fill` name the staging directory; the user knows `dir`.
+    let result = fill(&stage)
+        .map_err(|e| {
+            Error::new(e.0.replace(&stage.display().to_string(), &dir.display().to_string()))
+        })
+        .and_then(|t| {
+            let fail = |e: std::io::Error| {
+                Error::new(format!("cannot write into `{}`: {e}", dir.display()))
+            };
+            if dir.exists() {
+                for entry in std::fs::read_dir(&stage).map_err(fail)? {
+                    let entry = entry.map_err(fail)?;
+                    std::fs::rename(entry.path(), dir.join(entry.file_name())).map_err(fail)?;
+                }
+                std::fs::remove_dir(&stage).map_err(fail)?;
+            } else {
+                std::fs::rename(&stage, dir).map_err(fail)?;
+            }
+            Ok(t)
+        });
+    if result.is_err() {
+        let _ = std::fs::remove_dir_all(&stage);
+    }
+    result
 }
 
 /// A CSV field: quoted when it holds a comma, quote or newline.

@@ -24,6 +24,7 @@ pub fn parse(text: &str) -> Result<f64, Error> {
     let (num, factor) = [
         ("km/h", FPS_PER_KMH),
         ("m/s", FPS_PER_MS),
+        ("ft/s", 1.0),
         ("mph", FPS_PER_MPH),
         ("fps", 1.0),
     ]
@@ -31,10 +32,15 @@ pub fn parse(text: &str) -> Result<f64, Error> {
     .find_map(|(suffix, f)| t.strip_suffix(suffix).map(|n| (n.trim(), *f)))
     .unwrap_or((t, FPS_PER_MPH));
     let v: f64 = num.parse().map_err(|_| {
-        Error::new(format!("malformed speed `{text}` (expected a number with an optional unit mph, fps, m/s or km/h, e.g. `100mph`)"))
+        Error::new(format!("malformed speed `{text}` (expected a number with an optional unit mph, fps (ft/s), m/s or km/h, e.g. `100mph`)"))
     })?;
     let fps = v * factor;
-    if !fps.is_finite() || !(MIN_MPH..=MAX_MPH).contains(&fps_to_mph(fps)) {
+    // The limits are in mph; a speed given in another unit may land a rounding off them.
+    let mph = fps_to_mph(fps);
+    let within = |x: f64, limit: f64| (x - limit).abs() <= 1e-12 * limit;
+    if !fps.is_finite()
+        || !((MIN_MPH..=MAX_MPH).contains(&mph) || within(mph, MIN_MPH) || within(mph, MAX_MPH))
+    {
         return Err(Error::new(format!(
             "speed `{text}` is out of range (expected {MIN_MPH} to {MAX_MPH} mph: creep forces go as 1/V)"
         )));
@@ -44,11 +50,18 @@ pub fn parse(text: &str) -> Result<f64, Error> {
 
 /// Parses `LO..HI` (a unit after HI applies to both ends, e.g. `1..600mph`) to ft/s.
 pub fn parse_range(text: &str) -> Result<(f64, f64), Error> {
-    let Some((lo, hi)) = text.split_once("..") else {
-        return Err(Error::new(format!(
-            "malformed speed range `{text}` (expected LO..HI, e.g. `1..600mph`)"
-        )));
+    let malformed = || {
+        Error::new(format!(
+            "malformed speed range `{text}` (expected LO..HI with two dots, e.g. `1..600mph`)"
+        ))
     };
+    let Some((lo, hi)) = text.split_once("..") else {
+        return Err(malformed());
+    };
+    // `1...600` would otherwise read as 1 to .600.
+    if hi.trim_start().starts_with('.') {
+        return Err(malformed());
+    }
     let unit: String = hi
         .trim()
         .trim_start_matches(|c: char| {
@@ -65,11 +78,16 @@ pub fn parse_range(text: &str) -> Result<(f64, f64), Error> {
     } else {
         lo.trim().to_string()
     };
-    let (l, h) = (parse(&lo_text), parse(hi));
-    let (l, h) = (
-        l.map_err(|e| Error::new(format!("in speed range `{text}`: {e}")))?,
-        h.map_err(|e| Error::new(format!("in speed range `{text}`: {e}")))?,
-    );
+    // HI first: a bad unit is the user's text there, while LO carries HI's unit.
+    let h = parse(hi).map_err(|e| Error::new(format!("in speed range `{text}`: {e}")))?;
+    let l = parse(&lo_text).map_err(|e| {
+        let with = if lo_text == lo.trim() {
+            String::new()
+        } else {
+            format!(" (`{}` with HI's unit `{unit}`)", lo.trim())
+        };
+        Error::new(format!("in speed range `{text}`: {e}{with}"))
+    })?;
     if l >= h {
         return Err(Error::new(format!(
             "empty or reversed speed range `{text}` (expected LO < HI)"
@@ -104,5 +122,18 @@ mod tests {
         assert!(parse_range("600..1mph").unwrap_err().0.contains("reversed"));
         assert!(parse_range("5..5").is_err());
         assert!(parse_range("5").is_err());
+        // Three dots are not 0.1 to .600.
+        assert!(parse_range("0.1...600").unwrap_err().0.contains("two dots"));
+        // HI's unit is checked in HI's own words.
+        assert!(parse_range("1..100kph").unwrap_err().0.contains("`100kph`"));
+        assert!(
+            parse_range("1..inf")
+                .unwrap_err()
+                .0
+                .contains("out of range")
+        );
+        assert_eq!(parse("415ft/s").unwrap(), 415.0);
+        // 10 000 mph given in km/h is not out of range by a rounding.
+        assert!(parse("16093.44km/h").is_ok());
     }
 }

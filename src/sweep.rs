@@ -121,11 +121,18 @@ impl Vary {
             }
             None => (rest.as_str(), false),
         };
-        let Some((lo, hi)) = range.split_once("..") else {
-            return Err(Error::new(format!(
+        let malformed = || {
+            Error::new(format!(
                 "malformed range `{range}` in {flag} `{text}` (expected {VARY_EXAMPLE})"
-            )));
+            ))
         };
+        let Some((lo, hi)) = range.split_once("..") else {
+            return Err(malformed());
+        };
+        // `0.01...10` would otherwise read as 0.01 to .10.
+        if hi.trim_start().starts_with('.') {
+            return Err(malformed());
+        }
         let (lo, hi) = (number(lo, flag, text)?, number(hi, flag, text)?);
         if lo >= hi {
             return Err(Error::new(format!(
@@ -243,6 +250,15 @@ impl Family {
             .split(',')
             .map(|v| number(v, flag, text))
             .collect::<Result<Vec<f64>, Error>>()?;
+        if let Some(v) = values
+            .iter()
+            .enumerate()
+            .find_map(|(i, v)| values[..i].contains(v).then_some(v))
+        {
+            return Err(Error::new(format!(
+                "value {v} given twice in {flag} `{text}`"
+            )));
+        }
         Ok(Family {
             name,
             ratio,
@@ -365,8 +381,11 @@ pub fn locus_param(
     what: &str,
 ) -> Result<Locus, Error> {
     let modes = par_map(xs, what, |&x| {
-        let v = with_overrides(model, values, &vary.overrides_at(x))?;
-        analysis::modes(model, &v, speed_fps).map(nonzero)
+        let at = || format!("at {} = {x}", vary.label());
+        let v = with_overrides(model, values, &vary.overrides_at(x)).map_err(|e| e.at(at()))?;
+        analysis::modes(model, &v, speed_fps)
+            .map(nonzero)
+            .map_err(|e| e.at(at()))
     })?;
     let v0 = with_overrides(model, values, &vary.overrides_at(xs[0]))?;
     let w = mass_weights(model, &v0, speed_fps);
@@ -405,13 +424,16 @@ pub fn boundary(
         .collect();
     let res = par_map(&jobs, what, |&(fv, x)| {
         let mut extra = Vec::new();
+        let mut at = format!("at {} = {x}", vary.label());
         if let (Some(f), Some(fv)) = (family, fv) {
             extra.extend(f.overrides_at(fv));
+            at = format!("{at}, {}", f.describe(fv));
         }
         extra.extend(vary.overrides_at(x));
-        let v = with_overrides(model, values, &extra)?;
+        let v = with_overrides(model, values, &extra).map_err(|e| e.at(&at))?;
         let abs = index.map(|i| v.values[i]).unwrap_or(f64::NAN);
-        Ok((x, abs, analysis::stability(model, &v, lo_fps, hi_fps)?))
+        let st = analysis::stability(model, &v, lo_fps, hi_fps).map_err(|e| e.at(&at))?;
+        Ok((x, abs, st))
     })?;
     let mut it = res.into_iter();
     Ok(fam

@@ -144,6 +144,110 @@ fn bad_input_is_one_line_and_no_output() {
             "newton",
         ),
         (&[], "a command is required"),
+        // Three dots are not a range from 0.1 to .600.
+        (
+            &["critical", "wheelset_2dof", "--speeds", "0.1...600"],
+            "0.1...600",
+        ),
+        (
+            &["boundary", "wheelset_2dof", "--vary", "k_psi*=0.01...10"],
+            "0.01...10",
+        ),
+        // HI's unit is named as the user wrote it.
+        (
+            &["critical", "wheelset_2dof", "--speeds", "1..100kph"],
+            "`100kph`",
+        ),
+        // A value that overflows, a negative mass, a division by zero, a singular
+        // mass matrix: each names the parameter.
+        (
+            &["params", "wheelset_2dof", "--scale", "m_w=1e307"],
+            "`m_w` = inf",
+        ),
+        (
+            &[
+                "eig",
+                "wheelset_2dof",
+                "--speed",
+                "100",
+                "--scale",
+                "m_w=-1",
+            ],
+            "`m_w` = -62.5 slug",
+        ),
+        (
+            &["matrices", "wheelset_2dof", "--split", "--set", "r0=0"],
+            "C[x, psi] (c1,2) = -inf = 2 f12/V - V δ0 I_W1/(a r0), with r0 = 0",
+        ),
+        (
+            &["eig", "wheelset_2dof", "--speed", "100", "--set", "a=0"],
+            "a = 0",
+        ),
+        (
+            &["eig", "wheelset_2dof", "--speed", "100", "--scale", "m_w=0"],
+            "at zero: m_w",
+        ),
+        // A sweep says at which point it failed.
+        (
+            &[
+                "boundary",
+                "wheelset_2dof",
+                "--vary",
+                "m_w*=0..1",
+                "--points",
+                "3",
+            ],
+            "at m_w/m_w0 = 0",
+        ),
+        (
+            &["locus", "wheelset_2dof", "--family", "m_w*=0,1"],
+            "m_w/m_w0 = 0",
+        ),
+        (&["locus", "wheelset_2dof", "--family", "m_w*=1,1"], "twice"),
+        // clap cannot keep --set and --scale in the order given.
+        (
+            &[
+                "params",
+                "wheelset_2dof",
+                "--scale",
+                "m_w=2",
+                "--set",
+                "m_w=10",
+            ],
+            "--set m_w=10 and --scale m_w=2",
+        ),
+        // Options that would be ignored are refused.
+        (
+            &[
+                "locus",
+                "wheelset_2dof",
+                "--vary",
+                "k_psi*=0.5..2",
+                "--speed",
+                "100",
+                "--speeds",
+                "x",
+            ],
+            "--speeds",
+        ),
+        (&["reproduce", "--json", "--figures", "x"], "--json"),
+        (
+            &[
+                "mode-shape",
+                "wheelset_2dof",
+                "--speed",
+                "100",
+                "--critical",
+                "1..600",
+            ],
+            "not both",
+        ),
+        // --out is checked before anything is computed.
+        (
+            &["speed-sweep", "wheelset_2dof", "--out", "no/such/dir/x.svg"],
+            "does not exist",
+        ),
+        (&["speed-sweep", "wheelset_2dof", "--out", "..svg"], "..svg"),
     ];
     for (args, needle) in cases {
         let (code, out, err) = run(args);

@@ -523,6 +523,79 @@ fn files_are_written_atomically() {
     assert!(err.contains("l.svg"), "{err}");
 }
 
+#[test]
+fn a_figure_and_its_data_are_written_together_or_not_at_all() {
+    let dir = crate::scratch("figures-pair");
+    // The data file's name is taken by a directory: neither file is written.
+    std::fs::create_dir_all(dir.join("e.csv")).expect("mkdir");
+    let (code, _, err) = run(&[
+        "speed-sweep",
+        WHEELSET,
+        "--points",
+        "3",
+        "--out",
+        dir.join("e.svg").to_str().expect("utf-8"),
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("e.csv") && err.contains("directory"), "{err}");
+    assert!(!dir.join("e.svg").exists());
+    // The same at the level of plot::write_files_atomic, after the first file is staged.
+    let (a, b) = (dir.join("a.txt"), dir.join("e.csv"));
+    let e = plot::write_files_atomic(&[(&a, b"a"), (&b, b"b")]).expect_err("a directory");
+    assert!(e.0.contains("e.csv"), "{e}");
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .expect("dir")
+        .map(|e| e.expect("e").file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["e.csv"], "no picture, no temporary file");
+}
+
+#[test]
+fn a_directory_is_filled_in_one_step() {
+    let dir = crate::scratch("figures-dir").join("set");
+    std::fs::create_dir_all(&dir).expect("mkdir");
+    std::fs::write(dir.join("mine.txt"), "keep").expect("write");
+    std::fs::write(dir.join("a.csv"), "old").expect("write");
+    // A failure midway: nothing of the new set lands, the old files stay, and the
+    // error names the user's directory, not the staging one.
+    let e = plot::write_dir_atomic(&dir, |d| {
+        plot::write_atomic(&d.join("a.csv"), b"new")?;
+        plot::write_atomic(&d.join("missing").join("b.csv"), b"x")
+    })
+    .expect_err("midway");
+    assert!(
+        e.0.contains(&format!("{}", dir.join("missing").join("b.csv").display())),
+        "{e}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(dir.join("a.csv")).expect("read"),
+        "old"
+    );
+    let parent = dir.parent().expect("parent");
+    let left: Vec<String> = std::fs::read_dir(parent)
+        .expect("dir")
+        .map(|e| e.expect("e").file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(left, ["set"], "the staging directory is removed");
+    // Success: the new files replace the old, others stay.
+    plot::write_dir_atomic(&dir, |d| plot::write_atomic(&d.join("a.csv"), b"new")).expect("ok");
+    assert_eq!(
+        std::fs::read_to_string(dir.join("a.csv")).expect("read"),
+        "new"
+    );
+    assert_eq!(
+        std::fs::read_to_string(dir.join("mine.txt")).expect("read"),
+        "keep"
+    );
+    // Into a directory that does not exist yet, and onto a file.
+    let fresh = parent.join("fresh");
+    plot::write_dir_atomic(&fresh, |d| plot::write_atomic(&d.join("x.csv"), b"x")).expect("ok");
+    assert!(fresh.join("x.csv").is_file());
+    let e = plot::write_dir_atomic(&dir.join("mine.txt"), |_| Ok(())).expect_err("a file");
+    assert!(e.0.contains("not a directory"), "{e}");
+}
+
 /// Whether `stability` finds the model unstable at 1 mph, and every crossing speed
 /// (mph) it finds from there to `hi_mph`.
 fn crossing_speeds(m: &model::Model, v: &params::Values, hi_mph: f64) -> (bool, Vec<f64>) {
