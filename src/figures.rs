@@ -47,8 +47,12 @@ fn kax_sweep() -> Vary {
     }
 }
 
-const KAX_LABEL: &str =
-    "nondimensional axle torsional stiffness, k_AX/k_AX0 (k_AX0 = 2.26e6 lb·ft/rad)";
+fn kax_label() -> String {
+    format!(
+        "nondimensional axle torsional stiffness, k_AX/k_AX0 (k_AX0 = {:e} lb·ft/rad)",
+        reproduce::K_AX0
+    )
+}
 
 fn fig_3_3_4(dir: &Path, id: &str, number: &str, mph: f64) -> Result<Written, Error> {
     let m = model::find(WHEELSET)?;
@@ -177,7 +181,7 @@ fn fig_3_6(dir: &Path) -> Result<Written, Error> {
         &format!(
             "Speeds where an eigenvalue's real part changes sign, {lo}..{hi} mph; shaded: unstable."
         ),
-        KAX_LABEL,
+        &kax_label(),
         true,
         &curves,
         extra,
@@ -235,7 +239,7 @@ fn kax_family(
         &format!(
             "Speeds where an eigenvalue's real part changes sign, {lo}..{hi} mph; shaded: unstable (one shade per curve)."
         ),
-        KAX_LABEL,
+        &kax_label(),
         true,
         &curves,
         vec![],
@@ -435,7 +439,7 @@ pub const CENTROID_POINTS: usize = 17;
 /// inertias, with the four loadings marked where they sit.
 fn fig_5_10(dir: &Path) -> Result<Written, Error> {
     let id = "fig_5_10";
-    let m = model::find("vehicle_23dof")?;
+    let m = model::find(reproduce::VEHICLE)?;
     let (lo, hi) = FIGURE_5_10_HEIGHTS_FT;
     let vary = Vary {
         name: "h_cg".into(),

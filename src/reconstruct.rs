@@ -64,12 +64,12 @@ pub struct Figure510 {
 }
 
 fn body(set: &str) -> Result<Body, Error> {
-    let m = model::find("vehicle_23dof")?;
+    let m = model::find(crate::reproduce::VEHICLE)?;
     let v = params::resolve(m, Some(set), &[])?;
     let get = |name: &str| {
         m.parameter_index(name)
             .map(|k| v.values[k])
-            .ok_or_else(|| Error::new(format!("vehicle_23dof has no parameter {name}")))
+            .ok_or_else(|| Error::new(format!("{} has no parameter {name}", m.name)))
     };
     Ok(Body {
         m: get("m_c")?,

@@ -326,6 +326,8 @@ pub const FIGURE_5_9: StudyFigure = StudyFigure {
     reference: None,
     what: "car body torsional stiffness",
 };
+/// The complete vehicle of Chapter 5 (Figure 5.10 and its reconstruction run it).
+pub const VEHICLE: &str = "vehicle_23dof";
 /// Figure 5.10: the heavy flat car's four loadings (set, label), in the text's
 /// order (p. 140): TOFC uniform, TOFC top-loaded, COFC uniform, COFC bottom-loaded.
 pub const FIGURE_5_10: [(&str, &str); 4] = [
@@ -1047,7 +1049,7 @@ pub fn chapter4() -> Result<Vec<Case>, Error> {
         tolerance: "within ±1 %",
         verdict: if d_printed.abs() <= 1.0 { Verdict::Reproduced } else if d_rigid.abs() <= 1.0 { Verdict::Explained } else { Verdict::NotReproduced },
         hypotheses: vec![Hypothesis { name: "rigid axles in the 11 DOF model (the 5 DOF model's axles are rigid)".into(), result: format!("{d_rigid:+.2} % ({})", crit_text(&rbt_r)) }],
-        note: "The 5 DOF model has rigid axles by construction; the 11 DOF model converges to it as the primary stiffnesses and k_AX grow (test `invariants::stiff_primary_converges_to_the_ball_joint_truck`).".into(),
+        note: "The 5 DOF model has rigid axles by construction; the 11 DOF model converges to it as the primary stiffnesses and k_AX grow (test `chapter4::stiff_primary_converges_to_the_ball_joint_truck`).".into(),
     });
 
     // RBT mode shape at the critical speed (p. 99).
