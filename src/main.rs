@@ -180,7 +180,7 @@ enum Command {
         #[command(flatten)]
         p: ParamArgs,
         /// The speed of the mode (or --critical).
-        #[arg(long, allow_hyphen_values = true)]
+        #[arg(long, allow_hyphen_values = true, conflicts_with = "critical")]
         speed: Option<String>,
         /// Instead of --speed: the crossing mode at the critical speed in LO..HI.
         #[arg(long, value_name = "LO..HI", allow_hyphen_values = true)]
@@ -223,10 +223,7 @@ fn check_out(o: &OutArgs) -> Result<(), Error> {
             p.display()
         )));
     }
-    let dir = match p.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => std::path::Path::new("."),
-    };
+    let dir = plot::parent_dir(p);
     if !dir.is_dir() {
         return Err(Error::new(format!(
             "cannot write `{}`: directory `{}` does not exist",
@@ -556,12 +553,7 @@ fn cmd_mode_shape(
             })?;
             (c.speed_fps, vec![c.mode.clone()])
         }
-        (Some(_), Some(_)) => {
-            return Err(Error::new(
-                "mode-shape takes --speed V or --critical LO..HI, not both",
-            ));
-        }
-        (None, None) => {
+        _ => {
             return Err(Error::new(
                 "mode-shape needs one of --speed V and --critical LO..HI",
             ));
@@ -784,9 +776,9 @@ fn cmd_matrices(
         analysis::first_non_finite(m, &v, &[('M', &mx.m), ('C', &mx.c), ('K', &mx.k)])
     {
         return Err(Error::new(format!(
-            "the matrices of {} at {} are not finite: {why}",
+            "the matrices of {} at {:.3} mph are not finite: {why}",
             m.name,
-            sp.trim()
+            fps_to_mph(fps)
         )));
     }
     if json {

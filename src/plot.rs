@@ -479,8 +479,10 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
 }
 
 /// Writes several files as one: each goes to a temporary file beside it first, and
-/// only when all are written are they renamed into place; on an error none of them
-/// is touched and the temporary files are removed.
+/// only when all are written are they renamed into place. An error while writing
+/// touches none of them and removes the temporary files; a target that is a
+/// directory is refused before anything is written. Once the renames have begun, a
+/// failing one can leave the earlier files replaced: best effort.
 pub fn write_files_atomic(files: &[(&Path, &[u8])]) -> Result<(), Error> {
     use std::io::Write as _;
     // A rename onto a directory fails: find that before anything is written.
@@ -515,26 +517,33 @@ pub fn write_files_atomic(files: &[(&Path, &[u8])]) -> Result<(), Error> {
     result
 }
 
+/// The directory a file path is in (`.` for a bare name).
+pub fn parent_dir(path: &Path) -> &Path {
+    match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    }
+}
+
 /// `dir/.NAME.tmp-PID` for `dir/NAME`.
 fn temporary_beside(path: &Path) -> Result<std::path::PathBuf, Error> {
     let name = path
         .file_name()
         .ok_or_else(|| Error::new(format!("output path `{}` names no file", path.display())))?;
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => std::path::PathBuf::from("."),
-    };
-    Ok(dir.join(format!(
+    Ok(parent_dir(path).join(format!(
         ".{}.tmp-{}",
         name.to_string_lossy(),
         std::process::id()
     )))
 }
 
-/// Fills directory `dir` as one step: `fill` writes into a staging directory beside
-/// it, and only when it succeeds are its files moved into `dir` (created if need
-/// be; files already there that `fill` did not write are left alone). On an error
-/// `dir` is as it was and the staging directory is removed.
+/// Fills directory `dir` as one step: `fill` writes into a staging directory inside
+/// it (`.railstab-stage-PID`, so on the same file system whatever `dir` is: a mount
+/// point, a symlink, `.`), and only when it succeeds are its files moved up into
+/// `dir`; files already there that `fill` did not write are left alone. On an
+/// error in `fill` nothing in `dir` changes, the staging directory is removed, and
+/// a `dir` this call created is removed again (its parents stay). Once the moves
+/// have begun, a failing rename can leave some files moved: best effort.
 pub fn write_dir_atomic<T>(
     dir: &Path,
     fill: impl FnOnce(&Path) -> Result<T, Error>,
@@ -545,33 +554,30 @@ pub fn write_dir_atomic<T>(
             dir.display()
         )));
     }
-    let stage = temporary_beside(dir)?;
-    let parent = stage.parent().map(Path::to_path_buf).unwrap_or_default();
-    std::fs::create_dir_all(&parent)
-        .and_then(|_| std::fs::create_dir(&stage))
+    let created = !dir.exists();
+    let stage = dir.join(format!(".railstab-stage-{}", std::process::id()));
+    std::fs::create_dir_all(&stage)
         .map_err(|e| Error::new(format!("cannot create `{}`: {e}", dir.display())))?;
     // Errors from `fill` name the staging directory; the user knows `dir`.
+    let shown = |p: &Path| p.display().to_string().trim_end_matches('/').to_string();
     let result = fill(&stage)
-        .map_err(|e| {
-            Error::new(e.0.replace(&stage.display().to_string(), &dir.display().to_string()))
-        })
+        .map_err(|e| Error::new(e.0.replace(&shown(&stage), &shown(dir))))
         .and_then(|t| {
             let fail = |e: std::io::Error| {
                 Error::new(format!("cannot write into `{}`: {e}", dir.display()))
             };
-            if dir.exists() {
-                for entry in std::fs::read_dir(&stage).map_err(fail)? {
-                    let entry = entry.map_err(fail)?;
-                    std::fs::rename(entry.path(), dir.join(entry.file_name())).map_err(fail)?;
-                }
-                std::fs::remove_dir(&stage).map_err(fail)?;
-            } else {
-                std::fs::rename(&stage, dir).map_err(fail)?;
+            for entry in std::fs::read_dir(&stage).map_err(fail)? {
+                let entry = entry.map_err(fail)?;
+                std::fs::rename(entry.path(), dir.join(entry.file_name())).map_err(fail)?;
             }
+            std::fs::remove_dir(&stage).map_err(fail)?;
             Ok(t)
         });
     if result.is_err() {
         let _ = std::fs::remove_dir_all(&stage);
+        if created {
+            let _ = std::fs::remove_dir(dir);
+        }
     }
     result
 }

@@ -18,19 +18,28 @@ pub fn fps_to_mph(v: f64) -> f64 {
     v / FPS_PER_MPH
 }
 
+/// The units a speed may carry, and ft/s per unit; a bare number is mph.
+const UNITS: [(&str, f64); 5] = [
+    ("km/h", FPS_PER_KMH),
+    ("m/s", FPS_PER_MS),
+    ("ft/s", 1.0),
+    ("mph", FPS_PER_MPH),
+    ("fps", 1.0),
+];
+
+/// The number and the unit of a speed as written (`100mph` → `100`, `mph`).
+fn split_unit(t: &str) -> (&str, Option<(&'static str, f64)>) {
+    let t = t.trim();
+    UNITS
+        .iter()
+        .find_map(|&(u, f)| t.strip_suffix(u).map(|n| (n.trim(), Some((u, f)))))
+        .unwrap_or((t, None))
+}
+
 /// Parses one speed to ft/s.
 pub fn parse(text: &str) -> Result<f64, Error> {
-    let t = text.trim();
-    let (num, factor) = [
-        ("km/h", FPS_PER_KMH),
-        ("m/s", FPS_PER_MS),
-        ("ft/s", 1.0),
-        ("mph", FPS_PER_MPH),
-        ("fps", 1.0),
-    ]
-    .iter()
-    .find_map(|(suffix, f)| t.strip_suffix(suffix).map(|n| (n.trim(), *f)))
-    .unwrap_or((t, FPS_PER_MPH));
+    let (num, unit) = split_unit(text);
+    let factor = unit.map_or(FPS_PER_MPH, |(_, f)| f);
     let v: f64 = num.parse().map_err(|_| {
         Error::new(format!("malformed speed `{text}` (expected a number with an optional unit mph, fps (ft/s), m/s or km/h, e.g. `100mph`)"))
     })?;
@@ -48,43 +57,32 @@ pub fn parse(text: &str) -> Result<f64, Error> {
     Ok(fps)
 }
 
+/// Splits `LO..HI` at its two dots: None when there are none, or three (`1...600`
+/// would otherwise read as 1 to .600). Speed ranges and `--vary` ranges use it.
+pub fn split_range(text: &str) -> Option<(&str, &str)> {
+    let (lo, hi) = text.split_once("..")?;
+    (!hi.trim_start().starts_with('.')).then_some((lo, hi))
+}
+
 /// Parses `LO..HI` (a unit after HI applies to both ends, e.g. `1..600mph`) to ft/s.
 pub fn parse_range(text: &str) -> Result<(f64, f64), Error> {
-    let malformed = || {
-        Error::new(format!(
+    let Some((lo, hi)) = split_range(text) else {
+        return Err(Error::new(format!(
             "malformed speed range `{text}` (expected LO..HI with two dots, e.g. `1..600mph`)"
-        ))
+        )));
     };
-    let Some((lo, hi)) = text.split_once("..") else {
-        return Err(malformed());
-    };
-    // `1...600` would otherwise read as 1 to .600.
-    if hi.trim_start().starts_with('.') {
-        return Err(malformed());
-    }
-    let unit: String = hi
-        .trim()
-        .trim_start_matches(|c: char| {
-            c.is_ascii_digit() || c == '.' || c == 'e' || c == '-' || c == '+'
-        })
-        .to_string();
-    let lo_text = if lo
-        .trim()
-        .chars()
-        .last()
-        .is_some_and(|c| c.is_ascii_digit() || c == '.')
-    {
-        format!("{}{unit}", lo.trim())
-    } else {
-        lo.trim().to_string()
-    };
-    // HI first: a bad unit is the user's text there, while LO carries HI's unit.
+    // HI first: a bad unit is the user's text there, while LO may carry HI's unit.
     let h = parse(hi).map_err(|e| Error::new(format!("in speed range `{text}`: {e}")))?;
+    let (lo, unit) = (lo.trim(), split_unit(hi).1.map_or("", |(u, _)| u));
+    let lo_text = match split_unit(lo).1 {
+        Some(_) => lo.to_string(),
+        None => format!("{lo}{unit}"),
+    };
     let l = parse(&lo_text).map_err(|e| {
-        let with = if lo_text == lo.trim() {
+        let with = if unit.is_empty() || lo_text == lo {
             String::new()
         } else {
-            format!(" (`{}` with HI's unit `{unit}`)", lo.trim())
+            format!(" (`{lo}` with HI's unit `{unit}`)")
         };
         Error::new(format!("in speed range `{text}`: {e}{with}"))
     })?;
@@ -135,5 +133,9 @@ mod tests {
         assert_eq!(parse("415ft/s").unwrap(), 415.0);
         // 10 000 mph given in km/h is not out of range by a rounding.
         assert!(parse("16093.44km/h").is_ok());
+        // An exponent, either case, is not a unit.
+        let (l, h) = parse_range("1..5E2").unwrap();
+        assert!((l - mph_to_fps(1.0)).abs() < 1e-12 && (h - mph_to_fps(500.0)).abs() < 1e-9);
+        assert!(parse_range("1e-2..1E2mph").is_ok() && parse_range(".5..10").is_ok());
     }
 }

@@ -121,18 +121,11 @@ impl Vary {
             }
             None => (rest.as_str(), false),
         };
-        let malformed = || {
-            Error::new(format!(
-                "malformed range `{range}` in {flag} `{text}` (expected {VARY_EXAMPLE})"
-            ))
+        let Some((lo, hi)) = crate::speed::split_range(range) else {
+            return Err(Error::new(format!(
+                "malformed range `{range}` in {flag} `{text}` (expected LO..HI with two dots: {VARY_EXAMPLE})"
+            )));
         };
-        let Some((lo, hi)) = range.split_once("..") else {
-            return Err(malformed());
-        };
-        // `0.01...10` would otherwise read as 0.01 to .10.
-        if hi.trim_start().starts_with('.') {
-            return Err(malformed());
-        }
         let (lo, hi) = (number(lo, flag, text)?, number(hi, flag, text)?);
         if lo >= hi {
             return Err(Error::new(format!(

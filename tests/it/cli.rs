@@ -240,7 +240,7 @@ fn bad_input_is_one_line_and_no_output() {
                 "--critical",
                 "1..600",
             ],
-            "not both",
+            "cannot be used with",
         ),
         // --out is checked before anything is computed.
         (

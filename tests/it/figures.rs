@@ -539,10 +539,16 @@ fn a_figure_and_its_data_are_written_together_or_not_at_all() {
     assert_eq!(code, 2);
     assert!(err.contains("e.csv") && err.contains("directory"), "{err}");
     assert!(!dir.join("e.svg").exists());
-    // The same at the level of plot::write_files_atomic, after the first file is staged.
+    // The same at the level of plot::write_files_atomic: a directory in the way is
+    // refused before anything is written ...
     let (a, b) = (dir.join("a.txt"), dir.join("e.csv"));
     let e = plot::write_files_atomic(&[(&a, b"a"), (&b, b"b")]).expect_err("a directory");
     assert!(e.0.contains("e.csv"), "{e}");
+    // ... and a second file that cannot be created, after the first is staged,
+    // leaves neither file nor any temporary one.
+    let c = dir.join("missing").join("c.csv");
+    let e = plot::write_files_atomic(&[(&a, b"a"), (&c, b"c")]).expect_err("no such dir");
+    assert!(e.0.contains("c.csv"), "{e}");
     let mut names: Vec<String> = std::fs::read_dir(&dir)
         .expect("dir")
         .map(|e| e.expect("e").file_name().to_string_lossy().into_owned())
@@ -553,45 +559,58 @@ fn a_figure_and_its_data_are_written_together_or_not_at_all() {
 
 #[test]
 fn a_directory_is_filled_in_one_step() {
-    let dir = crate::scratch("figures-dir").join("set");
+    let root = crate::scratch("figures-dir");
+    let dir = root.join("set");
     std::fs::create_dir_all(&dir).expect("mkdir");
     std::fs::write(dir.join("mine.txt"), "keep").expect("write");
     std::fs::write(dir.join("a.csv"), "old").expect("write");
-    // A failure midway: nothing of the new set lands, the old files stay, and the
-    // error names the user's directory, not the staging one.
+    let listing = |d: &Path| {
+        let mut v: Vec<String> = std::fs::read_dir(d)
+            .expect("dir")
+            .map(|e| e.expect("e").file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    };
+    // A failure midway: nothing of the new set lands, the old files stay, the
+    // staging directory is gone, and the error names the user's directory.
     let e = plot::write_dir_atomic(&dir, |d| {
         plot::write_atomic(&d.join("a.csv"), b"new")?;
         plot::write_atomic(&d.join("missing").join("b.csv"), b"x")
     })
     .expect_err("midway");
-    assert!(
-        e.0.contains(&format!("{}", dir.join("missing").join("b.csv").display())),
-        "{e}"
-    );
+    let expected = format!("{}", dir.join("missing").join("b.csv").display());
+    assert!(e.0.contains(&expected), "{e}");
     assert_eq!(
         std::fs::read_to_string(dir.join("a.csv")).expect("read"),
         "old"
     );
-    let parent = dir.parent().expect("parent");
-    let left: Vec<String> = std::fs::read_dir(parent)
-        .expect("dir")
-        .map(|e| e.expect("e").file_name().to_string_lossy().into_owned())
-        .collect();
-    assert_eq!(left, ["set"], "the staging directory is removed");
+    assert_eq!(listing(&dir), ["a.csv", "mine.txt"]);
     // Success: the new files replace the old, others stay.
     plot::write_dir_atomic(&dir, |d| plot::write_atomic(&d.join("a.csv"), b"new")).expect("ok");
     assert_eq!(
         std::fs::read_to_string(dir.join("a.csv")).expect("read"),
         "new"
     );
-    assert_eq!(
-        std::fs::read_to_string(dir.join("mine.txt")).expect("read"),
-        "keep"
-    );
-    // Into a directory that does not exist yet, and onto a file.
-    let fresh = parent.join("fresh");
+    assert_eq!(listing(&dir), ["a.csv", "mine.txt"]);
+    // A directory that does not exist yet is made, and removed again on a failure.
+    let fresh = root.join("fresh");
+    let e = plot::write_dir_atomic(&fresh, |_| -> Result<(), railstab::Error> {
+        Err(railstab::Error::new("no"))
+    });
+    assert!(e.is_err() && !fresh.exists());
     plot::write_dir_atomic(&fresh, |d| plot::write_atomic(&d.join("x.csv"), b"x")).expect("ok");
-    assert!(fresh.join("x.csv").is_file());
+    assert_eq!(listing(&fresh), ["x.csv"]);
+    // A path with a trailing slash, and one with no file name (`set/..`, as `.`
+    // is); onto a file, refused.
+    let slash = PathBuf::from(format!("{}/", fresh.display()));
+    plot::write_dir_atomic(&slash, |d| plot::write_atomic(&d.join("y.csv"), b"y")).expect("ok");
+    assert_eq!(listing(&fresh), ["x.csv", "y.csv"]);
+    plot::write_dir_atomic(&dir.join(".."), |d| {
+        plot::write_atomic(&d.join("z.csv"), b"z")
+    })
+    .expect("ok");
+    assert_eq!(listing(&root), ["fresh", "set", "z.csv"]);
     let e = plot::write_dir_atomic(&dir.join("mine.txt"), |_| Ok(())).expect_err("a file");
     assert!(e.0.contains("not a directory"), "{e}");
 }
