@@ -223,23 +223,8 @@ fn check_out(o: &OutArgs) -> Result<(), Error> {
             p.display()
         )));
     }
-    let dir = plot::parent_dir(p);
-    if !dir.is_dir() {
-        return Err(Error::new(format!(
-            "cannot write `{}`: directory `{}` does not exist",
-            p.display(),
-            dir.display()
-        )));
-    }
-    for f in [p.clone(), data_path(p, o)] {
-        if f.is_dir() {
-            return Err(Error::new(format!(
-                "cannot write `{}`: it is a directory",
-                f.display()
-            )));
-        }
-    }
-    Ok(())
+    plot::check_writable(p)?;
+    plot::check_writable(&data_path(p, o))
 }
 
 fn emit(fig: &plot::Figure, csv: String, o: &OutArgs) -> Result<String, Error> {

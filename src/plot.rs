@@ -485,12 +485,8 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
 /// failing one can leave the earlier files replaced: best effort.
 pub fn write_files_atomic(files: &[(&Path, &[u8])]) -> Result<(), Error> {
     use std::io::Write as _;
-    // A rename onto a directory fails: find that before anything is written.
-    if let Some((path, _)) = files.iter().find(|(p, _)| p.is_dir()) {
-        return Err(Error::new(format!(
-            "cannot write `{}`: it is a directory",
-            path.display()
-        )));
+    for (path, _) in files {
+        check_writable(path)?;
     }
     let mut staged: Vec<(std::path::PathBuf, &Path)> = Vec::new();
     let result = (|| {
@@ -515,6 +511,27 @@ pub fn write_files_atomic(files: &[(&Path, &[u8])]) -> Result<(), Error> {
         }
     }
     result
+}
+
+/// Whether `path` can take a new file: its directory exists and it is not itself a
+/// directory (a rename onto one fails). Callers may check before computing what
+/// they will write; `write_files_atomic` checks again before writing anything.
+pub fn check_writable(path: &Path) -> Result<(), Error> {
+    let dir = parent_dir(path);
+    if !dir.is_dir() {
+        return Err(Error::new(format!(
+            "cannot write `{}`: directory `{}` does not exist",
+            path.display(),
+            dir.display()
+        )));
+    }
+    if path.is_dir() {
+        return Err(Error::new(format!(
+            "cannot write `{}`: it is a directory",
+            path.display()
+        )));
+    }
+    Ok(())
 }
 
 /// The directory a file path is in (`.` for a bare name).
