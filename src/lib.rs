@@ -10,6 +10,7 @@ pub mod command;
 pub mod contact;
 pub mod matrices;
 pub mod model;
+pub mod nonlinear;
 pub mod numeric;
 pub mod output;
 pub mod report;
