@@ -107,6 +107,26 @@ pub struct VariantInfo {
     pub elements: Vec<ElementInfo>,
     /// For a variant: the elements of the model as declared that are zero in it.
     pub removed: Vec<(char, usize, usize)>,
+    /// The nonlinear elements (friction, clearance, saturating contact).
+    #[serde(default, skip_serializing_if = "NonlinearInfo::is_empty")]
+    pub nonlinear: NonlinearInfo,
+}
+
+/// A variant's nonlinear elements ([`crate::nonlinear`]): how many channels
+/// and forces, and each element's law and where its channels, forces and
+/// values start.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct NonlinearInfo {
+    pub channels: usize,
+    pub forces: usize,
+    pub values: usize,
+    pub elements: Vec<crate::nonlinear::ElementInfo>,
+}
+
+impl NonlinearInfo {
+    pub fn is_empty(&self) -> bool {
+        self.elements.is_empty()
+    }
 }
 
 impl VariantInfo {
@@ -265,6 +285,12 @@ pub fn describe(model: &Model, derived: &[Derived]) -> ModelFile {
                         .filter(|e| !own.contains(&element_key(e)))
                         .map(|e| (e.0, e.1, e.2))
                         .collect()
+                },
+                nonlinear: NonlinearInfo {
+                    channels: d.response.nonlinear.channels,
+                    forces: d.response.nonlinear.forces,
+                    values: d.response.nonlinear.values.len(),
+                    elements: d.response.nonlinear.elements.clone(),
                 },
             })
             .collect(),

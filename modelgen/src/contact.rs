@@ -113,12 +113,40 @@ pub fn lateral_force(c: &Contact, w: &Wheel) -> (Lin, Lin) {
     (rate, disp)
 }
 
-/// Adds contact `k` (`c`) to the matrices.
-pub fn assemble(c: &Contact, k: usize, kin: &mut Kinematics, b: &mut Builder) {
+/// Adds contact `k` (`c`) to the matrices, and, with `saturation`, each
+/// wheel's creepages and force maps to the nonlinear elements (the law's
+/// linear part stays in the matrices: see [`crate::nonlinear`]).
+pub fn assemble(
+    c: &Contact,
+    k: usize,
+    kin: &mut Kinematics,
+    b: &mut Builder,
+    nl: &mut crate::nonlinear::Builder,
+) {
     let [f11, f12, f22, f33] = &c.creep;
     let (span, ctx) = (&c.span, &c.context);
     for side in 0..2 {
         let w = wheel(c, k, kin, side);
+        if let Some(mu) = &c.saturation {
+            let body = &kin.model().bodies[c.body].name;
+            let wheel_side = ["left", "right"][side];
+            nl.element(
+                format!("{body}.contact ({wheel_side})"),
+                crate::nonlinear::Law::Contact,
+                "1",
+            );
+            for xi in [&w.xi_lat, &w.xi_long, &w.xi_spin] {
+                nl.channel(&xi.1, &xi.0);
+            }
+            // The rail's forces on the wheel: the equation reads … − tm·F = 0.
+            for tm in [&w.t_lat, &w.t_long, &w.t_yaw] {
+                nl.force(tm, -1);
+            }
+            for v in [f11, f12, f22, f33, mu] {
+                nl.value(v.clone());
+            }
+            nl.value(c.load.mul(&Expr::constant(Rational::new(1, 2))));
+        }
         // Row contribution of a force F = Σ coef·ξ acting through test map `tm`:
         // the equation reads … − tm·F = 0, so C += −coef tm ⊗ rate, K += −coef tm ⊗ disp.
         let mut apply = |tm: &Lin, coef: Expr, xi: &(Lin, Lin)| {

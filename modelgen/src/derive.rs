@@ -66,8 +66,12 @@ pub struct BodyMotion {
     pub j: Motion6,
 }
 
-fn on(option: &Option<String>, options_on: &BTreeSet<String>) -> bool {
-    option.as_ref().is_none_or(|o| options_on.contains(o))
+/// Whether a statement guarded by `option` is on (`!name`: `if not name`).
+pub fn on(option: &Option<String>, options_on: &BTreeSet<String>) -> bool {
+    option.as_ref().is_none_or(|o| match o.strip_prefix('!') {
+        Some(name) => !options_on.contains(name),
+        None => options_on.contains(o),
+    })
 }
 
 #[derive(Clone, Copy, PartialEq)]
@@ -544,16 +548,70 @@ pub fn derive(model: &Model, variant: Option<&str>) -> Result<Derived, Vec<Diagn
         }
     }
 
+    let mut nl = crate::nonlinear::Builder::default();
+    let switch = |o: &Option<String>| on(o, &options_on);
     for g in model.elements.iter().filter(|g| on(&g.option, &options_on)) {
-        let e = &g.item;
+        let e = &g.item.switched(&switch);
         let sides: &[bool] = if e.pair { &[false, true] } else { &[false] };
         for &mirror in sides {
             let (ja, ta) = attach_maps(&mut kin, &e.a, e.b.body, mirror);
             let (jb, tb) = attach_maps(&mut kin, &e.b, e.a.body, mirror);
             let d = e.direction;
             let (jr, tr) = (&ja[d] - &jb[d], &ta[d] - &tb[d]);
-            if let Some(k) = &e.spring {
-                b.add(Matrix::K, &k.mul(&e.count), &tr, &jr, &e.span, &e.context);
+            let name = match (e.pair, mirror) {
+                (false, _) => e.name.clone(),
+                (true, false) => format!("{} (as written)", e.name),
+                (true, true) => format!("{} (mirror)", e.name),
+            };
+            let unit = if Component::TRANSLATIONS.contains(&d) {
+                "ft"
+            } else {
+                "rad"
+            };
+            match (&e.spring, &e.clearance) {
+                (Some(k), Some(gap)) => {
+                    nl.element(name.clone(), crate::nonlinear::Law::Clearance, unit);
+                    nl.channel(&jr, &Lin::zero());
+                    nl.force(&tr, 1);
+                    nl.value(k.mul(&e.count));
+                    nl.value(gap.clone());
+                }
+                (Some(k), None) => {
+                    b.add(Matrix::K, &k.mul(&e.count), &tr, &jr, &e.span, &e.context)
+                }
+                _ => {}
+            }
+            if let Some(f) = &e.friction {
+                let normal = f.of.as_ref().and_then(|(n, span)| {
+                    let found = model
+                        .elements
+                        .iter()
+                        .find(|x| &x.item.name == n && on(&x.option, &options_on))
+                        .map(|x| x.item.switched(&switch));
+                    if found.is_none() {
+                        b.diags.push(Diagnostic::new(span.clone(), format!("found `of {n}` in the friction of element `{}`, expected an element (in this variant) whose force is the normal force", e.name)).in_context(&e.context));
+                    }
+                    found
+                });
+                let law = crate::nonlinear::Law::Friction {
+                    damping: f.damping,
+                    normal: normal.is_some(),
+                };
+                nl.element(name, law, unit);
+                nl.channel(&Lin::zero(), &jr);
+                if let Some(ne) = &normal {
+                    let (na, _) = attach_maps(&mut kin, &ne.a, ne.b.body, false);
+                    let (nb, _) = attach_maps(&mut kin, &ne.b, ne.a.body, false);
+                    nl.channel(&(&na[ne.direction] - &nb[ne.direction]), &Lin::zero());
+                }
+                nl.force(&tr, 1);
+                nl.value(f.level.mul(&e.count));
+                nl.value(f.amplitude.clone());
+                nl.value(f.frequency.clone());
+                if let Some(ne) = &normal {
+                    nl.value(ne.preload.clone().unwrap_or_default());
+                    nl.value(ne.spring.clone().unwrap_or_default());
+                }
             }
             if let Some(c) = &e.damper {
                 b.add(Matrix::C, &c.mul(&e.count), &tr, &jr, &e.span, &e.context);
@@ -571,7 +629,12 @@ pub fn derive(model: &Model, variant: Option<&str>) -> Result<Derived, Vec<Diagn
             }
         }
         let zero = |x: &Option<Expr>| x.as_ref().is_none_or(Expr::is_zero);
-        if !e.support && variant.is_none() && zero(&e.spring) && zero(&e.damper) && zero(&e.preload)
+        if !e.support
+            && variant.is_none()
+            && zero(&e.spring)
+            && zero(&e.damper)
+            && zero(&e.preload)
+            && e.friction.is_none()
         {
             warnings.push(
                 Diagnostic::warning(
@@ -584,7 +647,7 @@ pub fn derive(model: &Model, variant: Option<&str>) -> Result<Derived, Vec<Diagn
     }
 
     for (k, c) in model.contacts.iter().enumerate() {
-        crate::contact::assemble(c, k, &mut kin, &mut b);
+        crate::contact::assemble(&c.switched(&switch), k, &mut kin, &mut b, &mut nl);
     }
     let on_here = |o: &Option<String>| on(o, &options_on);
     let (y, output_diags) = crate::outputs::derive(model, &mut kin, &on_here);
@@ -645,6 +708,7 @@ pub fn derive(model: &Model, variant: Option<&str>) -> Result<Derived, Vec<Diagn
         response: crate::inputs::Response {
             positions: model.contacts.iter().map(|c| c.position.clone()).collect(),
             y,
+            nonlinear: nl.finish(),
             ..Default::default()
         },
     };
@@ -652,7 +716,15 @@ pub fn derive(model: &Model, variant: Option<&str>) -> Result<Derived, Vec<Diagn
     out.response.b = rhs;
     let rules: Vec<(&crate::expr::Monomial, &crate::expr::Monomial)> =
         neglects.iter().map(|n| (&n.small, &n.against)).collect();
-    for m in out.response.b.iter_mut().chain(out.response.y.iter_mut()) {
+    let nonlinear = &mut out.response.nonlinear;
+    for m in out
+        .response
+        .b
+        .iter_mut()
+        .chain(out.response.y.iter_mut())
+        .chain(nonlinear.g.iter_mut())
+        .chain(std::iter::once(&mut nonlinear.t))
+    {
         crate::inputs::neglect(m, &rules);
     }
     for (src, dst) in [

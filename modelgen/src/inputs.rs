@@ -130,6 +130,8 @@ pub struct Response {
     /// Y0, Y1, Y2: output o = Σ_p s^p Y_p[o, ·] (q, u), columns the
     /// coordinates and then the inputs.
     pub y: [Sparse; 3],
+    /// The nonlinear elements' channels, forces and law values ([`crate::nonlinear`]).
+    pub nonlinear: crate::nonlinear::Nonlinear,
 }
 
 impl Response {
@@ -140,6 +142,7 @@ impl Response {
             .chain(&self.y)
             .flat_map(|m| m.values())
             .chain(&self.positions)
+            .chain(self.nonlinear.expressions())
     }
 }
 
@@ -311,8 +314,10 @@ pub fn listing_section(model: &Model, d: &Derived) -> String {
     out
 }
 
-/// The letters of the response kernel's parts: B0, B1, B2, Y0, Y1, Y2, positions.
-pub const LETTERS: [char; 7] = ['F', 'G', 'H', 'P', 'Q', 'R', 'L'];
+/// The letters of the response kernel's parts: B0, B1, B2, Y0, Y1, Y2,
+/// positions, then the nonlinear elements' G0, G1 (channel × (n + m)), T
+/// (coordinate × force) and law values ([`crate::nonlinear`]).
+pub const LETTERS: [char; 11] = ['F', 'G', 'H', 'P', 'Q', 'R', 'L', 'S', 'U', 'T', 'W'];
 
 /// Where the response's values go: parts (letter, power of V, count) of
 /// entries, each with its place (B_p[i, j] at i·m + j for m inputs, Y_p[o, j]
@@ -331,11 +336,20 @@ pub struct Layout {
 pub fn layout(model: &Model, r: &Response) -> Layout {
     let (n, m) = (model.coords.len(), count(model));
     let mut grouped: BTreeMap<(usize, i32), Vec<(usize, Expr)>> = BTreeMap::new();
+    let nl = &r.nonlinear;
     let mats =
         r.b.iter()
             .map(|x| (x, m))
-            .chain(r.y.iter().map(|x| (x, n + m)));
-    for (li, (mat, width)) in mats.enumerate() {
+            .chain(r.y.iter().map(|x| (x, n + m)))
+            .enumerate()
+            .chain(
+                nl.g.iter()
+                    .map(|x| (x, n + m))
+                    .enumerate()
+                    .map(|(k, x)| (7 + k, x)),
+            )
+            .chain(std::iter::once((9, (&nl.t, nl.forces))));
+    for (li, (mat, width)) in mats {
         for ((i, j), e) in mat {
             for (p, part) in e.split_by_power(SPEED) {
                 grouped
@@ -348,6 +362,11 @@ pub fn layout(model: &Model, r: &Response) -> Layout {
     for (k, e) in r.positions.iter().enumerate() {
         if !e.is_zero() {
             grouped.entry((6, 0)).or_default().push((k, e.clone()));
+        }
+    }
+    for (k, e) in nl.values.iter().enumerate() {
+        for (p, part) in e.split_by_power(SPEED) {
+            grouped.entry((10, p)).or_default().push((k, part));
         }
     }
     let mut out = Layout::default();

@@ -23,6 +23,7 @@ pub mod inputs;
 pub mod lin;
 pub mod listing;
 pub mod model;
+pub mod nonlinear;
 pub mod outputs;
 pub mod partials;
 pub mod physical;

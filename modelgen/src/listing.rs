@@ -100,5 +100,6 @@ pub fn text(model: &Model, d: &Derived) -> String {
     }
     out.push_str("\nAll other elements are zero.\n");
     out.push_str(&crate::inputs::listing_section(model, d));
+    out.push_str(&crate::nonlinear::listing_section(model, d));
     out
 }

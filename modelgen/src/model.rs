@@ -114,6 +114,54 @@ pub struct Element {
     pub preload: Option<Expr>,
     /// Carries load in the static equilibrium; adds nothing to M, C, K.
     pub support: bool,
+    /// The spring acts only beyond ±clearance (a deadband, nonlinear).
+    pub clearance: Option<Expr>,
+    /// Coulomb friction along the direction (nonlinear).
+    pub friction: Option<Friction>,
+    /// Statements switched by an option (keyword, option; `!name` for `if not`).
+    pub guards: Vec<(String, String)>,
+}
+
+/// Coulomb friction in an element: a force of constant magnitude against the
+/// element's rate, |F| = `level` (or `level` × the normal force of element
+/// `of`), whose linear stand-in is the viscous damper that dissipates as much
+/// per cycle at `amplitude` and `frequency` (Den Hartog: c = 4F/(πωA)).
+#[derive(Clone, Debug)]
+pub struct Friction {
+    /// `level` is the equivalent viscous damping (the force is then
+    /// (π/4)·ω·A·level), not a force.
+    pub damping: bool,
+    pub level: Expr,
+    /// The element (full name, where written) whose force is the normal force.
+    pub of: Option<(String, Span)>,
+    pub amplitude: Expr,
+    /// Hz.
+    pub frequency: Expr,
+}
+
+impl Element {
+    /// The element with the statements `on` switches off removed.
+    pub fn switched(&self, on: &dyn Fn(&Option<String>) -> bool) -> Element {
+        let mut e = self.clone();
+        for (kw, opt) in &self.guards {
+            if on(&Some(opt.clone())) {
+                continue;
+            }
+            match kw.as_str() {
+                "spring" => e.spring = None,
+                "damper" => e.damper = None,
+                "preload" => e.preload = None,
+                "clearance" => e.clearance = None,
+                "friction" => e.friction = None,
+                _ => {}
+            }
+        }
+        e
+    }
+    /// Whether the element has a nonlinear law (a clearance on its spring, friction).
+    pub fn is_nonlinear(&self) -> bool {
+        (self.clearance.is_some() && self.spring.is_some()) || self.friction.is_some()
+    }
 }
 
 /// Wheel/rail contact on a wheelset: every field the derivation needs, typed.
@@ -144,6 +192,22 @@ pub struct Contact {
     /// Where the wheelset meets the track along the vehicle (ft, forward): each
     /// wheelset sees the track's irregularities as they pass under it.
     pub position: Expr,
+    /// The friction coefficient μ at which the creep forces saturate
+    /// (nonlinear; none: Kalker's linear law at every amplitude).
+    pub saturation: Option<Expr>,
+    /// The option that switches `saturation` (`!name`: off by it).
+    pub saturation_guard: Option<String>,
+}
+
+impl Contact {
+    /// The contact with the statements `on` switches off removed.
+    pub fn switched(&self, on: &dyn Fn(&Option<String>) -> bool) -> Contact {
+        let mut c = self.clone();
+        if !on(&self.saturation_guard) {
+            c.saturation = None;
+        }
+        c
+    }
 }
 
 /// The fields a contact statement takes, with the number of values each takes.
@@ -170,6 +234,11 @@ pub const CONTACT_FIELDS: &[(&str, usize, &str)] = &[
         "position",
         1,
         "the contact's longitudinal position in the vehicle (ft, forward), where the track's irregularities reach it (optional: 0)",
+    ),
+    (
+        "saturation",
+        1,
+        "the friction coefficient μ at which the creep forces saturate in a simulation (optional: linear creep)",
     ),
 ];
 

@@ -144,7 +144,7 @@ fn maps(
             if !on(&g.option) {
                 return y;
             }
-            let e = &g.item;
+            let e = &g.item.switched(on);
             let (ja, _) = crate::derive::attach_maps(kin, &e.a, e.b.body, false);
             let (jb, _) = crate::derive::attach_maps(kin, &e.b, e.a.body, false);
             let delta = &ja[e.direction] - &jb[e.direction];

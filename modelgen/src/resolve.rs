@@ -28,8 +28,8 @@ use crate::diag::{Diagnostic, Span, has_errors};
 use crate::expr::{Expr, Monomial, Rational};
 use crate::lin::{Atom, Component, Lin};
 use crate::model::{
-    Attach, Body, CONTACT_FIELDS, Check, Contact, Coord, Element, Guarded, Includes, Model,
-    Neglect, Param, ParamSet, SPEED, SetValue, Spanned, Variant,
+    Attach, Body, CONTACT_FIELDS, Check, Contact, Coord, Element, Friction, Guarded, Includes,
+    Model, Neglect, Param, ParamSet, SPEED, SetValue, Spanned, Variant,
 };
 use crate::syntax::{self, Ast, BlockAst, InputKind, Item, Name, UnitAst};
 use crate::units::Unit;
@@ -1034,8 +1034,11 @@ impl<'a> Resolver<'a> {
 
     fn guard(&mut self, g: &syntax::Guard) -> Option<String> {
         let n = g.0.as_ref()?;
-        if !self.options.contains(&n.text) {
-            let hint = did_you_mean(&n.text, self.options.iter().map(String::as_str));
+        if !self.options.contains(n.text.trim_start_matches('!')) {
+            let hint = did_you_mean(
+                n.text.trim_start_matches('!'),
+                self.options.iter().map(String::as_str),
+            );
             self.err(
                 &n.span,
                 format!("found `{}`, expected a declared option{hint}", n.text),
@@ -1540,8 +1543,11 @@ impl<'a> Resolver<'a> {
 
     fn guard_in(&mut self, inst: usize, g: &syntax::Guard) -> Option<String> {
         let n = g.0.as_ref()?;
-        if !self.options.contains(&n.text) {
-            let hint = did_you_mean(&n.text, self.options.iter().map(String::as_str));
+        if !self.options.contains(n.text.trim_start_matches('!')) {
+            let hint = did_you_mean(
+                n.text.trim_start_matches('!'),
+                self.options.iter().map(String::as_str),
+            );
             self.err_in(
                 inst,
                 &n.span,
@@ -1644,9 +1650,52 @@ impl<'a> Resolver<'a> {
             .preload
             .as_ref()
             .and_then(|x| self.param_expr(x, scope, Want::Params));
-        if e.spring.is_none() && e.damper.is_none() && e.preload.is_none() && !e.support {
-            self.err_in(inst, &e.name.span, format!("found element `{}` with neither `spring`, `damper`, `preload` nor `support`, expected at least one", e.name.text));
+        if e.spring.is_none()
+            && e.damper.is_none()
+            && e.preload.is_none()
+            && e.friction.is_none()
+            && !e.support
+        {
+            self.err_in(inst, &e.name.span, format!("found element `{}` with neither `spring`, `damper`, `preload`, `friction` nor `support`, expected at least one", e.name.text));
         }
+        let clearance = e
+            .clearance
+            .as_ref()
+            .and_then(|x| self.param_expr(x, scope, Want::Params));
+        if e.clearance.is_some() && e.spring.is_none() {
+            self.err_in(inst, &e.name.span, format!("found `clearance` in element `{}` without a `spring`, expected the spring that acts beyond the clearance", e.name.text));
+        }
+        let friction = e.friction.as_ref().and_then(|f| {
+            let level = self.param_expr(&f.level, scope, Want::Params);
+            let amplitude = self.param_expr(&f.amplitude, scope, Want::Params);
+            let frequency = self.param_expr(&f.frequency, scope, Want::Params);
+            let of = match &f.of {
+                None => None,
+                Some(path) => match path.path_text() {
+                    Some(t) => Some((self.full_name(inst, &t), path.span().clone())),
+                    None => {
+                        self.err_in(inst, path.span(), "found an expression after `of`, expected the name of an element (its force is the normal force)".to_string());
+                        return None;
+                    }
+                },
+            };
+            if f.damping && of.is_some() {
+                self.err_in(inst, path_span(f), "found `friction damping … of ELEMENT`, expected one of the two: an equivalent damping, or a ratio of an element's force".to_string());
+                return None;
+            }
+            Some(Friction {
+                damping: f.damping,
+                level: level?,
+                of,
+                amplitude: amplitude?,
+                frequency: frequency?,
+            })
+        });
+        let guards: Vec<(String, String)> = e
+            .guards
+            .iter()
+            .filter_map(|(kw, g)| Some((kw.clone(), self.guard_in(inst, g)?)))
+            .collect();
         if e.preload.is_some() && dir.is_some_and(|d| d != Component::Vertical) {
             self.err_in(inst, &e.name.span, format!("found `preload` on the non-vertical element `{}`, expected it on a vertical element (the gravitational stiffness is derived for vertical forces)", e.name.text));
         }
@@ -1686,6 +1735,9 @@ impl<'a> Resolver<'a> {
                     pair: e.pair,
                     preload,
                     support: e.support,
+                    clearance,
+                    friction,
+                    guards,
                 },
             });
         }
@@ -1786,7 +1838,7 @@ impl<'a> Resolver<'a> {
         }
         for (f, _, what) in CONTACT_FIELDS {
             // `position` may be left out: a contact at the origin (one wheelset alone).
-            if *f != "position"
+            if !matches!(*f, "position" | "saturation")
                 && !fields.contains_key(*f)
                 && !c.fields.iter().any(|(k, _)| k.text == *f)
             {
@@ -1814,6 +1866,12 @@ impl<'a> Resolver<'a> {
                 .remove("position")
                 .map_or_else(Expr::zero, |mut v| v.remove(0)),
         );
+        let saturation = fields.remove("saturation").map(|mut v| v.remove(0));
+        let saturation_guard = c
+            .guards
+            .iter()
+            .find(|(k, _)| k == "saturation")
+            .and_then(|(_, g)| self.guard_in(inst, g));
         let creep: [Expr; 4] = creep.try_into().expect("four creep coefficients");
         for (what, e) in [("gauge", &gauge), ("radius", &radius)] {
             if e.as_single_term().is_none() {
@@ -1834,6 +1892,8 @@ impl<'a> Resolver<'a> {
             contact_angle_difference: delta1,
             load,
             position,
+            saturation,
+            saturation_guard,
         });
     }
 
@@ -2612,4 +2672,9 @@ pub fn parse_expression(
         Some(e) if r.diags.is_empty() => Ok(e),
         _ => Err(r.diags),
     }
+}
+
+/// Where a `friction … of ELEMENT` statement names its element.
+fn path_span(f: &syntax::FrictionAst) -> &Span {
+    f.of.as_ref().map_or(f.level.span(), |p| p.span())
 }

@@ -152,7 +152,7 @@ pub fn derive(
     let mut preloads = Vec::new();
     let mut preload_info = Vec::new();
     for el in model.elements.iter().filter(|e| on(&e.option)) {
-        let e = &el.item;
+        let e = &el.item.switched(on);
         let carries = match e.direction {
             Component::Vertical => e.support || e.spring.is_some() || e.preload.is_some(),
             Component::Spin | Component::Roll => e.support,

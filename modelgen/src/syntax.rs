@@ -220,7 +220,8 @@ pub struct UnitAst {
 /// `(lateral, vertical, longitudinal)` offsets in ft.
 pub type PointAst = [Ast; 3];
 
-/// A statement that may be switched by a model option: `… if report_rows`.
+/// A statement that may be switched by a model option: `… if report_rows`,
+/// or off by one: `… if not wedges` (the name's text is then `!wedges`).
 #[derive(Clone, Debug)]
 pub struct Guard(pub Option<Name>);
 
@@ -269,9 +270,28 @@ pub struct ElementAst {
     /// `support`: a rigid connection that carries load in the static
     /// equilibrium and adds nothing to M, C or K.
     pub support: bool,
+    /// `clearance EXPR`: the spring acts only beyond ±EXPR (a deadband).
+    pub clearance: Option<Ast>,
+    /// `friction …`: Coulomb friction along the direction.
+    pub friction: Option<FrictionAst>,
     pub guard: Guard,
     /// Each statement keyword with where it stands, for duplicate checks.
     pub keywords: Vec<Name>,
+    /// The statements switched by an option (`damper d_y if not wedges`):
+    /// (keyword, guard).
+    pub guards: Vec<(String, Guard)>,
+}
+
+/// `friction [damping] LEVEL [of ELEMENT] at AMPLITUDE, FREQUENCY`.
+#[derive(Clone, Debug)]
+pub struct FrictionAst {
+    /// LEVEL is the viscous damping the friction is equivalent to, not a force.
+    pub damping: bool,
+    pub level: Ast,
+    /// The element whose force is the normal force (LEVEL is then a ratio).
+    pub of: Option<Ast>,
+    pub amplitude: Ast,
+    pub frequency: Ast,
 }
 
 #[derive(Clone, Debug)]
@@ -282,6 +302,8 @@ pub struct ContactAst {
     pub fields: Vec<(Name, Vec<Ast>)>,
     /// `wheels LEFT RIGHT`
     pub wheels: Option<(Ast, Ast)>,
+    /// `saturation MU if OPTION`: the statements switched by an option.
+    pub guards: Vec<(String, Guard)>,
 }
 
 #[derive(Clone, Debug)]
@@ -529,6 +551,12 @@ impl Parser<'_> {
     fn guard(&mut self) -> PResult<Guard> {
         if self.is_keyword("if") {
             self.bump();
+            if self.is_keyword("not") {
+                self.bump();
+                let mut n = self.name("an option name after `if not`")?;
+                n.text = format!("!{}", n.text);
+                return Ok(Guard(Some(n)));
+            }
             Ok(Guard(Some(self.name("an option name after `if`")?)))
         } else {
             Ok(Guard(None))
@@ -1188,11 +1216,14 @@ impl Parser<'_> {
             pair: false,
             preload: None,
             support: false,
+            clearance: None,
+            friction: None,
             guard,
             keywords: Vec::new(),
+            guards: Vec::new(),
         };
         self.block(|p| {
-            let kw = p.name("an element statement (direction, between, spring, damper, count, pair, preload, support)")?;
+            let kw = p.name("an element statement (direction, between, spring, damper, count, pair, preload, support, clearance, friction)")?;
             match kw.text.as_str() {
                 "direction" => el.direction = Some(p.name("a direction (lateral, vertical, longitudinal, roll, yaw, spin)")?),
                 "between" => {
@@ -1207,12 +1238,49 @@ impl Parser<'_> {
                 "preload" => el.preload = Some(p.expr()?),
                 "pair" => el.pair = true,
                 "support" => el.support = true,
+                "clearance" => el.clearance = Some(p.expr()?),
+                "friction" => {
+                    let damping = p.is_keyword("damping");
+                    if damping {
+                        p.bump();
+                    }
+                    let level = p.expr()?;
+                    let of = if p.is_keyword("of") {
+                        p.bump();
+                        Some(p.path("the element whose force is the normal force")?)
+                    } else {
+                        None
+                    };
+                    p.keyword("at")?;
+                    let amplitude = p.expr()?;
+                    if !p.is_punct(',') {
+                        return p.error("`,` and the frequency (Hz) of the equivalent viscous damping");
+                    }
+                    p.bump();
+                    let frequency = p.expr()?;
+                    el.friction = Some(FrictionAst {
+                        damping,
+                        level,
+                        of,
+                        amplitude,
+                        frequency,
+                    });
+                }
                 other => {
                     p.diags.push(Diagnostic::new(
                         kw.span.clone(),
-                        format!("found `{other}`, expected an element statement (direction, between, spring, damper, count, pair, preload, support)"),
+                        format!("found `{other}`, expected an element statement (direction, between, spring, damper, count, pair, preload, support, clearance, friction)"),
                     ));
                     return Err(());
+                }
+            }
+            if matches!(
+                kw.text.as_str(),
+                "spring" | "damper" | "preload" | "clearance" | "friction"
+            ) {
+                let g = p.guard()?;
+                if g.0.is_some() {
+                    el.guards.push((kw.text.clone(), g));
                 }
             }
             el.keywords.push(kw);
@@ -1228,6 +1296,7 @@ impl Parser<'_> {
             body,
             fields: Vec::new(),
             wheels: None,
+            guards: Vec::new(),
         };
         self.block(|p| {
             let key = p.name("a contact statement")?;
@@ -1240,6 +1309,12 @@ impl Parser<'_> {
                 while p.is_punct(',') {
                     p.bump();
                     args.push(p.expr()?);
+                }
+                if key.text == "saturation" {
+                    let g = p.guard()?;
+                    if g.0.is_some() {
+                        c.guards.push((key.text.clone(), g));
+                    }
                 }
                 c.fields.push((key, args));
             }

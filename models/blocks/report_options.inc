@@ -3,6 +3,10 @@
 # wheelset block.
 
 option report_rows "rows formed as the report forms them: the roll equation eliminated through the normal forces into the lateral row (Eqs. A.42-A.45), the torsion row the difference of the two wheel equations (A.38-A.40), the truck rows the sum of sideframe and bolster equations (p. 80)"
+# The nonlinear vehicle (issue 16): what the report linearises, restored for
+# simulation (`railstab simulate`); the linear analysis of the variant sees
+# each law's linear stand-in, so its matrices are the report's.
+option nonlinear off "the nonlinear vehicle for simulation: flange contact as a deadband spring (Law [6]), creep forces saturating at μ N (Shen, Hedrick and Elkins), and in a truck friction wedges in place of the equivalent viscous D_X, D_Y, D_θW (Chapter 2, p. 33)"
 variant consistent off report_rows "Lagrange's equations in the same coordinates (virtual work with the kinematic maps)"
 
 # A hypothesis about the report's own runs, off in the nominal models: see the

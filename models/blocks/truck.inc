@@ -12,7 +12,7 @@ block truck "the general truck of Chapter 4 (Figures 4.1-4.3, Appendix B): a tru
   input warp "the truck warp ψ_W: the lines through the sideframe ends turn by it relative to the sideframes (a coordinate)"
   input list wheelsets "the truck's wheelsets, front to rear: the frame rolls as they do"
   input rocking = 0 "the car body's roll relative to the bolster, rocking on the centre plate (a coordinate; 0: the bolster rolls with the car body, as the report assumes, Chapter 2 p. 41)"
-  parameters m_s, i_s2, m_b, i_b2, i_b3, d, g, k_x, d_x, k_y, d_y, k_theta_w, d_theta_w, k_psi_cp, d_psi_cp, k_rock, d_rock
+  parameters m_s, i_s2, m_b, i_b2, i_b3, d, g, k_x, d_x, k_y, d_y, k_theta_w, d_theta_w, k_psi_cp, d_psi_cp, k_rock, d_rock, a_wx, a_wy, a_ww, f_w
 
   # The truck frame: lateral x_T and yaw ψ_T are those of the sideframes; it rolls
   # as the wheelsets under the sideframe ends roll (their mean). That roll reaches
@@ -65,7 +65,9 @@ block truck "the general truck of Chapter 4 (Figures 4.1-4.3, Appendix B): a tru
     direction lateral
     between bolster at (d, -spring_height, 0) and frame at (d, 0, 0)
     spring k_x
-    damper d_x
+    damper d_x if not nonlinear
+    # The friction wedges (option `nonlinear`): Coulomb friction equivalent to D_X.
+    friction damping d_x at a_wx, f_w if nonlinear
     pair
   }
 
@@ -74,7 +76,8 @@ block truck "the general truck of Chapter 4 (Figures 4.1-4.3, Appendix B): a tru
     direction vertical
     between bolster at (d, 0, 0) and frame at (d, 0, 0)
     spring k_y
-    damper d_y
+    damper d_y if not nonlinear
+    friction damping d_y at a_wy, f_w if nonlinear
     preload carried*g/2
     pair
   }
@@ -83,7 +86,8 @@ block truck "the general truck of Chapter 4 (Figures 4.1-4.3, Appendix B): a tru
     direction yaw
     between bolster and frame
     spring k_theta_w
-    damper d_theta_w
+    damper d_theta_w if not nonlinear
+    friction damping d_theta_w at a_ww, f_w if nonlinear
   }
 
   element centre_plate {

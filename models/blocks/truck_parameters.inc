@@ -25,3 +25,17 @@ parameter k_theta_l "k_θL"   lb*ft/rad    "wheelset interconnection bending sti
 parameter d_theta_l "D_θL"   lb*ft*s/rad  "wheelset interconnection bending damping"
 parameter k_rock    "k_ROCK" lb*ft/rad    "car body rocking stiffness on one truck: centre plate and side bearings (roll of the car body relative to the bolster)"
 parameter d_rock    "D_ROCK" lb*ft*s/rad  "car body rocking damping on one truck"
+
+# Friction wedges (option `nonlinear`): the report's D_X, D_Y, D_θW are
+# "equivalent viscous" dampings for which one must "judiciously guess an
+# amplitude and frequency" (Chapter 2, p. 33; Den Hartog [27]). The wedges'
+# Coulomb force is the one that dissipates per cycle what D does at that
+# amplitude A and frequency f: F = (π/4)·2πf·A·D.
+parameter a_wx    "A_WX"   ft    "amplitude at which the lateral wedge friction equals D_X (nonlinear variant)"
+parameter a_wy    "A_WY"   ft    "amplitude at which the vertical wedge friction equals D_Y (nonlinear variant)"
+parameter a_ww    "A_WW"   rad   "amplitude at which the warp friction equals D_θW (nonlinear variant)"
+parameter f_w     "f_W"    1/s   "frequency (Hz) at which the wedge frictions equal D_X, D_Y, D_θW (nonlinear variant)"
+default a_wx = 0.25  in  "assumption: a quarter inch of lateral motion across the spring group (not the report)"
+default a_wy = 0.25  in  "assumption: a quarter inch of vertical motion (not the report)"
+default a_ww = 0.005 rad "assumption: 5 mrad of warp (not the report)"
+default f_w  = 2     1/s "assumption: near the RBT's hunting frequency (Table 4.2: about 2 Hz; not the report's choice)"

@@ -11,7 +11,7 @@ block wheelset "a wheelset (Appendix A): two wheels rolling at Ω = V/r0 on a to
   input beta_row = beta "the row that holds the torsion equation in the report's rows"
   input body rails = track "the rails the wheels roll on: `track` (rigid, the report's), or a body that moves laterally and rolls (flexible track, Wickens [5])"
   input position = 0 "the wheelset's longitudinal position in the vehicle (ft, forward): where the track's irregularities reach it"
-  parameters m_w, i_w1, i_w2, a, r0, a1, delta0, delta1, k_ax, d_ax, f11, f12, f22, f33, lambda1, w_app
+  parameters m_w, i_w1, i_w2, a, r0, a1, delta0, delta1, k_ax, d_ax, f11, f12, f22, f33, lambda1, w_app, k_fl, g_fl, mu
 
   body self {
     mass m_w
@@ -73,6 +73,17 @@ block wheelset "a wheelset (Appendix A): two wheels rolling at Ω = V/r0 on a to
     contact_angle_difference delta1
     load w_app
     position position
+    saturation mu if nonlinear
+  }
+
+  # Flange contact (option `nonlinear`): beyond the flangeway clearance the
+  # rail pushes the wheelset back with its lateral stiffness (Law [6]'s
+  # deadband spring); no force within it, so the linear models are unchanged.
+  element flange if nonlinear {
+    direction lateral
+    between self and rails
+    spring k_fl
+    clearance g_fl
   }
 
   output rail_force_left = rail_force lateral left of self "lateral force of the left rail on the left wheel (creep and normal load)"

@@ -19,3 +19,12 @@ parameter f12     "f12"   lb*ft        "lateral/spin creep coefficient, per whee
 parameter f22     "f22"   lb*ft^2      "spin creep coefficient, per wheel"
 parameter f33     "f33"   lb           "longitudinal creep coefficient, per wheel"
 parameter w_app   "W_APP" lb           "axle load carried by the wheelset (applied load plus wheelset weight, p. 172)"
+
+# The nonlinear wheelset (option `nonlinear`; not in the report, whose models
+# are linear): flange contact as a deadband spring and saturating creep.
+parameter k_fl    "k_FL"  lb/ft        "flange contact stiffness: the rail's lateral stiffness once the flange touches (nonlinear variant)"
+parameter g_fl    "g_FL"  ft           "flangeway clearance: the wheelset's lateral travel from centre to flange contact (nonlinear variant)"
+parameter mu      "μ"     1            "wheel/rail friction coefficient: the creep forces saturate at μ W_APP/2 per wheel (nonlinear variant)"
+default k_fl = 1.823e7 N/m "True and Kaas-Petersen, 8th IAVSD Symposium (1983), the flange force of Cooperrider's freight truck model (not the report)"
+default g_fl = 0.0091  m   "True and Kaas-Petersen, 8th IAVSD Symposium (1983), the flangeway clearance of Cooperrider's freight truck model (not the report)"
+default mu   = 0.3     1   "assumption: dry rail (not the report)"

@@ -58,6 +58,8 @@ pub struct Model {
     pub bodies: Vec<String>,
     /// The track inputs and the outputs of the response ([`crate::response`]).
     pub response: modelgen::inputs::ResponseInfo,
+    /// The nonlinear elements (friction, clearance, saturating contact) of this variant.
+    pub nonlinear: modelgen::catalog::NonlinearInfo,
     kernel: Kernel,
 }
 
@@ -218,7 +220,38 @@ impl Model {
 
     /// M, C, K split by powers of the speed, for parameter values in
     /// `parameters` order.
+    ///
+    /// With nonlinear elements these are the linearised matrices: the
+    /// generated ones (the linear elements) plus each nonlinear element's
+    /// linear stand-in ([`crate::nonlinear::Elements::linear_equivalents`]),
+    /// which every analysis sees; a parameter set under which a law cannot
+    /// act leaves the generated matrices alone (the simulation reports it).
     pub fn split(&self, values: &[f64]) -> Split {
+        let split = self.generated_split(values);
+        if self.nonlinear.is_empty() {
+            return split;
+        }
+        let Ok(elements) = self.nonlinear_elements(values) else {
+            return split;
+        };
+        let extra = elements.linear_equivalents();
+        if extra.is_empty() {
+            return split;
+        }
+        let mut parts = split.parts();
+        for (key, add) in extra {
+            let part = parts.entry(key).or_insert_with(|| vec![0.0; add.len()]);
+            for (x, a) in part.iter_mut().zip(add) {
+                *x += a;
+            }
+        }
+        Split::from_parts(self.n(), &parts)
+    }
+
+    /// M, C, K of the linear elements only, as generated (no nonlinear
+    /// element's stand-in): what a simulation integrates beside the forces of
+    /// [`Model::nonlinear_elements`].
+    pub fn generated_split(&self, values: &[f64]) -> Split {
         let layout = match &self.kernel {
             Kernel::Builtin { layout, .. } | Kernel::Interpreted { layout, .. } => layout.clone(),
         };
@@ -228,6 +261,19 @@ impl Model {
             Kernel::Interpreted { program, .. } => program.split(values, &mut x),
         }
         Split { layout, values: x }
+    }
+
+    /// The nonlinear elements at `values` (none for a linear model).
+    pub fn nonlinear_elements(&self, values: &[f64]) -> Result<crate::nonlinear::Elements, Error> {
+        let (layout, x) = self.response_values(values);
+        crate::nonlinear::Elements::new(
+            &self.nonlinear,
+            self.n(),
+            self.response.inputs.len(),
+            (&layout.parts, &layout.index, &layout.value),
+            &x,
+        )
+        .map_err(|e| e.at(format!("model {}", self.name)))
     }
 
     /// M, C, K at `speed` (ft/s).
@@ -432,6 +478,7 @@ pub fn from_description(
             inertias: desc.inertias.clone(),
             bodies: v.bodies.clone(),
             response: desc.response.clone(),
+            nonlinear: v.nonlinear.clone(),
             kernel,
         })
         .collect())

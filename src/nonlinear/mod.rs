@@ -34,3 +34,252 @@ impl Forces for NoForces {
         true
     }
 }
+
+use std::collections::BTreeMap;
+use std::f64::consts::PI;
+
+use modelgen::catalog::NonlinearInfo;
+use modelgen::nonlinear::Law;
+
+use crate::Error;
+
+/// The friction laws' regularisation: within |v| < ε·ωA of zero rate the
+/// Coulomb force F·sign(v) is replaced by F·tanh(v/(ε·ωA)), ωA the velocity
+/// amplitude of the motion the equivalent damping was stated for. The default;
+/// the effect of halving it on a limit cycle is measured by a test
+/// (tests/it/nonlinear.rs) and stated in README.
+pub const FRICTION_REGULARISATION: f64 = 1e-3;
+
+/// One entry of a channel or force map: (row, column, power of V, value).
+type Entry = (usize, usize, i32, f64);
+
+/// A model's nonlinear elements at one parameter set: the channel maps G0, G1,
+/// the force maps T and the laws' values, evaluated from the generator's
+/// kernel (`modelgen::nonlinear`).
+#[derive(Clone, Debug)]
+pub struct Elements {
+    n: usize,
+    info: NonlinearInfo,
+    g: [Vec<Entry>; 2],
+    t: Vec<Entry>,
+    values: Vec<f64>,
+    /// See [`FRICTION_REGULARISATION`].
+    pub regularisation: f64,
+}
+
+impl Elements {
+    /// The elements `info` describes, from the response kernel's parts
+    /// (`parts`, `index`, `value` as `modelgen::inputs::Layout` lays them out,
+    /// the distinct values `x`), for a model of `n` coordinates and `m` inputs.
+    /// An element whose law cannot act (a friction's amplitude or frequency
+    /// zero, a negative gap) is an error naming it.
+    pub fn new(
+        info: &NonlinearInfo,
+        n: usize,
+        m: usize,
+        layout: (&[(char, i32, usize)], &[u32], &[i32]),
+        x: &[f64],
+    ) -> Result<Elements, Error> {
+        let (parts, index, value) = layout;
+        let mut out = Elements {
+            n,
+            info: info.clone(),
+            g: [Vec::new(), Vec::new()],
+            t: Vec::new(),
+            values: vec![0.0; info.values],
+            regularisation: FRICTION_REGULARISATION,
+        };
+        let mut k = 0;
+        for &(letter, p, count) in parts {
+            for e in k..k + count {
+                let idx = index[e] as usize;
+                let v = value[e];
+                let val = x[v.unsigned_abs() as usize - 1] * if v < 0 { -1.0 } else { 1.0 };
+                match letter {
+                    'S' | 'U' => {
+                        let (c, j) = (idx / (n + m), idx % (n + m));
+                        // The track's inputs are not simulated: u = 0.
+                        if j < n {
+                            out.g[usize::from(letter == 'U')].push((c, j, p, val));
+                        }
+                    }
+                    'T' => {
+                        let f = info.forces.max(1);
+                        out.t.push((idx / f, idx % f, p, val));
+                    }
+                    'W' if p == 0 => out.values[idx] += val,
+                    'W' => {
+                        return Err(Error::new(format!(
+                            "a nonlinear element's law value {idx} depends on the speed (V^{p}), which the laws do not take"
+                        )));
+                    }
+                    _ => {}
+                }
+            }
+            k += count;
+        }
+        for e in &info.elements {
+            let v = &out.values[e.value..];
+            match e.law {
+                Law::Clearance if !(v[1] >= 0.0) => {
+                    return Err(Error::new(format!(
+                        "nonlinear element `{}`: clearance {} {}, expected ≥ 0",
+                        e.name, v[1], e.unit
+                    )));
+                }
+                Law::Friction { .. } if !(v[1] > 0.0 && v[2] > 0.0) => {
+                    return Err(Error::new(format!(
+                        "nonlinear element `{}`: friction equivalent at amplitude {} {} and frequency {} Hz, expected both positive",
+                        e.name, v[1], e.unit, v[2]
+                    )));
+                }
+                Law::Contact if !(v[4] > 0.0 && v[5] > 0.0) => {
+                    return Err(Error::new(format!(
+                        "nonlinear element `{}`: saturation at μ = {} under a load of {} lb, expected both positive",
+                        e.name, v[4], v[5]
+                    )));
+                }
+                _ => {}
+            }
+        }
+        Ok(out)
+    }
+
+    pub fn info(&self) -> &NonlinearInfo {
+        &self.info
+    }
+
+    /// The channels at speed `v` (ft/s) for coordinates `q` and rates `qdot`.
+    pub fn channels(&self, v: f64, q: &[f64], qdot: &[f64]) -> Vec<f64> {
+        let mut c = vec![0.0; self.info.channels];
+        for (g, x) in self.g.iter().zip([q, qdot]) {
+            for &(ci, j, p, val) in g {
+                c[ci] += val * v.powi(p) * x[j];
+            }
+        }
+        c
+    }
+
+    /// The friction force level at the centred position and its equivalent
+    /// viscous damping 4F/(πωA) (Den Hartog [27]), of element `e`.
+    fn friction_level(e: &modelgen::nonlinear::ElementInfo, v: &[f64]) -> (f64, f64) {
+        let Law::Friction { damping, normal } = e.law else {
+            return (0.0, 0.0);
+        };
+        let omega_a = 2.0 * PI * v[2] * v[1];
+        let f0 = if damping {
+            PI / 4.0 * omega_a * v[0]
+        } else if normal {
+            v[0] * v[3].abs()
+        } else {
+            v[0]
+        };
+        (f0, 4.0 * f0 / (PI * omega_a))
+    }
+
+    /// Each element's linear stand-in, the parts (matrix, power of V) to add
+    /// to the generated M, C, K (dense row-major n × n): a clearance spring with
+    /// no gap its spring, a friction element its equivalent viscous damping;
+    /// nothing else (a gap's linearisation about the centre is no force; a
+    /// saturating contact's linear part is in the matrices already).
+    pub fn linear_equivalents(&self) -> BTreeMap<(char, i32), Vec<f64>> {
+        let n = self.n;
+        let mut out: BTreeMap<(char, i32), Vec<f64>> = BTreeMap::new();
+        for e in &self.info.elements {
+            let v = &self.values[e.value..];
+            let (matrix, scale, g) = match e.law {
+                Law::Clearance if v[1] == 0.0 => ('K', v[0], &self.g[0]),
+                Law::Friction { .. } => ('C', Self::friction_level(e, v).1, &self.g[1]),
+                _ => continue,
+            };
+            for &(i, f, pt, tv) in self.t.iter().filter(|x| x.1 == e.force) {
+                let _ = f;
+                for &(_, j, pg, gv) in g.iter().filter(|x| x.0 == e.channel) {
+                    out.entry((matrix, pt + pg))
+                        .or_insert_with(|| vec![0.0; n * n])[i * n + j] += scale * tv * gv;
+                }
+            }
+        }
+        out
+    }
+
+    /// Each force (in force order) at speed `v`: the law's force less its
+    /// linear stand-in's (which M, C, K carry).
+    pub fn forces(&self, v: f64, q: &[f64], qdot: &[f64]) -> Vec<f64> {
+        let c = self.channels(v, q, qdot);
+        let mut f = vec![0.0; self.info.forces];
+        for e in &self.info.elements {
+            let p = &self.values[e.value..];
+            let ch = &c[e.channel..];
+            match e.law {
+                Law::Clearance => {
+                    let (k, gap, d) = (p[0], p[1], ch[0]);
+                    f[e.force] = if gap == 0.0 {
+                        0.0
+                    } else if d > gap {
+                        k * (d - gap)
+                    } else if d < -gap {
+                        k * (d + gap)
+                    } else {
+                        0.0
+                    };
+                }
+                Law::Friction { normal, .. } => {
+                    let (f0, c_eq) = Self::friction_level(e, p);
+                    let level = if normal {
+                        p[0] * (p[3] + p[4] * ch[1]).abs()
+                    } else {
+                        f0
+                    };
+                    let omega_a = 2.0 * PI * p[2] * p[1];
+                    let rate = ch[0];
+                    f[e.force] =
+                        level * (rate / (self.regularisation * omega_a)).tanh() - c_eq * rate;
+                }
+                Law::Contact => {
+                    let [f11, f12, f22, f33, mu, load] = [p[0], p[1], p[2], p[3], p[4], p[5]];
+                    let (lat, long, spin) = (ch[0], ch[1], ch[2]);
+                    let f_lat = -f11 * lat - f12 * spin;
+                    let f_long = -f33 * long;
+                    let m_spin = f12 * lat - f22 * spin;
+                    let eps = shen_hedrick_elkins(f_lat.hypot(f_long), mu * load);
+                    for (k, lin) in [f_lat, f_long, m_spin].into_iter().enumerate() {
+                        f[e.force + k] = (eps - 1.0) * lin;
+                    }
+                }
+            }
+        }
+        f
+    }
+}
+
+/// The ratio of the saturated to the linear creep force, by Shen, Hedrick and
+/// Elkins' modification of Vermeulen and Johnson's law (Z. Y. Shen, J. K.
+/// Hedrick, J. A. Elkins, "A comparison of alternative creep force models for
+/// rail vehicle dynamic analysis", Proc. 8th IAVSD Symposium, Cambridge MA,
+/// 1983, pp. 591-605): with β = |F_linear|/(μN), the resultant is
+/// μN (β − β²/3 + β³/27) for β ≤ 3 and μN beyond; each creep force (and the
+/// spin moment, by the same ratio) is scaled alike. 1 at β → 0, so the law's
+/// slope at zero creepage is Kalker's.
+pub fn shen_hedrick_elkins(linear: f64, limit: f64) -> f64 {
+    let beta = linear / limit;
+    if beta <= 1e-12 {
+        1.0
+    } else if beta <= 3.0 {
+        1.0 - beta / 3.0 + beta * beta / 27.0
+    } else {
+        1.0 / beta
+    }
+}
+
+impl Forces for Elements {
+    fn add(&self, speed: f64, q: &[f64], qdot: &[f64], out: &mut [f64]) {
+        let f = self.forces(speed, q, qdot);
+        for &(i, k, p, val) in &self.t {
+            out[i] += val * speed.powi(p) * f[k];
+        }
+    }
+    fn is_empty(&self) -> bool {
+        self.info.elements.is_empty()
+    }
+}

@@ -134,6 +134,8 @@ impl System {
                     'Q' => Y[1][idx] += val,
                     'R' => Y[2][idx] += val,
                     'L' => positions[idx] += val,
+                    // The nonlinear elements' maps (`crate::nonlinear`).
+                    'S' | 'U' | 'T' | 'W' => {}
                     other => {
                         return Err(Error::new(format!(
                             "model `{}`: unknown response part `{other}`",

@@ -13,6 +13,7 @@ mod golden;
 mod hopf;
 mod invariants;
 mod montecarlo;
+mod nonlinear;
 mod response;
 mod runtime;
 mod sensitivity;
