@@ -40,6 +40,12 @@ pub struct Params {
     pub f33: f64,
     /// `W_APP` (lb): axle load carried by the wheelset (applied load plus wheelset weight, p. 172)
     pub w_app: f64,
+    /// `k_FL` (lb/ft): flange contact stiffness: the rail's lateral stiffness once the flange touches (nonlinear variant)
+    pub k_fl: f64,
+    /// `g_FL` (ft): flangeway clearance: the wheelset's lateral travel from centre to flange contact (nonlinear variant)
+    pub g_fl: f64,
+    /// `μ` (1): wheel/rail friction coefficient: the creep forces saturate at μ W_APP/2 per wheel (nonlinear variant)
+    pub mu: f64,
     /// `m_S` (slug): mass of one sideframe
     pub m_s: f64,
     /// `I_S2` (slug*ft^2): yaw moment of inertia of one sideframe
@@ -82,6 +88,14 @@ pub struct Params {
     pub k_theta_l: f64,
     /// `D_θL` (lb*ft*s/rad): wheelset interconnection bending damping
     pub d_theta_l: f64,
+    /// `A_WX` (ft): amplitude at which the lateral wedge friction equals D_X (nonlinear variant)
+    pub a_wx: f64,
+    /// `A_WY` (ft): amplitude at which the vertical wedge friction equals D_Y (nonlinear variant)
+    pub a_wy: f64,
+    /// `A_WW` (rad): amplitude at which the warp friction equals D_θW (nonlinear variant)
+    pub a_ww: f64,
+    /// `f_W` (1/s): frequency (Hz) at which the wedge frictions equal D_X, D_Y, D_θW (nonlinear variant)
+    pub f_w: f64,
     /// `m_C` (slug): car body mass carried by the truck (pseudo car body)
     pub m_c: f64,
     /// `I_C3` (slug*ft^2): car body roll moment of inertia about its centroid
@@ -93,7 +107,7 @@ impl Params {
     /// From values in field order (the order of the runtime model's
     /// `parameters`, `railstab::model::find(…).parameters`).
     pub fn from_slice(v: &[f64]) -> Params {
-        assert_eq!(v.len(), 42usize, "Params::from_slice: wrong number of values");
+        assert_eq!(v.len(), 49usize, "Params::from_slice: wrong number of values");
         Params {
             m_w: v[0usize],
             i_w1: v[1usize],
@@ -113,30 +127,37 @@ impl Params {
             f22: v[15usize],
             f33: v[16usize],
             w_app: v[17usize],
-            m_s: v[18usize],
-            i_s2: v[19usize],
-            m_b: v[20usize],
-            i_b2: v[21usize],
-            i_b3: v[22usize],
-            l: v[23usize],
-            d: v[24usize],
-            g: v[25usize],
-            k_zp: v[26usize],
-            d_zp: v[27usize],
-            k_x: v[28usize],
-            d_x: v[29usize],
-            k_y: v[30usize],
-            d_y: v[31usize],
-            k_theta_w: v[32usize],
-            d_theta_w: v[33usize],
-            k_psi_cp: v[34usize],
-            d_psi_cp: v[35usize],
-            k_xl: v[36usize],
-            k_theta_l: v[37usize],
-            d_theta_l: v[38usize],
-            m_c: v[39usize],
-            i_c3: v[40usize],
-            h: v[41usize],
+            k_fl: v[18usize],
+            g_fl: v[19usize],
+            mu: v[20usize],
+            m_s: v[21usize],
+            i_s2: v[22usize],
+            m_b: v[23usize],
+            i_b2: v[24usize],
+            i_b3: v[25usize],
+            l: v[26usize],
+            d: v[27usize],
+            g: v[28usize],
+            k_zp: v[29usize],
+            d_zp: v[30usize],
+            k_x: v[31usize],
+            d_x: v[32usize],
+            k_y: v[33usize],
+            d_y: v[34usize],
+            k_theta_w: v[35usize],
+            d_theta_w: v[36usize],
+            k_psi_cp: v[37usize],
+            d_psi_cp: v[38usize],
+            k_xl: v[39usize],
+            k_theta_l: v[40usize],
+            d_theta_l: v[41usize],
+            a_wx: v[42usize],
+            a_wy: v[43usize],
+            a_ww: v[44usize],
+            f_w: v[45usize],
+            m_c: v[46usize],
+            i_c3: v[47usize],
+            h: v[48usize],
         }
     }
 }
@@ -1350,4 +1371,653 @@ pub mod c21_delta1 {
     /// How each body moves: as in the model it varies.
     pub use super::body_motion;
     pub use super::{RESPONSE_INDEX, RESPONSE_PARTS, RESPONSE_VALUE, response};
+}
+/// `half_car_11dof/nonlinear`.
+pub mod nonlinear {
+    use super::{N, Params};
+    /// The parts of M, C and K by powers of the speed V (ft/s): (matrix,
+    /// power, number of values), so that M = Σ_p V^p M_p (likewise C, K).
+    pub const PARTS: &[(char, i32, usize)] = &[
+        ('M', 0i32, 23usize),
+        ('C', -1i32, 30usize),
+        ('C', 0i32, 20usize),
+        ('C', 1i32, 12usize),
+        ('K', 0i32, 59usize),
+    ];
+    /// The row-major index (i n + j) of each value `split` writes, part after part.
+    pub const INDEX: [u32; 144usize] = [
+        0, 6, 7, 12, 18, 19, 24, 36, 39, 40, 48, 51, 52, 60, 72, 84, 85, 95, 96, 108,
+        109, 119, 120, 0, 1, 6, 7, 8, 11, 12, 13, 17, 18, 19, 23, 24, 29, 30, 36, 37, 39,
+        40, 41, 47, 48, 49, 50, 51, 52, 59, 60, 62, 63, 0, 12, 15, 24, 36, 45, 48, 60,
+        66, 69, 77, 78, 80, 81, 84, 85, 89, 92, 95, 96, 1, 7, 8, 11, 17, 18, 37, 40, 41,
+        47, 50, 51, 0, 1, 3, 4, 6, 7, 8, 11, 12, 14, 15, 17, 18, 19, 22, 24, 28, 29, 33,
+        34, 36, 37, 39, 40, 41, 44, 45, 47, 48, 50, 51, 52, 58, 60, 61, 62, 66, 69, 72,
+        75, 76, 77, 78, 80, 81, 84, 85, 89, 92, 95, 96, 105, 108, 109, 110, 113, 116,
+        119, 120,
+    ];
+    /// The value of each non-zero element of each part of M, C and K, in
+    /// `PARTS` and `INDEX` order.
+    #[allow(unused_variables)]
+    pub fn split(p: &Params, x: &mut [f64]) {
+        assert_eq!(x.len(), 144usize, "split: wrong number of values");
+        x[0usize] = p.m_w;
+        x[1usize] = p.m_w;
+        x[2usize] = p.l * p.m_w;
+        x[3usize] = p.i_w2;
+        x[4usize] = p.i_w2;
+        x[5usize] = p.i_w2;
+        x[6usize] = (1.0 / 2.0) * p.i_w1;
+        x[7usize] = p.m_w;
+        x[8usize] = p.m_w;
+        x[9usize] = -p.l * p.m_w;
+        x[10usize] = p.i_w2;
+        x[11usize] = p.i_w2;
+        x[12usize] = p.i_w2;
+        x[13usize] = (1.0 / 2.0) * p.i_w1;
+        x[14usize] = 2.0 * p.m_s;
+        x[15usize] = 2.0 * p.d * p.d * p.m_s + p.i_b2 + 2.0 * p.i_s2;
+        x[16usize] = 2.0 * p.d * p.d * p.m_s + p.i_b2;
+        x[17usize] = 2.0 * p.d * p.d * p.m_s + p.i_b2;
+        x[18usize] = 2.0 * p.d * p.d * p.m_s + p.i_b2;
+        x[19usize] = p.m_b + p.m_c;
+        x[20usize] = p.h * p.m_b;
+        x[21usize] = p.h * p.m_b;
+        x[22usize] = p.h * p.h * p.m_b + p.i_b3 + p.i_c3;
+        x[23usize] = 2.0 * p.f11;
+        x[24usize] = 2.0 * p.f12;
+        x[25usize] = 2.0 * p.f11;
+        x[26usize] = 2.0 * p.f11 * p.l + 2.0 * p.f12;
+        x[27usize] = 2.0 * p.f12;
+        x[28usize] = -2.0 * p.f12;
+        x[29usize] = 2.0 * p.a * p.a * p.f33 + 2.0 * p.f22;
+        x[30usize] = p.a * p.f33 * p.r0;
+        x[31usize] = -2.0 * p.f12;
+        x[32usize] = 2.0 * p.a * p.a * p.f33 - 2.0 * p.f12 * p.l + 2.0 * p.f22;
+        x[33usize] = 2.0 * p.a * p.a * p.f33 + 2.0 * p.f22;
+        x[34usize] = 2.0 * p.a * p.f33 * p.r0;
+        x[35usize] = p.f33 * p.r0 * p.r0;
+        x[36usize] = 2.0 * p.a * p.f33 * p.r0;
+        x[37usize] = 2.0 * p.a * p.f33 * p.r0;
+        x[38usize] = 2.0 * p.f11;
+        x[39usize] = 2.0 * p.f12;
+        x[40usize] = 2.0 * p.f11;
+        x[41usize] = -2.0 * p.f11 * p.l + 2.0 * p.f12;
+        x[42usize] = 2.0 * p.f12;
+        x[43usize] = -2.0 * p.f12;
+        x[44usize] = 2.0 * p.a * p.a * p.f33 + 2.0 * p.f22;
+        x[45usize] = p.a * p.f33 * p.r0;
+        x[46usize] = -2.0 * p.f12;
+        x[47usize] = 2.0 * p.a * p.a * p.f33 + 2.0 * p.f12 * p.l + 2.0 * p.f22;
+        x[48usize] = 2.0 * p.a * p.a * p.f33 + 2.0 * p.f22;
+        x[49usize] = 2.0 * p.a * p.f33 * p.r0;
+        x[50usize] = p.f33 * p.r0 * p.r0;
+        x[51usize] = 2.0 * p.a * p.f33 * p.r0;
+        x[52usize] = 2.0 * p.a * p.f33 * p.r0;
+        x[53usize] = 2.0 * p.d_xp;
+        x[54usize] = 2.0 * p.d * p.d * p.d_zp + p.d_theta_l;
+        x[55usize] = -p.d_theta_l;
+        x[56usize] = 2.0 * p.d_ax;
+        x[57usize] = 2.0 * p.d_xp;
+        x[58usize] = -p.d_theta_l;
+        x[59usize] = 2.0 * p.d * p.d * p.d_zp + p.d_theta_l;
+        x[60usize] = 2.0 * p.d_ax;
+        x[61usize] = -2.0 * p.d_xp;
+        x[62usize] = -2.0 * p.d_xp;
+        x[63usize] = -2.0 * p.d_xp * p.l;
+        x[64usize] = -2.0 * p.d * p.d * p.d_zp;
+        x[65usize] = 2.0 * p.d_xp * p.l;
+        x[66usize] = -2.0 * p.d * p.d * p.d_zp;
+        x[67usize] = p.d_psi_cp;
+        x[68usize] = p.d_psi_cp;
+        x[69usize] = -2.0 * p.d * p.d * p.d_zp;
+        x[70usize] = -2.0 * p.d * p.d * p.d_zp;
+        x[71usize] = p.d_psi_cp;
+        x[72usize] = p.d_psi_cp;
+        x[73usize] = -p.delta0 * p.i_w1 / (p.a * p.r0);
+        x[74usize] = -p.delta0 * p.i_w1 / (p.a * p.r0);
+        x[75usize] = -p.delta0 * p.i_w1 / (p.a * p.r0);
+        x[76usize] = p.a1 * p.i_w1 / (p.a * p.r0);
+        x[77usize] = p.a1 * p.i_w1 / (p.a * p.r0);
+        x[78usize] = p.a1 * p.i_w1 * p.l / (p.a * p.r0);
+        x[79usize] = -p.delta0 * p.i_w1 / (p.a * p.r0);
+        x[80usize] = -p.delta0 * p.i_w1 / (p.a * p.r0);
+        x[81usize] = -p.delta0 * p.i_w1 / (p.a * p.r0);
+        x[82usize] = p.a1 * p.i_w1 / (p.a * p.r0);
+        x[83usize] = p.a1 * p.i_w1 / (p.a * p.r0);
+        x[84usize] = -p.a1 * p.i_w1 * p.l / (p.a * p.r0);
+        x[85usize] = p.a1 * p.w_app / p.a - 2.0 * p.delta1 * p.f12 / (p.a * p.r0)
+            + p.delta1 * p.w_app / p.a + p.k_xl + 2.0 * p.k_xp;
+        x[86usize] = -2.0 * p.f11 - p.k_xl * p.l;
+        x[87usize] = -p.k_xl;
+        x[88usize] = -p.k_xl * p.l;
+        x[89usize] = p.a1 * p.w_app / p.a - 2.0 * p.delta1 * p.f12 / (p.a * p.r0)
+            + p.delta1 * p.w_app / p.a;
+        x[90usize] = p.a1 * p.l * p.w_app / p.a
+            - 2.0 * p.delta1 * p.f12 * p.l / (p.a * p.r0)
+            + p.delta1 * p.l * p.w_app / p.a - 2.0 * p.f11;
+        x[91usize] = -2.0 * p.f11 - 2.0 * p.k_xl * p.l;
+        x[92usize] = -2.0 * p.delta1 * p.f22 / (p.a * p.r0)
+            + 2.0 * p.a * p.f33 * p.lambda1 / p.r0 - p.k_xl * p.l;
+        x[93usize] = 2.0 * p.d * p.d * p.k_zp + 2.0 * p.f12 + p.k_theta_l
+            + p.k_xl * p.l * p.l;
+        x[94usize] = p.k_xl * p.l;
+        x[95usize] = -p.k_theta_l + p.k_xl * p.l * p.l;
+        x[96usize] = -2.0 * p.delta1 * p.f22 / (p.a * p.r0)
+            + 2.0 * p.a * p.f33 * p.lambda1 / p.r0;
+        x[97usize] = -2.0 * p.delta1 * p.f22 * p.l / (p.a * p.r0)
+            + 2.0 * p.a * p.f33 * p.l * p.lambda1 / p.r0 + 2.0 * p.f12;
+        x[98usize] = 2.0 * p.f12 + 2.0 * p.k_xl * p.l * p.l;
+        x[99usize] = 2.0 * p.f33 * p.lambda1;
+        x[100usize] = 2.0 * p.k_ax;
+        x[101usize] = 2.0 * p.f33 * p.lambda1;
+        x[102usize] = 2.0 * p.f33 * p.l * p.lambda1;
+        x[103usize] = -p.k_xl;
+        x[104usize] = p.k_xl * p.l;
+        x[105usize] = p.a1 * p.w_app / p.a - 2.0 * p.delta1 * p.f12 / (p.a * p.r0)
+            + p.delta1 * p.w_app / p.a + p.k_xl + 2.0 * p.k_xp;
+        x[106usize] = -2.0 * p.f11 + p.k_xl * p.l;
+        x[107usize] = p.a1 * p.w_app / p.a - 2.0 * p.delta1 * p.f12 / (p.a * p.r0)
+            + p.delta1 * p.w_app / p.a;
+        x[108usize] = -p.a1 * p.l * p.w_app / p.a
+            + 2.0 * p.delta1 * p.f12 * p.l / (p.a * p.r0)
+            - p.delta1 * p.l * p.w_app / p.a - 2.0 * p.f11;
+        x[109usize] = -2.0 * p.f11 + 2.0 * p.k_xl * p.l;
+        x[110usize] = -p.k_xl * p.l;
+        x[111usize] = -p.k_theta_l + p.k_xl * p.l * p.l;
+        x[112usize] = -2.0 * p.delta1 * p.f22 / (p.a * p.r0)
+            + 2.0 * p.a * p.f33 * p.lambda1 / p.r0 + p.k_xl * p.l;
+        x[113usize] = 2.0 * p.d * p.d * p.k_zp + 2.0 * p.f12 + p.k_theta_l
+            + p.k_xl * p.l * p.l;
+        x[114usize] = -2.0 * p.delta1 * p.f22 / (p.a * p.r0)
+            + 2.0 * p.a * p.f33 * p.lambda1 / p.r0;
+        x[115usize] = 2.0 * p.delta1 * p.f22 * p.l / (p.a * p.r0)
+            - 2.0 * p.a * p.f33 * p.l * p.lambda1 / p.r0 + 2.0 * p.f12;
+        x[116usize] = 2.0 * p.f12 + 2.0 * p.k_xl * p.l * p.l;
+        x[117usize] = 2.0 * p.f33 * p.lambda1;
+        x[118usize] = 2.0 * p.k_ax;
+        x[119usize] = 2.0 * p.f33 * p.lambda1;
+        x[120usize] = -2.0 * p.f33 * p.l * p.lambda1;
+        x[121usize] = -2.0 * p.k_xp;
+        x[122usize] = -2.0 * p.k_xp;
+        x[123usize] = 2.0 * p.k_x;
+        x[124usize] = -2.0 * p.k_x;
+        x[125usize] = -2.0 * p.h * p.k_x;
+        x[126usize] = -2.0 * p.k_xp * p.l;
+        x[127usize] = -2.0 * p.d * p.d * p.k_zp;
+        x[128usize] = 2.0 * p.k_xp * p.l;
+        x[129usize] = -2.0 * p.d * p.d * p.k_zp;
+        x[130usize] = p.k_psi_cp;
+        x[131usize] = p.k_psi_cp;
+        x[132usize] = -2.0 * p.d * p.d * p.k_zp;
+        x[133usize] = -2.0 * p.d * p.d * p.k_zp;
+        x[134usize] = p.k_psi_cp;
+        x[135usize] = p.k_psi_cp + p.k_theta_w;
+        x[136usize] = -2.0 * p.k_x;
+        x[137usize] = 2.0 * p.k_x;
+        x[138usize] = 2.0 * p.h * p.k_x;
+        x[139usize] = -p.a1 * p.d * p.d * p.k_y / p.a;
+        x[140usize] = -p.a1 * p.d * p.d * p.k_y / p.a;
+        x[141usize] = -2.0 * p.a1 * p.d * p.d * p.k_y / p.a - 2.0 * p.h * p.k_x;
+        x[142usize] = 2.0 * p.h * p.k_x;
+        x[143usize] = 2.0 * p.d * p.d * p.k_y - p.g * p.h * p.m_c
+            + 2.0 * p.h * p.h * p.k_x;
+    }
+    /// M, C and K at `speed` (ft/s) as statically sized matrices.
+    pub fn assemble(p: &Params, speed: f64) -> crate::matrices::Mck<N> {
+        let mut x = [0.0; 144usize];
+        split(p, &mut x);
+        crate::matrices::Mck::at(PARTS, &INDEX, &x, speed)
+    }
+    /// How each body moves: as in the model it varies.
+    pub use super::body_motion;
+    /// The track inputs' matrices B0, B1, B2 ('F', 'G', 'H'), the outputs'
+    /// Y0, Y1, Y2 ('P', 'Q', 'R') and the contacts' positions ('L'), by
+    /// powers of V: (letter, power, number of entries).
+    pub const RESPONSE_PARTS: &[(char, i32, usize)] = &[
+        ('F', 0i32, 12usize),
+        ('G', -1i32, 8usize),
+        ('G', 1i32, 4usize),
+        ('H', 0i32, 4usize),
+        ('P', 0i32, 32usize),
+        ('Q', -1i32, 32usize),
+        ('R', 0i32, 1usize),
+        ('L', 0i32, 2usize),
+        ('S', 0i32, 78usize),
+        ('U', -1i32, 52usize),
+        ('U', 0i32, 23usize),
+        ('T', 0i32, 27usize),
+        ('W', 0i32, 63usize),
+    ];
+    /// Where each entry goes (`modelgen::inputs::Layout`).
+    pub const RESPONSE_INDEX: [u32; 338usize] = [
+        0, 1, 6, 12, 21, 22, 27, 33, 60, 61, 63, 64, 0, 1, 6, 7, 21, 22, 27, 28, 6, 7,
+        27, 28, 0, 1, 21, 22, 17, 18, 23, 24, 25, 28, 29, 30, 34, 35, 40, 41, 42, 45, 46,
+        47, 54, 55, 57, 58, 59, 65, 66, 67, 71, 72, 74, 75, 76, 82, 83, 84, 17, 18, 23,
+        24, 25, 28, 29, 30, 34, 35, 40, 41, 42, 45, 46, 47, 54, 55, 57, 58, 59, 65, 66,
+        67, 71, 72, 74, 75, 76, 82, 83, 84, 9, 0, 1, 85, 91, 92, 105, 108, 109, 120, 126,
+        127, 136, 142, 143, 147, 149, 153, 159, 160, 164, 166, 170, 176, 177, 181, 183,
+        188, 194, 195, 204, 210, 211, 215, 217, 221, 227, 228, 232, 234, 238, 244, 245,
+        249, 251, 259, 262, 263, 275, 278, 279, 286, 288, 292, 295, 296, 303, 305, 309,
+        312, 313, 320, 322, 327, 330, 331, 343, 346, 347, 354, 356, 360, 363, 364, 371,
+        373, 377, 380, 381, 388, 390, 119, 125, 126, 130, 131, 132, 137, 138, 143, 144,
+        154, 160, 161, 187, 193, 194, 198, 199, 200, 205, 206, 211, 212, 222, 228, 229,
+        258, 261, 262, 269, 270, 271, 276, 277, 279, 280, 293, 296, 297, 326, 329, 330,
+        337, 338, 339, 344, 345, 347, 348, 361, 364, 365, 6, 9, 10, 23, 26, 27, 34, 37,
+        40, 44, 45, 46, 48, 49, 51, 54, 57, 61, 62, 63, 65, 66, 76, 5, 7, 10, 27, 28, 30,
+        31, 46, 49, 63, 70, 73, 90, 91, 93, 94, 109, 112, 114, 115, 156, 171, 172, 190,
+        191, 192, 193, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18,
+        19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31, 32, 33, 34, 35, 36, 37, 38,
+        39, 40, 41, 42, 43, 44, 45, 46, 47, 48, 49, 50, 51, 52, 53, 54, 55, 56, 57, 58,
+        59, 60, 61, 62,
+    ];
+    /// Each entry's value: k ≥ 1 the k-th that `response` writes, −k its negative.
+    pub const RESPONSE_VALUE: [i32; 338usize] = [
+        1,
+        -2,
+        -3,
+        4,
+        1,
+        -2,
+        -3,
+        4,
+        -5,
+        6,
+        -5,
+        6,
+        7,
+        -8,
+        -9,
+        10,
+        7,
+        -8,
+        -9,
+        10,
+        11,
+        -12,
+        11,
+        -12,
+        13,
+        -14,
+        13,
+        -14,
+        -15,
+        16,
+        -15,
+        -17,
+        16,
+        15,
+        -18,
+        -19,
+        -15,
+        16,
+        -15,
+        -17,
+        16,
+        15,
+        -18,
+        19,
+        -15,
+        16,
+        -15,
+        20,
+        16,
+        15,
+        -18,
+        -19,
+        -15,
+        16,
+        -15,
+        20,
+        16,
+        15,
+        -18,
+        19,
+        -16,
+        -21,
+        -16,
+        -22,
+        -21,
+        16,
+        -23,
+        24,
+        -16,
+        -21,
+        -16,
+        -22,
+        -21,
+        16,
+        -23,
+        -24,
+        -16,
+        -21,
+        -16,
+        25,
+        -21,
+        16,
+        -23,
+        24,
+        -16,
+        -21,
+        -16,
+        25,
+        -21,
+        16,
+        -23,
+        -24,
+        26,
+        27,
+        -27,
+        26,
+        26,
+        27,
+        26,
+        26,
+        -27,
+        -26,
+        -26,
+        -26,
+        -28,
+        -28,
+        -29,
+        28,
+        30,
+        -31,
+        -31,
+        -32,
+        31,
+        33,
+        26,
+        26,
+        27,
+        -26,
+        -34,
+        -26,
+        -26,
+        -26,
+        28,
+        28,
+        29,
+        -28,
+        30,
+        -31,
+        -31,
+        -32,
+        31,
+        -33,
+        26,
+        26,
+        27,
+        -26,
+        34,
+        -26,
+        -26,
+        -26,
+        -28,
+        -28,
+        29,
+        28,
+        30,
+        -31,
+        -31,
+        32,
+        31,
+        33,
+        26,
+        26,
+        -27,
+        -26,
+        -34,
+        -26,
+        -26,
+        -26,
+        28,
+        28,
+        -29,
+        -28,
+        30,
+        -31,
+        -31,
+        32,
+        31,
+        -33,
+        26,
+        26,
+        -27,
+        -26,
+        34,
+        26,
+        26,
+        27,
+        -26,
+        35,
+        -34,
+        -36,
+        -37,
+        -36,
+        -36,
+        26,
+        26,
+        26,
+        26,
+        26,
+        27,
+        -26,
+        35,
+        34,
+        36,
+        37,
+        36,
+        36,
+        26,
+        26,
+        26,
+        26,
+        26,
+        -27,
+        -26,
+        35,
+        -34,
+        -36,
+        -37,
+        -36,
+        -36,
+        26,
+        26,
+        26,
+        26,
+        26,
+        -27,
+        -26,
+        35,
+        34,
+        36,
+        37,
+        36,
+        36,
+        26,
+        26,
+        26,
+        -26,
+        26,
+        38,
+        -26,
+        26,
+        38,
+        -39,
+        -39,
+        -40,
+        41,
+        39,
+        -42,
+        39,
+        -42,
+        39,
+        39,
+        40,
+        -41,
+        -39,
+        42,
+        -39,
+        42,
+        26,
+        26,
+        -26,
+        -26,
+        36,
+        -26,
+        -36,
+        -26,
+        35,
+        -35,
+        26,
+        -26,
+        -26,
+        36,
+        -26,
+        -36,
+        -26,
+        35,
+        -35,
+        -26,
+        -26,
+        26,
+        26,
+        26,
+        38,
+        38,
+        41,
+        -41,
+        43,
+        44,
+        45,
+        43,
+        44,
+        45,
+        46,
+        47,
+        45,
+        46,
+        47,
+        45,
+        48,
+        49,
+        45,
+        50,
+        51,
+        50,
+        51,
+        16,
+        21,
+        52,
+        53,
+        54,
+        18,
+        26,
+        55,
+        56,
+        36,
+        35,
+        16,
+        21,
+        52,
+        53,
+        54,
+        18,
+        -26,
+        55,
+        56,
+        36,
+        35,
+        16,
+        21,
+        52,
+        53,
+        54,
+        18,
+        26,
+        55,
+        56,
+        36,
+        35,
+        16,
+        21,
+        52,
+        53,
+        54,
+        18,
+        -26,
+        55,
+        56,
+        36,
+        35,
+    ];
+    /// The distinct values of the response.
+    #[allow(unused_variables)]
+    pub fn response(p: &Params, x: &mut [f64]) {
+        assert_eq!(x.len(), 56usize, "response: wrong number of values");
+        x[0usize] = p.a1 * p.w_app / p.a - 2.0 * p.delta1 * p.f12 / (p.a * p.r0)
+            + p.delta1 * p.w_app / p.a;
+        x[1usize] = p.w_app;
+        x[2usize] = 2.0 * p.delta1 * p.f22 / (p.a * p.r0)
+            - 2.0 * p.a * p.f33 * p.lambda1 / p.r0;
+        x[3usize] = 2.0 * p.f33 * p.lambda1;
+        x[4usize] = p.a1 * p.d * p.d * p.k_y / p.a;
+        x[5usize] = p.d * p.d * p.k_y;
+        x[6usize] = 2.0 * p.f11;
+        x[7usize] = 2.0 * p.f11 * p.r0;
+        x[8usize] = 2.0 * p.f12;
+        x[9usize] = 2.0 * p.f12 * p.r0;
+        x[10usize] = p.a1 * p.i_w1 / (p.a * p.r0);
+        x[11usize] = p.i_w1 / p.r0;
+        x[12usize] = p.a1 * p.delta0 * p.i_w2 / (p.a * p.a);
+        x[13usize] = p.delta0 * p.i_w2 / p.a;
+        x[14usize] = (1.0 / 2.0) * p.a1 * p.w_app / p.a - p.delta1 * p.f12 / (p.a * p.r0)
+            + (1.0 / 2.0) * p.delta1 * p.w_app / p.a;
+        x[15usize] = p.f11;
+        x[16usize] = (1.0 / 2.0) * p.a1 * p.l * p.w_app / p.a
+            - p.delta1 * p.f12 * p.l / (p.a * p.r0)
+            + (1.0 / 2.0) * p.delta1 * p.l * p.w_app / p.a - p.f11;
+        x[17usize] = (1.0 / 2.0) * p.w_app;
+        x[18usize] = (1.0 / 2.0) * p.delta1 * p.f12 / (p.a * p.r0)
+            - (1.0 / 4.0) * p.delta1 * p.w_app / p.a;
+        x[19usize] = (1.0 / 2.0) * p.a1 * p.l * p.w_app / p.a
+            - p.delta1 * p.f12 * p.l / (p.a * p.r0)
+            + (1.0 / 2.0) * p.delta1 * p.l * p.w_app / p.a + p.f11;
+        x[20usize] = p.f12;
+        x[21usize] = p.f11 * p.l + p.f12;
+        x[22usize] = p.f11 * p.r0;
+        x[23usize] = (1.0 / 2.0) * p.f11;
+        x[24usize] = p.f11 * p.l - p.f12;
+        x[25usize] = 1.0;
+        x[26usize] = p.l;
+        x[27usize] = p.lambda1 / p.r0;
+        x[28usize] = p.l * p.lambda1 / p.r0;
+        x[29usize] = (1.0 / 2.0) * p.lambda1 / p.r0;
+        x[30usize] = p.delta1 / (p.a * p.r0);
+        x[31usize] = p.delta1 * p.l / (p.a * p.r0);
+        x[32usize] = (1.0 / 2.0) * p.delta1 / (p.a * p.r0);
+        x[33usize] = (1.0 / 2.0);
+        x[34usize] = p.r0;
+        x[35usize] = p.a;
+        x[36usize] = (1.0 / 2.0) * p.r0;
+        x[37usize] = p.h;
+        x[38usize] = (1.0 / 2.0) * p.a1 * p.d / p.a;
+        x[39usize] = p.a1 * p.d / p.a;
+        x[40usize] = p.d;
+        x[41usize] = (1.0 / 2.0) * p.d;
+        x[42usize] = p.d_x;
+        x[43usize] = p.a_wx;
+        x[44usize] = p.f_w;
+        x[45usize] = p.d_y;
+        x[46usize] = p.a_wy;
+        x[47usize] = p.d_theta_w;
+        x[48usize] = p.a_ww;
+        x[49usize] = p.k_fl;
+        x[50usize] = p.g_fl;
+        x[51usize] = p.f22;
+        x[52usize] = p.f33;
+        x[53usize] = p.mu;
+        x[54usize] = p.lambda1;
+        x[55usize] = p.delta1;
+    }
 }

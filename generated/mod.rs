@@ -188,6 +188,29 @@ pub static FILES: &[crate::model::builtin::File] = &[
                     x,
                 ),
             },
+            crate::model::builtin::Kernels {
+                listing: include_str!(
+                    concat!(env!("OUT_DIR"),
+                    "/modelgen/half_car_11dof__nonlinear.listing.txt")
+                ),
+                parts: half_car_11dof::nonlinear::PARTS,
+                index: &half_car_11dof::nonlinear::INDEX,
+                split: |v, x| half_car_11dof::nonlinear::split(
+                    &half_car_11dof::Params::from_slice(v),
+                    x,
+                ),
+                body_motion: |v, out| half_car_11dof::nonlinear::body_motion(
+                    &half_car_11dof::Params::from_slice(v),
+                    out,
+                ),
+                response_parts: half_car_11dof::nonlinear::RESPONSE_PARTS,
+                response_index: &half_car_11dof::nonlinear::RESPONSE_INDEX,
+                response_value: &half_car_11dof::nonlinear::RESPONSE_VALUE,
+                response: |v, x| half_car_11dof::nonlinear::response(
+                    &half_car_11dof::Params::from_slice(v),
+                    x,
+                ),
+            },
         ],
     },
     crate::model::builtin::File {
@@ -571,6 +594,29 @@ pub static FILES: &[crate::model::builtin::File] = &[
                     x,
                 ),
             },
+            crate::model::builtin::Kernels {
+                listing: include_str!(
+                    concat!(env!("OUT_DIR"),
+                    "/modelgen/vehicle_23dof__nonlinear.listing.txt")
+                ),
+                parts: vehicle_23dof::nonlinear::PARTS,
+                index: &vehicle_23dof::nonlinear::INDEX,
+                split: |v, x| vehicle_23dof::nonlinear::split(
+                    &vehicle_23dof::Params::from_slice(v),
+                    x,
+                ),
+                body_motion: |v, out| vehicle_23dof::nonlinear::body_motion(
+                    &vehicle_23dof::Params::from_slice(v),
+                    out,
+                ),
+                response_parts: vehicle_23dof::nonlinear::RESPONSE_PARTS,
+                response_index: &vehicle_23dof::nonlinear::RESPONSE_INDEX,
+                response_value: &vehicle_23dof::nonlinear::RESPONSE_VALUE,
+                response: |v, x| vehicle_23dof::nonlinear::response(
+                    &vehicle_23dof::Params::from_slice(v),
+                    x,
+                ),
+            },
         ],
     },
     crate::model::builtin::File {
@@ -874,6 +920,29 @@ pub static FILES: &[crate::model::builtin::File] = &[
                 response_index: &wheelset_3dof::c21_delta1::RESPONSE_INDEX,
                 response_value: &wheelset_3dof::c21_delta1::RESPONSE_VALUE,
                 response: |v, x| wheelset_3dof::c21_delta1::response(
+                    &wheelset_3dof::Params::from_slice(v),
+                    x,
+                ),
+            },
+            crate::model::builtin::Kernels {
+                listing: include_str!(
+                    concat!(env!("OUT_DIR"),
+                    "/modelgen/wheelset_3dof__nonlinear.listing.txt")
+                ),
+                parts: wheelset_3dof::nonlinear::PARTS,
+                index: &wheelset_3dof::nonlinear::INDEX,
+                split: |v, x| wheelset_3dof::nonlinear::split(
+                    &wheelset_3dof::Params::from_slice(v),
+                    x,
+                ),
+                body_motion: |v, out| wheelset_3dof::nonlinear::body_motion(
+                    &wheelset_3dof::Params::from_slice(v),
+                    out,
+                ),
+                response_parts: wheelset_3dof::nonlinear::RESPONSE_PARTS,
+                response_index: &wheelset_3dof::nonlinear::RESPONSE_INDEX,
+                response_value: &wheelset_3dof::nonlinear::RESPONSE_VALUE,
+                response: |v, x| wheelset_3dof::nonlinear::response(
                     &wheelset_3dof::Params::from_slice(v),
                     x,
                 ),

@@ -40,6 +40,12 @@ pub struct Params {
     pub f33: f64,
     /// `W_APP` (lb): axle load carried by the wheelset (applied load plus wheelset weight, p. 172)
     pub w_app: f64,
+    /// `k_FL` (lb/ft): flange contact stiffness: the rail's lateral stiffness once the flange touches (nonlinear variant)
+    pub k_fl: f64,
+    /// `g_FL` (ft): flangeway clearance: the wheelset's lateral travel from centre to flange contact (nonlinear variant)
+    pub g_fl: f64,
+    /// `μ` (1): wheel/rail friction coefficient: the creep forces saturate at μ W_APP/2 per wheel (nonlinear variant)
+    pub mu: f64,
     /// `m_S` (slug): mass of one sideframe
     pub m_s: f64,
     /// `I_S2` (slug*ft^2): yaw moment of inertia of one sideframe
@@ -82,6 +88,14 @@ pub struct Params {
     pub k_theta_l: f64,
     /// `D_θL` (lb*ft*s/rad): wheelset interconnection bending damping
     pub d_theta_l: f64,
+    /// `A_WX` (ft): amplitude at which the lateral wedge friction equals D_X (nonlinear variant)
+    pub a_wx: f64,
+    /// `A_WY` (ft): amplitude at which the vertical wedge friction equals D_Y (nonlinear variant)
+    pub a_wy: f64,
+    /// `A_WW` (rad): amplitude at which the warp friction equals D_θW (nonlinear variant)
+    pub a_ww: f64,
+    /// `f_W` (1/s): frequency (Hz) at which the wedge frictions equal D_X, D_Y, D_θW (nonlinear variant)
+    pub f_w: f64,
     /// `m_C` (slug): car body mass (both halves)
     pub m_c: f64,
     /// `I_C2` (slug*ft^2): car body yaw moment of inertia about its centroid
@@ -115,7 +129,7 @@ impl Params {
     /// From values in field order (the order of the runtime model's
     /// `parameters`, `railstab::model::find(…).parameters`).
     pub fn from_slice(v: &[f64]) -> Params {
-        assert_eq!(v.len(), 53usize, "Params::from_slice: wrong number of values");
+        assert_eq!(v.len(), 60usize, "Params::from_slice: wrong number of values");
         Params {
             m_w: v[0usize],
             i_w1: v[1usize],
@@ -135,41 +149,48 @@ impl Params {
             f22: v[15usize],
             f33: v[16usize],
             w_app: v[17usize],
-            m_s: v[18usize],
-            i_s2: v[19usize],
-            m_b: v[20usize],
-            i_b2: v[21usize],
-            i_b3: v[22usize],
-            l: v[23usize],
-            d: v[24usize],
-            g: v[25usize],
-            k_zp: v[26usize],
-            d_zp: v[27usize],
-            k_x: v[28usize],
-            d_x: v[29usize],
-            k_y: v[30usize],
-            d_y: v[31usize],
-            k_theta_w: v[32usize],
-            d_theta_w: v[33usize],
-            k_psi_cp: v[34usize],
-            d_psi_cp: v[35usize],
-            k_xl: v[36usize],
-            k_theta_l: v[37usize],
-            d_theta_l: v[38usize],
-            m_c: v[39usize],
-            i_c2: v[40usize],
-            i_c3: v[41usize],
-            h: v[42usize],
-            h_cg: v[43usize],
-            h_sp: v[44usize],
-            b0: v[45usize],
-            l_car: v[46usize],
-            k_flex: v[47usize],
-            d_flex: v[48usize],
-            k_tor: v[49usize],
-            d_tor: v[50usize],
-            k_sp: v[51usize],
-            d_sp: v[52usize],
+            k_fl: v[18usize],
+            g_fl: v[19usize],
+            mu: v[20usize],
+            m_s: v[21usize],
+            i_s2: v[22usize],
+            m_b: v[23usize],
+            i_b2: v[24usize],
+            i_b3: v[25usize],
+            l: v[26usize],
+            d: v[27usize],
+            g: v[28usize],
+            k_zp: v[29usize],
+            d_zp: v[30usize],
+            k_x: v[31usize],
+            d_x: v[32usize],
+            k_y: v[33usize],
+            d_y: v[34usize],
+            k_theta_w: v[35usize],
+            d_theta_w: v[36usize],
+            k_psi_cp: v[37usize],
+            d_psi_cp: v[38usize],
+            k_xl: v[39usize],
+            k_theta_l: v[40usize],
+            d_theta_l: v[41usize],
+            a_wx: v[42usize],
+            a_wy: v[43usize],
+            a_ww: v[44usize],
+            f_w: v[45usize],
+            m_c: v[46usize],
+            i_c2: v[47usize],
+            i_c3: v[48usize],
+            h: v[49usize],
+            h_cg: v[50usize],
+            h_sp: v[51usize],
+            b0: v[52usize],
+            l_car: v[53usize],
+            k_flex: v[54usize],
+            d_flex: v[55usize],
+            k_tor: v[56usize],
+            d_tor: v[57usize],
+            k_sp: v[58usize],
+            d_sp: v[59usize],
         }
     }
 }
@@ -2751,4 +2772,1321 @@ pub mod c21_delta1 {
     /// How each body moves: as in the model it varies.
     pub use super::body_motion;
     pub use super::{RESPONSE_INDEX, RESPONSE_PARTS, RESPONSE_VALUE, response};
+}
+/// `vehicle_23dof/nonlinear`.
+pub mod nonlinear {
+    use super::{N, Params};
+    /// The parts of M, C and K by powers of the speed V (ft/s): (matrix,
+    /// power, number of values), so that M = Σ_p V^p M_p (likewise C, K).
+    pub const PARTS: &[(char, i32, usize)] = &[
+        ('M', 0i32, 57usize),
+        ('C', -1i32, 60usize),
+        ('C', 0i32, 68usize),
+        ('C', 1i32, 24usize),
+        ('K', 0i32, 145usize),
+    ];
+    /// The row-major index (i n + j) of each value `split` writes, part after part.
+    pub const INDEX: [u32; 354usize] = [
+        0, 6, 7, 24, 30, 31, 48, 72, 75, 76, 96, 99, 100, 120, 144, 168, 169, 191, 192,
+        216, 222, 223, 240, 246, 247, 264, 288, 291, 292, 312, 315, 316, 336, 360, 384,
+        385, 407, 408, 432, 434, 435, 436, 456, 458, 459, 478, 480, 481, 482, 501, 502,
+        503, 504, 524, 525, 526, 528, 0, 1, 6, 7, 8, 23, 24, 25, 29, 30, 31, 47, 48, 53,
+        54, 72, 73, 75, 76, 77, 95, 96, 97, 98, 99, 100, 119, 120, 122, 123, 216, 217,
+        222, 223, 224, 239, 240, 241, 245, 246, 247, 263, 264, 269, 270, 288, 289, 291,
+        292, 293, 311, 312, 313, 314, 315, 316, 335, 336, 338, 339, 0, 24, 27, 48, 72,
+        93, 96, 120, 138, 141, 161, 162, 164, 165, 168, 169, 180, 181, 185, 188, 191,
+        192, 203, 204, 216, 240, 243, 264, 288, 309, 312, 336, 354, 357, 377, 378, 380,
+        381, 384, 385, 387, 388, 401, 404, 407, 408, 410, 411, 444, 445, 453, 454, 456,
+        467, 468, 476, 477, 480, 483, 486, 489, 504, 505, 515, 518, 521, 527, 528, 1, 7,
+        8, 23, 29, 30, 73, 76, 77, 95, 98, 99, 217, 223, 224, 239, 245, 246, 289, 292,
+        293, 311, 314, 315, 0, 1, 3, 4, 6, 7, 8, 23, 24, 26, 27, 29, 30, 31, 46, 48, 52,
+        53, 69, 70, 72, 73, 75, 76, 77, 92, 93, 95, 96, 98, 99, 100, 118, 120, 121, 122,
+        138, 141, 144, 156, 157, 159, 161, 162, 164, 165, 168, 169, 180, 181, 185, 188,
+        191, 192, 203, 204, 216, 217, 219, 220, 222, 223, 224, 239, 240, 242, 243, 245,
+        246, 247, 262, 264, 268, 269, 285, 286, 288, 289, 291, 292, 293, 308, 309, 311,
+        312, 314, 315, 316, 334, 336, 337, 338, 354, 357, 360, 363, 364, 367, 377, 378,
+        380, 381, 384, 385, 387, 388, 401, 404, 407, 408, 410, 411, 420, 429, 432, 435,
+        436, 443, 444, 445, 452, 453, 454, 456, 458, 459, 467, 468, 476, 477, 480, 483,
+        486, 489, 501, 502, 504, 505, 515, 518, 521, 524, 525, 527, 528,
+    ];
+    /// The value of each non-zero element of each part of M, C and K, in
+    /// `PARTS` and `INDEX` order.
+    #[allow(unused_variables)]
+    pub fn split(p: &Params, x: &mut [f64]) {
+        assert_eq!(x.len(), 354usize, "split: wrong number of values");
+        x[0usize] = p.m_w;
+        x[1usize] = p.m_w;
+        x[2usize] = p.l * p.m_w;
+        x[3usize] = p.i_w2;
+        x[4usize] = p.i_w2;
+        x[5usize] = p.i_w2;
+        x[6usize] = (1.0 / 2.0) * p.i_w1;
+        x[7usize] = p.m_w;
+        x[8usize] = p.m_w;
+        x[9usize] = -p.l * p.m_w;
+        x[10usize] = p.i_w2;
+        x[11usize] = p.i_w2;
+        x[12usize] = p.i_w2;
+        x[13usize] = (1.0 / 2.0) * p.i_w1;
+        x[14usize] = 2.0 * p.m_s;
+        x[15usize] = 2.0 * p.d * p.d * p.m_s + p.i_b2 + 2.0 * p.i_s2;
+        x[16usize] = 2.0 * p.d * p.d * p.m_s + p.i_b2;
+        x[17usize] = 2.0 * p.d * p.d * p.m_s + p.i_b2;
+        x[18usize] = 2.0 * p.d * p.d * p.m_s + p.i_b2;
+        x[19usize] = p.m_w;
+        x[20usize] = p.m_w;
+        x[21usize] = p.l * p.m_w;
+        x[22usize] = p.i_w2;
+        x[23usize] = p.i_w2;
+        x[24usize] = p.i_w2;
+        x[25usize] = (1.0 / 2.0) * p.i_w1;
+        x[26usize] = p.m_w;
+        x[27usize] = p.m_w;
+        x[28usize] = -p.l * p.m_w;
+        x[29usize] = p.i_w2;
+        x[30usize] = p.i_w2;
+        x[31usize] = p.i_w2;
+        x[32usize] = (1.0 / 2.0) * p.i_w1;
+        x[33usize] = 2.0 * p.m_s;
+        x[34usize] = 2.0 * p.d * p.d * p.m_s + p.i_b2 + 2.0 * p.i_s2;
+        x[35usize] = 2.0 * p.d * p.d * p.m_s + p.i_b2;
+        x[36usize] = 2.0 * p.d * p.d * p.m_s + p.i_b2;
+        x[37usize] = 2.0 * p.d * p.d * p.m_s + p.i_b2;
+        x[38usize] = 2.0 * p.m_b + p.m_c;
+        x[39usize] = p.b0 * p.m_c;
+        x[40usize] = p.h * p.m_b + (1.0 / 2.0) * p.h * p.m_c
+            - (1.0 / 2.0) * p.h_cg * p.m_c;
+        x[41usize] = p.h * p.m_b + (1.0 / 2.0) * p.h * p.m_c
+            - (1.0 / 2.0) * p.h_cg * p.m_c;
+        x[42usize] = 2.0 * p.b0 * p.l_car * p.m_b + 2.0 * p.b0 * p.b0 * p.m_b + p.i_c2
+            + (1.0 / 2.0) * p.l_car * p.l_car * p.m_b;
+        x[43usize] = p.b0 * p.h * p.m_b + (1.0 / 2.0) * p.h * p.l_car * p.m_b
+            + (1.0 / 4.0) * p.h * p.l_car * p.m_c
+            - (1.0 / 4.0) * p.h_cg * p.l_car * p.m_c;
+        x[44usize] = -p.b0 * p.h * p.m_b - (1.0 / 2.0) * p.h * p.l_car * p.m_b
+            - (1.0 / 4.0) * p.h * p.l_car * p.m_c
+            + (1.0 / 4.0) * p.h_cg * p.l_car * p.m_c;
+        x[45usize] = p.b0 * p.m_c;
+        x[46usize] = p.b0 * p.b0 * p.m_c + p.i_c2
+            - (1.0 / 4.0) * p.l_car * p.l_car * p.m_c;
+        x[47usize] = (1.0 / 2.0) * p.b0 * p.h * p.m_c
+            - (1.0 / 2.0) * p.b0 * p.h_cg * p.m_c;
+        x[48usize] = (1.0 / 2.0) * p.b0 * p.h * p.m_c
+            - (1.0 / 2.0) * p.b0 * p.h_cg * p.m_c;
+        x[49usize] = p.h * p.m_b + (1.0 / 2.0) * p.h * p.m_c
+            - (1.0 / 2.0) * p.h_cg * p.m_c;
+        x[50usize] = p.b0 * p.h * p.m_b + (1.0 / 2.0) * p.h * p.l_car * p.m_b
+            + (1.0 / 4.0) * p.h * p.l_car * p.m_c
+            - (1.0 / 4.0) * p.h_cg * p.l_car * p.m_c;
+        x[51usize] = (1.0 / 2.0) * p.b0 * p.h * p.m_c
+            - (1.0 / 2.0) * p.b0 * p.h_cg * p.m_c;
+        x[52usize] = -p.h * p.h_cg * p.m_c + p.h * p.h * p.m_b
+            + (1.0 / 2.0) * p.h * p.h * p.m_c + (1.0 / 2.0) * p.h_cg * p.h_cg * p.m_c
+            + p.i_b3 + (1.0 / 2.0) * p.i_c3;
+        x[53usize] = p.h * p.m_b + (1.0 / 2.0) * p.h * p.m_c
+            - (1.0 / 2.0) * p.h_cg * p.m_c;
+        x[54usize] = -p.b0 * p.h * p.m_b - (1.0 / 2.0) * p.h * p.l_car * p.m_b
+            - (1.0 / 4.0) * p.h * p.l_car * p.m_c
+            + (1.0 / 4.0) * p.h_cg * p.l_car * p.m_c;
+        x[55usize] = (1.0 / 2.0) * p.b0 * p.h * p.m_c
+            - (1.0 / 2.0) * p.b0 * p.h_cg * p.m_c;
+        x[56usize] = -p.h * p.h_cg * p.m_c + p.h * p.h * p.m_b
+            + (1.0 / 2.0) * p.h * p.h * p.m_c + (1.0 / 2.0) * p.h_cg * p.h_cg * p.m_c
+            + p.i_b3 + (1.0 / 2.0) * p.i_c3;
+        x[57usize] = 2.0 * p.f11;
+        x[58usize] = 2.0 * p.f12;
+        x[59usize] = 2.0 * p.f11;
+        x[60usize] = 2.0 * p.f11 * p.l + 2.0 * p.f12;
+        x[61usize] = 2.0 * p.f12;
+        x[62usize] = -2.0 * p.f12;
+        x[63usize] = 2.0 * p.a * p.a * p.f33 + 2.0 * p.f22;
+        x[64usize] = p.a * p.f33 * p.r0;
+        x[65usize] = -2.0 * p.f12;
+        x[66usize] = 2.0 * p.a * p.a * p.f33 - 2.0 * p.f12 * p.l + 2.0 * p.f22;
+        x[67usize] = 2.0 * p.a * p.a * p.f33 + 2.0 * p.f22;
+        x[68usize] = 2.0 * p.a * p.f33 * p.r0;
+        x[69usize] = p.f33 * p.r0 * p.r0;
+        x[70usize] = 2.0 * p.a * p.f33 * p.r0;
+        x[71usize] = 2.0 * p.a * p.f33 * p.r0;
+        x[72usize] = 2.0 * p.f11;
+        x[73usize] = 2.0 * p.f12;
+        x[74usize] = 2.0 * p.f11;
+        x[75usize] = -2.0 * p.f11 * p.l + 2.0 * p.f12;
+        x[76usize] = 2.0 * p.f12;
+        x[77usize] = -2.0 * p.f12;
+        x[78usize] = 2.0 * p.a * p.a * p.f33 + 2.0 * p.f22;
+        x[79usize] = p.a * p.f33 * p.r0;
+        x[80usize] = -2.0 * p.f12;
+        x[81usize] = 2.0 * p.a * p.a * p.f33 + 2.0 * p.f12 * p.l + 2.0 * p.f22;
+        x[82usize] = 2.0 * p.a * p.a * p.f33 + 2.0 * p.f22;
+        x[83usize] = 2.0 * p.a * p.f33 * p.r0;
+        x[84usize] = p.f33 * p.r0 * p.r0;
+        x[85usize] = 2.0 * p.a * p.f33 * p.r0;
+        x[86usize] = 2.0 * p.a * p.f33 * p.r0;
+        x[87usize] = 2.0 * p.f11;
+        x[88usize] = 2.0 * p.f12;
+        x[89usize] = 2.0 * p.f11;
+        x[90usize] = 2.0 * p.f11 * p.l + 2.0 * p.f12;
+        x[91usize] = 2.0 * p.f12;
+        x[92usize] = -2.0 * p.f12;
+        x[93usize] = 2.0 * p.a * p.a * p.f33 + 2.0 * p.f22;
+        x[94usize] = p.a * p.f33 * p.r0;
+        x[95usize] = -2.0 * p.f12;
+        x[96usize] = 2.0 * p.a * p.a * p.f33 - 2.0 * p.f12 * p.l + 2.0 * p.f22;
+        x[97usize] = 2.0 * p.a * p.a * p.f33 + 2.0 * p.f22;
+        x[98usize] = 2.0 * p.a * p.f33 * p.r0;
+        x[99usize] = p.f33 * p.r0 * p.r0;
+        x[100usize] = 2.0 * p.a * p.f33 * p.r0;
+        x[101usize] = 2.0 * p.a * p.f33 * p.r0;
+        x[102usize] = 2.0 * p.f11;
+        x[103usize] = 2.0 * p.f12;
+        x[104usize] = 2.0 * p.f11;
+        x[105usize] = -2.0 * p.f11 * p.l + 2.0 * p.f12;
+        x[106usize] = 2.0 * p.f12;
+        x[107usize] = -2.0 * p.f12;
+        x[108usize] = 2.0 * p.a * p.a * p.f33 + 2.0 * p.f22;
+        x[109usize] = p.a * p.f33 * p.r0;
+        x[110usize] = -2.0 * p.f12;
+        x[111usize] = 2.0 * p.a * p.a * p.f33 + 2.0 * p.f12 * p.l + 2.0 * p.f22;
+        x[112usize] = 2.0 * p.a * p.a * p.f33 + 2.0 * p.f22;
+        x[113usize] = 2.0 * p.a * p.f33 * p.r0;
+        x[114usize] = p.f33 * p.r0 * p.r0;
+        x[115usize] = 2.0 * p.a * p.f33 * p.r0;
+        x[116usize] = 2.0 * p.a * p.f33 * p.r0;
+        x[117usize] = 2.0 * p.d_xp;
+        x[118usize] = 2.0 * p.d * p.d * p.d_zp + p.d_theta_l;
+        x[119usize] = -p.d_theta_l;
+        x[120usize] = 2.0 * p.d_ax;
+        x[121usize] = 2.0 * p.d_xp;
+        x[122usize] = -p.d_theta_l;
+        x[123usize] = 2.0 * p.d * p.d * p.d_zp + p.d_theta_l;
+        x[124usize] = 2.0 * p.d_ax;
+        x[125usize] = -2.0 * p.d_xp;
+        x[126usize] = -2.0 * p.d_xp;
+        x[127usize] = -2.0 * p.d_xp * p.l;
+        x[128usize] = -2.0 * p.d * p.d * p.d_zp;
+        x[129usize] = 2.0 * p.d_xp * p.l;
+        x[130usize] = -2.0 * p.d * p.d * p.d_zp;
+        x[131usize] = p.d_psi_cp;
+        x[132usize] = p.d_psi_cp;
+        x[133usize] = -p.d_psi_cp;
+        x[134usize] = p.d_psi_cp;
+        x[135usize] = -2.0 * p.d * p.d * p.d_zp;
+        x[136usize] = -2.0 * p.d * p.d * p.d_zp;
+        x[137usize] = p.d_psi_cp;
+        x[138usize] = p.d_psi_cp;
+        x[139usize] = -p.d_psi_cp;
+        x[140usize] = p.d_psi_cp;
+        x[141usize] = 2.0 * p.d_xp;
+        x[142usize] = 2.0 * p.d * p.d * p.d_zp + p.d_theta_l;
+        x[143usize] = -p.d_theta_l;
+        x[144usize] = 2.0 * p.d_ax;
+        x[145usize] = 2.0 * p.d_xp;
+        x[146usize] = -p.d_theta_l;
+        x[147usize] = 2.0 * p.d * p.d * p.d_zp + p.d_theta_l;
+        x[148usize] = 2.0 * p.d_ax;
+        x[149usize] = -2.0 * p.d_xp;
+        x[150usize] = -2.0 * p.d_xp;
+        x[151usize] = -2.0 * p.d_xp * p.l;
+        x[152usize] = -2.0 * p.d * p.d * p.d_zp;
+        x[153usize] = 2.0 * p.d_xp * p.l;
+        x[154usize] = -2.0 * p.d * p.d * p.d_zp;
+        x[155usize] = p.d_psi_cp;
+        x[156usize] = p.d_psi_cp;
+        x[157usize] = -p.d_psi_cp;
+        x[158usize] = -p.d_psi_cp;
+        x[159usize] = -2.0 * p.d * p.d * p.d_zp;
+        x[160usize] = -2.0 * p.d * p.d * p.d_zp;
+        x[161usize] = p.d_psi_cp;
+        x[162usize] = p.d_psi_cp;
+        x[163usize] = -p.d_psi_cp;
+        x[164usize] = -p.d_psi_cp;
+        x[165usize] = -p.d_psi_cp;
+        x[166usize] = -p.d_psi_cp;
+        x[167usize] = -p.d_psi_cp;
+        x[168usize] = -p.d_psi_cp;
+        x[169usize] = 2.0 * p.d_psi_cp;
+        x[170usize] = p.d_psi_cp;
+        x[171usize] = p.d_psi_cp;
+        x[172usize] = -p.d_psi_cp;
+        x[173usize] = -p.d_psi_cp;
+        x[174usize] = 4.0 * p.d_flex + 2.0 * p.d_psi_cp;
+        x[175usize] = -p.a1 * p.d_sp / p.a;
+        x[176usize] = -p.a1 * p.d_sp / p.a;
+        x[177usize] = -2.0 * p.a1 * p.d_sp / p.a;
+        x[178usize] = 2.0 * p.d_sp + p.d_tor;
+        x[179usize] = -p.d_tor;
+        x[180usize] = -p.a1 * p.d_sp / p.a;
+        x[181usize] = -p.a1 * p.d_sp / p.a;
+        x[182usize] = -2.0 * p.a1 * p.d_sp / p.a;
+        x[183usize] = -p.d_tor;
+        x[184usize] = 2.0 * p.d_sp + p.d_tor;
+        x[185usize] = -p.delta0 * p.i_w1 / (p.a * p.r0);
+        x[186usize] = -p.delta0 * p.i_w1 / (p.a * p.r0);
+        x[187usize] = -p.delta0 * p.i_w1 / (p.a * p.r0);
+        x[188usize] = p.a1 * p.i_w1 / (p.a * p.r0);
+        x[189usize] = p.a1 * p.i_w1 / (p.a * p.r0);
+        x[190usize] = p.a1 * p.i_w1 * p.l / (p.a * p.r0);
+        x[191usize] = -p.delta0 * p.i_w1 / (p.a * p.r0);
+        x[192usize] = -p.delta0 * p.i_w1 / (p.a * p.r0);
+        x[193usize] = -p.delta0 * p.i_w1 / (p.a * p.r0);
+        x[194usize] = p.a1 * p.i_w1 / (p.a * p.r0);
+        x[195usize] = p.a1 * p.i_w1 / (p.a * p.r0);
+        x[196usize] = -p.a1 * p.i_w1 * p.l / (p.a * p.r0);
+        x[197usize] = -p.delta0 * p.i_w1 / (p.a * p.r0);
+        x[198usize] = -p.delta0 * p.i_w1 / (p.a * p.r0);
+        x[199usize] = -p.delta0 * p.i_w1 / (p.a * p.r0);
+        x[200usize] = p.a1 * p.i_w1 / (p.a * p.r0);
+        x[201usize] = p.a1 * p.i_w1 / (p.a * p.r0);
+        x[202usize] = p.a1 * p.i_w1 * p.l / (p.a * p.r0);
+        x[203usize] = -p.delta0 * p.i_w1 / (p.a * p.r0);
+        x[204usize] = -p.delta0 * p.i_w1 / (p.a * p.r0);
+        x[205usize] = -p.delta0 * p.i_w1 / (p.a * p.r0);
+        x[206usize] = p.a1 * p.i_w1 / (p.a * p.r0);
+        x[207usize] = p.a1 * p.i_w1 / (p.a * p.r0);
+        x[208usize] = -p.a1 * p.i_w1 * p.l / (p.a * p.r0);
+        x[209usize] = p.a1 * p.w_app / p.a - 2.0 * p.delta1 * p.f12 / (p.a * p.r0)
+            + p.delta1 * p.w_app / p.a + p.k_xl + 2.0 * p.k_xp;
+        x[210usize] = -2.0 * p.f11 - p.k_xl * p.l;
+        x[211usize] = -p.k_xl;
+        x[212usize] = -p.k_xl * p.l;
+        x[213usize] = p.a1 * p.w_app / p.a - 2.0 * p.delta1 * p.f12 / (p.a * p.r0)
+            + p.delta1 * p.w_app / p.a;
+        x[214usize] = p.a1 * p.l * p.w_app / p.a
+            - 2.0 * p.delta1 * p.f12 * p.l / (p.a * p.r0)
+            + p.delta1 * p.l * p.w_app / p.a - 2.0 * p.f11;
+        x[215usize] = -2.0 * p.f11 - 2.0 * p.k_xl * p.l;
+        x[216usize] = -2.0 * p.delta1 * p.f22 / (p.a * p.r0)
+            + 2.0 * p.a * p.f33 * p.lambda1 / p.r0 - p.k_xl * p.l;
+        x[217usize] = 2.0 * p.d * p.d * p.k_zp + 2.0 * p.f12 + p.k_theta_l
+            + p.k_xl * p.l * p.l;
+        x[218usize] = p.k_xl * p.l;
+        x[219usize] = -p.k_theta_l + p.k_xl * p.l * p.l;
+        x[220usize] = -2.0 * p.delta1 * p.f22 / (p.a * p.r0)
+            + 2.0 * p.a * p.f33 * p.lambda1 / p.r0;
+        x[221usize] = -2.0 * p.delta1 * p.f22 * p.l / (p.a * p.r0)
+            + 2.0 * p.a * p.f33 * p.l * p.lambda1 / p.r0 + 2.0 * p.f12;
+        x[222usize] = 2.0 * p.f12 + 2.0 * p.k_xl * p.l * p.l;
+        x[223usize] = 2.0 * p.f33 * p.lambda1;
+        x[224usize] = 2.0 * p.k_ax;
+        x[225usize] = 2.0 * p.f33 * p.lambda1;
+        x[226usize] = 2.0 * p.f33 * p.l * p.lambda1;
+        x[227usize] = -p.k_xl;
+        x[228usize] = p.k_xl * p.l;
+        x[229usize] = p.a1 * p.w_app / p.a - 2.0 * p.delta1 * p.f12 / (p.a * p.r0)
+            + p.delta1 * p.w_app / p.a + p.k_xl + 2.0 * p.k_xp;
+        x[230usize] = -2.0 * p.f11 + p.k_xl * p.l;
+        x[231usize] = p.a1 * p.w_app / p.a - 2.0 * p.delta1 * p.f12 / (p.a * p.r0)
+            + p.delta1 * p.w_app / p.a;
+        x[232usize] = -p.a1 * p.l * p.w_app / p.a
+            + 2.0 * p.delta1 * p.f12 * p.l / (p.a * p.r0)
+            - p.delta1 * p.l * p.w_app / p.a - 2.0 * p.f11;
+        x[233usize] = -2.0 * p.f11 + 2.0 * p.k_xl * p.l;
+        x[234usize] = -p.k_xl * p.l;
+        x[235usize] = -p.k_theta_l + p.k_xl * p.l * p.l;
+        x[236usize] = -2.0 * p.delta1 * p.f22 / (p.a * p.r0)
+            + 2.0 * p.a * p.f33 * p.lambda1 / p.r0 + p.k_xl * p.l;
+        x[237usize] = 2.0 * p.d * p.d * p.k_zp + 2.0 * p.f12 + p.k_theta_l
+            + p.k_xl * p.l * p.l;
+        x[238usize] = -2.0 * p.delta1 * p.f22 / (p.a * p.r0)
+            + 2.0 * p.a * p.f33 * p.lambda1 / p.r0;
+        x[239usize] = 2.0 * p.delta1 * p.f22 * p.l / (p.a * p.r0)
+            - 2.0 * p.a * p.f33 * p.l * p.lambda1 / p.r0 + 2.0 * p.f12;
+        x[240usize] = 2.0 * p.f12 + 2.0 * p.k_xl * p.l * p.l;
+        x[241usize] = 2.0 * p.f33 * p.lambda1;
+        x[242usize] = 2.0 * p.k_ax;
+        x[243usize] = 2.0 * p.f33 * p.lambda1;
+        x[244usize] = -2.0 * p.f33 * p.l * p.lambda1;
+        x[245usize] = -2.0 * p.k_xp;
+        x[246usize] = -2.0 * p.k_xp;
+        x[247usize] = 2.0 * p.k_x;
+        x[248usize] = -2.0 * p.k_x;
+        x[249usize] = -2.0 * p.b0 * p.k_x - p.k_x * p.l_car;
+        x[250usize] = -2.0 * p.h * p.k_x - 2.0 * p.h_sp * p.k_x;
+        x[251usize] = -2.0 * p.k_xp * p.l;
+        x[252usize] = -2.0 * p.d * p.d * p.k_zp;
+        x[253usize] = 2.0 * p.k_xp * p.l;
+        x[254usize] = -2.0 * p.d * p.d * p.k_zp;
+        x[255usize] = p.k_psi_cp;
+        x[256usize] = p.k_psi_cp;
+        x[257usize] = -p.k_psi_cp;
+        x[258usize] = p.k_psi_cp;
+        x[259usize] = -2.0 * p.d * p.d * p.k_zp;
+        x[260usize] = -2.0 * p.d * p.d * p.k_zp;
+        x[261usize] = p.k_psi_cp;
+        x[262usize] = p.k_psi_cp + p.k_theta_w;
+        x[263usize] = -p.k_psi_cp;
+        x[264usize] = p.k_psi_cp;
+        x[265usize] = p.a1 * p.w_app / p.a - 2.0 * p.delta1 * p.f12 / (p.a * p.r0)
+            + p.delta1 * p.w_app / p.a + p.k_xl + 2.0 * p.k_xp;
+        x[266usize] = -2.0 * p.f11 - p.k_xl * p.l;
+        x[267usize] = -p.k_xl;
+        x[268usize] = -p.k_xl * p.l;
+        x[269usize] = p.a1 * p.w_app / p.a - 2.0 * p.delta1 * p.f12 / (p.a * p.r0)
+            + p.delta1 * p.w_app / p.a;
+        x[270usize] = p.a1 * p.l * p.w_app / p.a
+            - 2.0 * p.delta1 * p.f12 * p.l / (p.a * p.r0)
+            + p.delta1 * p.l * p.w_app / p.a - 2.0 * p.f11;
+        x[271usize] = -2.0 * p.f11 - 2.0 * p.k_xl * p.l;
+        x[272usize] = -2.0 * p.delta1 * p.f22 / (p.a * p.r0)
+            + 2.0 * p.a * p.f33 * p.lambda1 / p.r0 - p.k_xl * p.l;
+        x[273usize] = 2.0 * p.d * p.d * p.k_zp + 2.0 * p.f12 + p.k_theta_l
+            + p.k_xl * p.l * p.l;
+        x[274usize] = p.k_xl * p.l;
+        x[275usize] = -p.k_theta_l + p.k_xl * p.l * p.l;
+        x[276usize] = -2.0 * p.delta1 * p.f22 / (p.a * p.r0)
+            + 2.0 * p.a * p.f33 * p.lambda1 / p.r0;
+        x[277usize] = -2.0 * p.delta1 * p.f22 * p.l / (p.a * p.r0)
+            + 2.0 * p.a * p.f33 * p.l * p.lambda1 / p.r0 + 2.0 * p.f12;
+        x[278usize] = 2.0 * p.f12 + 2.0 * p.k_xl * p.l * p.l;
+        x[279usize] = 2.0 * p.f33 * p.lambda1;
+        x[280usize] = 2.0 * p.k_ax;
+        x[281usize] = 2.0 * p.f33 * p.lambda1;
+        x[282usize] = 2.0 * p.f33 * p.l * p.lambda1;
+        x[283usize] = -p.k_xl;
+        x[284usize] = p.k_xl * p.l;
+        x[285usize] = p.a1 * p.w_app / p.a - 2.0 * p.delta1 * p.f12 / (p.a * p.r0)
+            + p.delta1 * p.w_app / p.a + p.k_xl + 2.0 * p.k_xp;
+        x[286usize] = -2.0 * p.f11 + p.k_xl * p.l;
+        x[287usize] = p.a1 * p.w_app / p.a - 2.0 * p.delta1 * p.f12 / (p.a * p.r0)
+            + p.delta1 * p.w_app / p.a;
+        x[288usize] = -p.a1 * p.l * p.w_app / p.a
+            + 2.0 * p.delta1 * p.f12 * p.l / (p.a * p.r0)
+            - p.delta1 * p.l * p.w_app / p.a - 2.0 * p.f11;
+        x[289usize] = -2.0 * p.f11 + 2.0 * p.k_xl * p.l;
+        x[290usize] = -p.k_xl * p.l;
+        x[291usize] = -p.k_theta_l + p.k_xl * p.l * p.l;
+        x[292usize] = -2.0 * p.delta1 * p.f22 / (p.a * p.r0)
+            + 2.0 * p.a * p.f33 * p.lambda1 / p.r0 + p.k_xl * p.l;
+        x[293usize] = 2.0 * p.d * p.d * p.k_zp + 2.0 * p.f12 + p.k_theta_l
+            + p.k_xl * p.l * p.l;
+        x[294usize] = -2.0 * p.delta1 * p.f22 / (p.a * p.r0)
+            + 2.0 * p.a * p.f33 * p.lambda1 / p.r0;
+        x[295usize] = 2.0 * p.delta1 * p.f22 * p.l / (p.a * p.r0)
+            - 2.0 * p.a * p.f33 * p.l * p.lambda1 / p.r0 + 2.0 * p.f12;
+        x[296usize] = 2.0 * p.f12 + 2.0 * p.k_xl * p.l * p.l;
+        x[297usize] = 2.0 * p.f33 * p.lambda1;
+        x[298usize] = 2.0 * p.k_ax;
+        x[299usize] = 2.0 * p.f33 * p.lambda1;
+        x[300usize] = -2.0 * p.f33 * p.l * p.lambda1;
+        x[301usize] = -2.0 * p.k_xp;
+        x[302usize] = -2.0 * p.k_xp;
+        x[303usize] = 2.0 * p.k_x;
+        x[304usize] = -2.0 * p.k_x;
+        x[305usize] = 2.0 * p.b0 * p.k_x + p.k_x * p.l_car;
+        x[306usize] = -2.0 * p.h * p.k_x - 2.0 * p.h_sp * p.k_x;
+        x[307usize] = -2.0 * p.k_xp * p.l;
+        x[308usize] = -2.0 * p.d * p.d * p.k_zp;
+        x[309usize] = 2.0 * p.k_xp * p.l;
+        x[310usize] = -2.0 * p.d * p.d * p.k_zp;
+        x[311usize] = p.k_psi_cp;
+        x[312usize] = p.k_psi_cp;
+        x[313usize] = -p.k_psi_cp;
+        x[314usize] = -p.k_psi_cp;
+        x[315usize] = -2.0 * p.d * p.d * p.k_zp;
+        x[316usize] = -2.0 * p.d * p.d * p.k_zp;
+        x[317usize] = p.k_psi_cp;
+        x[318usize] = p.k_psi_cp + p.k_theta_w;
+        x[319usize] = -p.k_psi_cp;
+        x[320usize] = -p.k_psi_cp;
+        x[321usize] = -2.0 * p.k_x;
+        x[322usize] = -2.0 * p.k_x;
+        x[323usize] = 4.0 * p.k_x;
+        x[324usize] = 2.0 * p.h * p.k_x + 2.0 * p.h_sp * p.k_x;
+        x[325usize] = 2.0 * p.h * p.k_x + 2.0 * p.h_sp * p.k_x;
+        x[326usize] = -2.0 * p.b0 * p.k_x - p.k_x * p.l_car;
+        x[327usize] = -p.k_psi_cp;
+        x[328usize] = -p.k_psi_cp;
+        x[329usize] = 2.0 * p.b0 * p.k_x + p.k_x * p.l_car;
+        x[330usize] = -p.k_psi_cp;
+        x[331usize] = -p.k_psi_cp;
+        x[332usize] = 4.0 * p.b0 * p.k_x * p.l_car + 4.0 * p.b0 * p.b0 * p.k_x
+            + 2.0 * p.k_psi_cp + p.k_x * p.l_car * p.l_car;
+        x[333usize] = 2.0 * p.b0 * p.h * p.k_x + 2.0 * p.b0 * p.h_sp * p.k_x
+            + p.h * p.k_x * p.l_car + p.h_sp * p.k_x * p.l_car;
+        x[334usize] = -2.0 * p.b0 * p.h * p.k_x - 2.0 * p.b0 * p.h_sp * p.k_x
+            - p.h * p.k_x * p.l_car - p.h_sp * p.k_x * p.l_car;
+        x[335usize] = p.k_psi_cp;
+        x[336usize] = p.k_psi_cp;
+        x[337usize] = -p.k_psi_cp;
+        x[338usize] = -p.k_psi_cp;
+        x[339usize] = 4.0 * p.k_flex + 2.0 * p.k_psi_cp;
+        x[340usize] = -p.a1 * p.d * p.d * p.k_y / p.a - p.a1 * p.k_sp / p.a;
+        x[341usize] = -p.a1 * p.d * p.d * p.k_y / p.a - p.a1 * p.k_sp / p.a;
+        x[342usize] = -2.0 * p.a1 * p.d * p.d * p.k_y / p.a - 2.0 * p.a1 * p.k_sp / p.a
+            - 2.0 * p.h * p.k_x - 2.0 * p.h_sp * p.k_x;
+        x[343usize] = 2.0 * p.h * p.k_x + 2.0 * p.h_sp * p.k_x;
+        x[344usize] = 2.0 * p.b0 * p.h * p.k_x + 2.0 * p.b0 * p.h_sp * p.k_x
+            + p.h * p.k_x * p.l_car + p.h_sp * p.k_x * p.l_car;
+        x[345usize] = 2.0 * p.d * p.d * p.k_y - (1.0 / 2.0) * p.g * p.h_cg * p.m_c
+            + 4.0 * p.h * p.h_sp * p.k_x + 2.0 * p.h * p.h * p.k_x
+            + 2.0 * p.h_sp * p.h_sp * p.k_x + 2.0 * p.k_sp + p.k_tor;
+        x[346usize] = -p.k_tor;
+        x[347usize] = -p.a1 * p.d * p.d * p.k_y / p.a - p.a1 * p.k_sp / p.a;
+        x[348usize] = -p.a1 * p.d * p.d * p.k_y / p.a - p.a1 * p.k_sp / p.a;
+        x[349usize] = -2.0 * p.a1 * p.d * p.d * p.k_y / p.a - 2.0 * p.a1 * p.k_sp / p.a
+            - 2.0 * p.h * p.k_x - 2.0 * p.h_sp * p.k_x;
+        x[350usize] = 2.0 * p.h * p.k_x + 2.0 * p.h_sp * p.k_x;
+        x[351usize] = -2.0 * p.b0 * p.h * p.k_x - 2.0 * p.b0 * p.h_sp * p.k_x
+            - p.h * p.k_x * p.l_car - p.h_sp * p.k_x * p.l_car;
+        x[352usize] = -p.k_tor;
+        x[353usize] = 2.0 * p.d * p.d * p.k_y - (1.0 / 2.0) * p.g * p.h_cg * p.m_c
+            + 4.0 * p.h * p.h_sp * p.k_x + 2.0 * p.h * p.h * p.k_x
+            + 2.0 * p.h_sp * p.h_sp * p.k_x + 2.0 * p.k_sp + p.k_tor;
+    }
+    /// M, C and K at `speed` (ft/s) as statically sized matrices.
+    pub fn assemble(p: &Params, speed: f64) -> crate::matrices::Mck<N> {
+        let mut x = [0.0; 354usize];
+        split(p, &mut x);
+        crate::matrices::Mck::at(PARTS, &INDEX, &x, speed)
+    }
+    /// How each body moves: as in the model it varies.
+    pub use super::body_motion;
+    /// The track inputs' matrices B0, B1, B2 ('F', 'G', 'H'), the outputs'
+    /// Y0, Y1, Y2 ('P', 'Q', 'R') and the contacts' positions ('L'), by
+    /// powers of V: (letter, power, number of entries).
+    pub const RESPONSE_PARTS: &[(char, i32, usize)] = &[
+        ('F', 0i32, 24usize),
+        ('G', -1i32, 16usize),
+        ('G', 0i32, 8usize),
+        ('G', 1i32, 8usize),
+        ('H', 0i32, 8usize),
+        ('P', 0i32, 68usize),
+        ('Q', -1i32, 64usize),
+        ('R', 0i32, 9usize),
+        ('L', 0i32, 4usize),
+        ('S', 0i32, 156usize),
+        ('U', -1i32, 104usize),
+        ('U', 0i32, 50usize),
+        ('T', 0i32, 58usize),
+        ('W', 0i32, 126usize),
+    ];
+    /// Where each entry goes (`modelgen::inputs::Layout`).
+    pub const RESPONSE_INDEX: [u32; 703usize] = [
+        0, 1, 12, 24, 39, 40, 51, 63, 114, 115, 126, 138, 153, 154, 165, 177, 252, 253,
+        255, 256, 270, 271, 273, 274, 0, 1, 12, 13, 39, 40, 51, 52, 114, 115, 126, 127,
+        153, 154, 165, 166, 252, 253, 255, 256, 270, 271, 273, 274, 12, 13, 51, 52, 126,
+        127, 165, 166, 0, 1, 39, 40, 114, 115, 153, 154, 6, 18, 19, 21, 140, 141, 146,
+        147, 148, 163, 164, 165, 175, 176, 181, 182, 183, 198, 199, 200, 213, 214, 216,
+        217, 218, 236, 237, 238, 248, 249, 251, 252, 253, 271, 272, 273, 289, 290, 295,
+        296, 297, 309, 310, 311, 324, 325, 330, 331, 332, 344, 345, 346, 362, 363, 365,
+        366, 367, 382, 383, 384, 397, 398, 400, 401, 402, 417, 418, 419, 140, 141, 146,
+        147, 148, 163, 164, 165, 175, 176, 181, 182, 183, 198, 199, 200, 213, 214, 216,
+        217, 218, 236, 237, 238, 248, 249, 251, 252, 253, 271, 272, 273, 289, 290, 295,
+        296, 297, 309, 310, 311, 324, 325, 330, 331, 332, 344, 345, 346, 362, 363, 365,
+        366, 367, 382, 383, 384, 397, 398, 400, 401, 402, 417, 418, 419, 53, 54, 56, 88,
+        90, 91, 123, 124, 127, 0, 1, 2, 3, 175, 181, 182, 213, 216, 217, 429, 435, 436,
+        467, 470, 471, 491, 497, 498, 525, 531, 532, 548, 550, 560, 566, 567, 583, 585,
+        595, 601, 602, 618, 620, 631, 637, 638, 665, 671, 672, 688, 690, 700, 706, 707,
+        723, 725, 735, 741, 742, 758, 760, 774, 777, 778, 808, 811, 812, 831, 833, 843,
+        846, 847, 866, 868, 878, 881, 882, 901, 903, 914, 917, 918, 948, 951, 952, 971,
+        973, 983, 986, 987, 1006, 1008, 1018, 1021, 1022, 1041, 1043, 1060, 1066, 1067,
+        1094, 1100, 1101, 1114, 1116, 1129, 1135, 1136, 1149, 1151, 1164, 1170, 1171,
+        1184, 1186, 1200, 1206, 1207, 1234, 1240, 1241, 1254, 1256, 1269, 1275, 1276,
+        1289, 1291, 1304, 1310, 1311, 1324, 1326, 1343, 1346, 1347, 1377, 1380, 1381,
+        1397, 1399, 1412, 1415, 1416, 1432, 1434, 1447, 1450, 1451, 1467, 1469, 1483,
+        1486, 1487, 1517, 1520, 1521, 1537, 1539, 1552, 1555, 1556, 1572, 1574, 1587,
+        1590, 1591, 1607, 1609, 490, 496, 497, 513, 514, 515, 526, 527, 532, 533, 561,
+        567, 568, 630, 636, 637, 653, 654, 655, 666, 667, 672, 673, 701, 707, 708, 773,
+        776, 777, 796, 797, 798, 809, 810, 812, 813, 844, 847, 848, 913, 916, 917, 936,
+        937, 938, 949, 950, 952, 953, 984, 987, 988, 1059, 1065, 1066, 1079, 1080, 1081,
+        1095, 1096, 1101, 1102, 1130, 1136, 1137, 1199, 1205, 1206, 1219, 1220, 1221,
+        1235, 1236, 1241, 1242, 1270, 1276, 1277, 1342, 1345, 1346, 1362, 1363, 1364,
+        1378, 1379, 1381, 1382, 1413, 1416, 1417, 1482, 1485, 1486, 1502, 1503, 1504,
+        1518, 1519, 1521, 1522, 1553, 1556, 1557, 6, 18, 19, 21, 41, 53, 54, 56, 70, 73,
+        76, 91, 93, 94, 96, 97, 105, 108, 111, 126, 128, 129, 131, 132, 148, 260, 263,
+        264, 267, 295, 298, 299, 302, 324, 327, 330, 337, 344, 345, 347, 348, 359, 362,
+        365, 372, 379, 380, 382, 383, 402, 5, 14, 17, 53, 54, 56, 57, 91, 94, 120, 134,
+        137, 173, 174, 176, 177, 211, 214, 228, 229, 308, 354, 368, 371, 407, 408, 410,
+        411, 445, 448, 469, 488, 491, 527, 528, 530, 531, 565, 568, 577, 578, 657, 684,
+        685, 691, 692, 722, 723, 729, 730, 798, 799, 800, 801, 843, 844, 845, 846, 0, 1,
+        2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23,
+        24, 25, 26, 27, 28, 29, 30, 31, 32, 33, 34, 35, 36, 37, 38, 39, 40, 41, 42, 43,
+        44, 45, 46, 47, 48, 49, 50, 51, 52, 53, 54, 55, 56, 57, 58, 59, 60, 61, 62, 63,
+        64, 65, 66, 67, 68, 69, 70, 71, 72, 73, 74, 75, 76, 77, 78, 79, 80, 81, 82, 83,
+        84, 85, 86, 87, 88, 89, 90, 91, 92, 93, 94, 95, 96, 97, 98, 99, 100, 101, 102,
+        103, 104, 105, 106, 107, 108, 109, 110, 111, 112, 113, 114, 115, 116, 117, 118,
+        119, 120, 121, 122, 123, 124, 125,
+    ];
+    /// Each entry's value: k ≥ 1 the k-th that `response` writes, −k its negative.
+    pub const RESPONSE_VALUE: [i32; 703usize] = [
+        1,
+        -2,
+        -3,
+        4,
+        1,
+        -2,
+        -3,
+        4,
+        1,
+        -2,
+        -3,
+        4,
+        1,
+        -2,
+        -3,
+        4,
+        -5,
+        6,
+        -5,
+        6,
+        -5,
+        6,
+        -5,
+        6,
+        7,
+        -8,
+        -9,
+        10,
+        7,
+        -8,
+        -9,
+        10,
+        7,
+        -8,
+        -9,
+        10,
+        7,
+        -8,
+        -9,
+        10,
+        -11,
+        12,
+        -11,
+        12,
+        -11,
+        12,
+        -11,
+        12,
+        13,
+        -14,
+        13,
+        -14,
+        13,
+        -14,
+        13,
+        -14,
+        15,
+        -16,
+        15,
+        -16,
+        15,
+        -16,
+        15,
+        -16,
+        -17,
+        17,
+        18,
+        19,
+        -20,
+        21,
+        -20,
+        -22,
+        21,
+        20,
+        -23,
+        -24,
+        -20,
+        21,
+        -20,
+        -22,
+        21,
+        20,
+        -23,
+        24,
+        -20,
+        21,
+        -20,
+        25,
+        21,
+        20,
+        -23,
+        -24,
+        -20,
+        21,
+        -20,
+        25,
+        21,
+        20,
+        -23,
+        24,
+        -20,
+        21,
+        -20,
+        -22,
+        21,
+        20,
+        -23,
+        -24,
+        -20,
+        21,
+        -20,
+        -22,
+        21,
+        20,
+        -23,
+        24,
+        -20,
+        21,
+        -20,
+        25,
+        21,
+        20,
+        -23,
+        -24,
+        -20,
+        21,
+        -20,
+        25,
+        21,
+        20,
+        -23,
+        24,
+        -21,
+        -26,
+        -21,
+        -27,
+        -26,
+        21,
+        -28,
+        29,
+        -21,
+        -26,
+        -21,
+        -27,
+        -26,
+        21,
+        -28,
+        -29,
+        -21,
+        -26,
+        -21,
+        30,
+        -26,
+        21,
+        -28,
+        29,
+        -21,
+        -26,
+        -21,
+        30,
+        -26,
+        21,
+        -28,
+        -29,
+        -21,
+        -26,
+        -21,
+        -27,
+        -26,
+        21,
+        -28,
+        29,
+        -21,
+        -26,
+        -21,
+        -27,
+        -26,
+        21,
+        -28,
+        -29,
+        -21,
+        -26,
+        -21,
+        30,
+        -26,
+        21,
+        -28,
+        29,
+        -21,
+        -26,
+        -21,
+        30,
+        -26,
+        21,
+        -28,
+        -29,
+        17,
+        18,
+        31,
+        17,
+        18,
+        31,
+        17,
+        -18,
+        31,
+        32,
+        33,
+        -33,
+        -32,
+        17,
+        17,
+        34,
+        17,
+        17,
+        -34,
+        17,
+        17,
+        34,
+        17,
+        17,
+        -34,
+        -17,
+        -17,
+        -17,
+        -35,
+        -35,
+        -36,
+        35,
+        37,
+        -38,
+        -38,
+        -39,
+        38,
+        40,
+        17,
+        17,
+        34,
+        -17,
+        -41,
+        -17,
+        -17,
+        -17,
+        35,
+        35,
+        36,
+        -35,
+        37,
+        -38,
+        -38,
+        -39,
+        38,
+        -40,
+        17,
+        17,
+        34,
+        -17,
+        41,
+        -17,
+        -17,
+        -17,
+        -35,
+        -35,
+        36,
+        35,
+        37,
+        -38,
+        -38,
+        39,
+        38,
+        40,
+        17,
+        17,
+        -34,
+        -17,
+        -41,
+        -17,
+        -17,
+        -17,
+        35,
+        35,
+        -36,
+        -35,
+        37,
+        -38,
+        -38,
+        39,
+        38,
+        -40,
+        17,
+        17,
+        -34,
+        -17,
+        41,
+        -17,
+        -17,
+        -17,
+        -35,
+        -35,
+        -36,
+        35,
+        37,
+        -38,
+        -38,
+        -39,
+        38,
+        40,
+        17,
+        17,
+        34,
+        -17,
+        -41,
+        -17,
+        -17,
+        -17,
+        35,
+        35,
+        36,
+        -35,
+        37,
+        -38,
+        -38,
+        -39,
+        38,
+        -40,
+        17,
+        17,
+        34,
+        -17,
+        41,
+        -17,
+        -17,
+        -17,
+        -35,
+        -35,
+        36,
+        35,
+        37,
+        -38,
+        -38,
+        39,
+        38,
+        40,
+        17,
+        17,
+        -34,
+        -17,
+        -41,
+        -17,
+        -17,
+        -17,
+        35,
+        35,
+        -36,
+        -35,
+        37,
+        -38,
+        -38,
+        39,
+        38,
+        -40,
+        17,
+        17,
+        -34,
+        -17,
+        41,
+        17,
+        17,
+        34,
+        -17,
+        42,
+        -41,
+        -43,
+        -44,
+        -43,
+        -43,
+        17,
+        17,
+        17,
+        17,
+        17,
+        34,
+        -17,
+        42,
+        41,
+        43,
+        44,
+        43,
+        43,
+        17,
+        17,
+        17,
+        17,
+        17,
+        -34,
+        -17,
+        42,
+        -41,
+        -43,
+        -44,
+        -43,
+        -43,
+        17,
+        17,
+        17,
+        17,
+        17,
+        -34,
+        -17,
+        42,
+        41,
+        43,
+        44,
+        43,
+        43,
+        17,
+        17,
+        17,
+        17,
+        17,
+        34,
+        -17,
+        42,
+        -41,
+        -43,
+        -44,
+        -43,
+        -43,
+        17,
+        17,
+        17,
+        17,
+        17,
+        34,
+        -17,
+        42,
+        41,
+        43,
+        44,
+        43,
+        43,
+        17,
+        17,
+        17,
+        17,
+        17,
+        -34,
+        -17,
+        42,
+        -41,
+        -43,
+        -44,
+        -43,
+        -43,
+        17,
+        17,
+        17,
+        17,
+        17,
+        -34,
+        -17,
+        42,
+        41,
+        43,
+        44,
+        43,
+        43,
+        17,
+        17,
+        17,
+        -17,
+        17,
+        18,
+        19,
+        -17,
+        17,
+        18,
+        19,
+        -45,
+        -45,
+        -46,
+        47,
+        45,
+        -48,
+        45,
+        -48,
+        45,
+        45,
+        46,
+        -47,
+        -45,
+        48,
+        -45,
+        48,
+        17,
+        -17,
+        17,
+        -18,
+        19,
+        -17,
+        17,
+        -18,
+        19,
+        -45,
+        -45,
+        -46,
+        47,
+        45,
+        -48,
+        45,
+        -48,
+        45,
+        45,
+        46,
+        -47,
+        -45,
+        48,
+        -45,
+        48,
+        17,
+        17,
+        -17,
+        -17,
+        43,
+        -17,
+        -43,
+        -17,
+        42,
+        -42,
+        17,
+        -17,
+        -17,
+        43,
+        -17,
+        -43,
+        -17,
+        42,
+        -42,
+        -17,
+        -17,
+        17,
+        17,
+        -17,
+        -17,
+        43,
+        -17,
+        -43,
+        -17,
+        42,
+        -42,
+        17,
+        -17,
+        -17,
+        43,
+        -17,
+        -43,
+        -17,
+        42,
+        -42,
+        -17,
+        -17,
+        17,
+        17,
+        17,
+        17,
+        17,
+        18,
+        18,
+        -18,
+        -18,
+        19,
+        19,
+        47,
+        -47,
+        19,
+        19,
+        47,
+        -47,
+        49,
+        50,
+        51,
+        49,
+        50,
+        51,
+        52,
+        53,
+        51,
+        52,
+        53,
+        51,
+        54,
+        55,
+        51,
+        56,
+        57,
+        56,
+        57,
+        49,
+        50,
+        51,
+        49,
+        50,
+        51,
+        52,
+        53,
+        51,
+        52,
+        53,
+        51,
+        54,
+        55,
+        51,
+        56,
+        57,
+        56,
+        57,
+        21,
+        26,
+        58,
+        59,
+        60,
+        23,
+        17,
+        61,
+        62,
+        43,
+        42,
+        21,
+        26,
+        58,
+        59,
+        60,
+        23,
+        -17,
+        61,
+        62,
+        43,
+        42,
+        21,
+        26,
+        58,
+        59,
+        60,
+        23,
+        17,
+        61,
+        62,
+        43,
+        42,
+        21,
+        26,
+        58,
+        59,
+        60,
+        23,
+        -17,
+        61,
+        62,
+        43,
+        42,
+        21,
+        26,
+        58,
+        59,
+        60,
+        23,
+        17,
+        61,
+        62,
+        43,
+        42,
+        21,
+        26,
+        58,
+        59,
+        60,
+        23,
+        -17,
+        61,
+        62,
+        43,
+        42,
+        21,
+        26,
+        58,
+        59,
+        60,
+        23,
+        17,
+        61,
+        62,
+        43,
+        42,
+        21,
+        26,
+        58,
+        59,
+        60,
+        23,
+        -17,
+        61,
+        62,
+        43,
+        42,
+    ];
+    /// The distinct values of the response.
+    #[allow(unused_variables)]
+    pub fn response(p: &Params, x: &mut [f64]) {
+        assert_eq!(x.len(), 62usize, "response: wrong number of values");
+        x[0usize] = p.a1 * p.w_app / p.a - 2.0 * p.delta1 * p.f12 / (p.a * p.r0)
+            + p.delta1 * p.w_app / p.a;
+        x[1usize] = p.w_app;
+        x[2usize] = 2.0 * p.delta1 * p.f22 / (p.a * p.r0)
+            - 2.0 * p.a * p.f33 * p.lambda1 / p.r0;
+        x[3usize] = 2.0 * p.f33 * p.lambda1;
+        x[4usize] = p.a1 * p.d * p.d * p.k_y / p.a + p.a1 * p.k_sp / p.a;
+        x[5usize] = p.d * p.d * p.k_y + p.k_sp;
+        x[6usize] = 2.0 * p.f11;
+        x[7usize] = 2.0 * p.f11 * p.r0;
+        x[8usize] = 2.0 * p.f12;
+        x[9usize] = 2.0 * p.f12 * p.r0;
+        x[10usize] = p.a1 * p.d_sp / p.a;
+        x[11usize] = p.d_sp;
+        x[12usize] = p.a1 * p.i_w1 / (p.a * p.r0);
+        x[13usize] = p.i_w1 / p.r0;
+        x[14usize] = p.a1 * p.delta0 * p.i_w2 / (p.a * p.a);
+        x[15usize] = p.delta0 * p.i_w2 / p.a;
+        x[16usize] = 1.0;
+        x[17usize] = p.b0 + (1.0 / 2.0) * p.l_car;
+        x[18usize] = p.h + p.h_sp;
+        x[19usize] = (1.0 / 2.0) * p.a1 * p.w_app / p.a - p.delta1 * p.f12 / (p.a * p.r0)
+            + (1.0 / 2.0) * p.delta1 * p.w_app / p.a;
+        x[20usize] = p.f11;
+        x[21usize] = (1.0 / 2.0) * p.a1 * p.l * p.w_app / p.a
+            - p.delta1 * p.f12 * p.l / (p.a * p.r0)
+            + (1.0 / 2.0) * p.delta1 * p.l * p.w_app / p.a - p.f11;
+        x[22usize] = (1.0 / 2.0) * p.w_app;
+        x[23usize] = (1.0 / 2.0) * p.delta1 * p.f12 / (p.a * p.r0)
+            - (1.0 / 4.0) * p.delta1 * p.w_app / p.a;
+        x[24usize] = (1.0 / 2.0) * p.a1 * p.l * p.w_app / p.a
+            - p.delta1 * p.f12 * p.l / (p.a * p.r0)
+            + (1.0 / 2.0) * p.delta1 * p.l * p.w_app / p.a + p.f11;
+        x[25usize] = p.f12;
+        x[26usize] = p.f11 * p.l + p.f12;
+        x[27usize] = p.f11 * p.r0;
+        x[28usize] = (1.0 / 2.0) * p.f11;
+        x[29usize] = p.f11 * p.l - p.f12;
+        x[30usize] = p.h;
+        x[31usize] = p.b0 + p.l + (1.0 / 2.0) * p.l_car;
+        x[32usize] = p.b0 - p.l + (1.0 / 2.0) * p.l_car;
+        x[33usize] = p.l;
+        x[34usize] = p.lambda1 / p.r0;
+        x[35usize] = p.l * p.lambda1 / p.r0;
+        x[36usize] = (1.0 / 2.0) * p.lambda1 / p.r0;
+        x[37usize] = p.delta1 / (p.a * p.r0);
+        x[38usize] = p.delta1 * p.l / (p.a * p.r0);
+        x[39usize] = (1.0 / 2.0) * p.delta1 / (p.a * p.r0);
+        x[40usize] = (1.0 / 2.0);
+        x[41usize] = p.r0;
+        x[42usize] = p.a;
+        x[43usize] = (1.0 / 2.0) * p.r0;
+        x[44usize] = (1.0 / 2.0) * p.a1 * p.d / p.a;
+        x[45usize] = p.a1 * p.d / p.a;
+        x[46usize] = p.d;
+        x[47usize] = (1.0 / 2.0) * p.d;
+        x[48usize] = p.d_x;
+        x[49usize] = p.a_wx;
+        x[50usize] = p.f_w;
+        x[51usize] = p.d_y;
+        x[52usize] = p.a_wy;
+        x[53usize] = p.d_theta_w;
+        x[54usize] = p.a_ww;
+        x[55usize] = p.k_fl;
+        x[56usize] = p.g_fl;
+        x[57usize] = p.f22;
+        x[58usize] = p.f33;
+        x[59usize] = p.mu;
+        x[60usize] = p.lambda1;
+        x[61usize] = p.delta1;
+    }
 }

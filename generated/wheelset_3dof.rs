@@ -40,6 +40,12 @@ pub struct Params {
     pub f33: f64,
     /// `W_APP` (lb): axle load carried by the wheelset (applied load plus wheelset weight, p. 172)
     pub w_app: f64,
+    /// `k_FL` (lb/ft): flange contact stiffness: the rail's lateral stiffness once the flange touches (nonlinear variant)
+    pub k_fl: f64,
+    /// `g_FL` (ft): flangeway clearance: the wheelset's lateral travel from centre to flange contact (nonlinear variant)
+    pub g_fl: f64,
+    /// `μ` (1): wheel/rail friction coefficient: the creep forces saturate at μ W_APP/2 per wheel (nonlinear variant)
+    pub mu: f64,
     /// `k_ψ` (lb*ft/rad): yaw suspension stiffness of the wheelset
     pub k_psi: f64,
     /// `D_ψ` (lb*ft*s/rad): yaw suspension damping of the wheelset
@@ -49,7 +55,7 @@ impl Params {
     /// From values in field order (the order of the runtime model's
     /// `parameters`, `railstab::model::find(…).parameters`).
     pub fn from_slice(v: &[f64]) -> Params {
-        assert_eq!(v.len(), 20usize, "Params::from_slice: wrong number of values");
+        assert_eq!(v.len(), 23usize, "Params::from_slice: wrong number of values");
         Params {
             m_w: v[0usize],
             i_w1: v[1usize],
@@ -69,8 +75,11 @@ impl Params {
             f22: v[15usize],
             f33: v[16usize],
             w_app: v[17usize],
-            k_psi: v[18usize],
-            d_psi: v[19usize],
+            k_fl: v[18usize],
+            g_fl: v[19usize],
+            mu: v[20usize],
+            k_psi: v[21usize],
+            d_psi: v[22usize],
         }
     }
 }
@@ -405,4 +414,228 @@ pub mod c21_delta1 {
     /// How each body moves: as in the model it varies.
     pub use super::body_motion;
     pub use super::{RESPONSE_INDEX, RESPONSE_PARTS, RESPONSE_VALUE, response};
+}
+/// `wheelset_3dof/nonlinear`.
+pub mod nonlinear {
+    use super::{N, Params};
+    /// The parts of M, C and K by powers of the speed V (ft/s): (matrix,
+    /// power, number of values), so that M = Σ_p V^p M_p (likewise C, K).
+    pub const PARTS: &[(char, i32, usize)] = &[
+        ('M', 0i32, 3usize),
+        ('C', -1i32, 7usize),
+        ('C', 0i32, 3usize),
+        ('C', 1i32, 2usize),
+        ('K', 0i32, 6usize),
+    ];
+    /// The row-major index (i n + j) of each value `split` writes, part after part.
+    pub const INDEX: [u32; 21usize] = [
+        0, 4, 8, 0, 1, 3, 4, 5, 7, 8, 0, 4, 8, 1, 3, 0, 1, 3, 4, 6, 8,
+    ];
+    /// The value of each non-zero element of each part of M, C and K, in
+    /// `PARTS` and `INDEX` order.
+    #[allow(unused_variables)]
+    pub fn split(p: &Params, x: &mut [f64]) {
+        assert_eq!(x.len(), 21usize, "split: wrong number of values");
+        x[0usize] = p.m_w;
+        x[1usize] = p.i_w2;
+        x[2usize] = (1.0 / 2.0) * p.i_w1;
+        x[3usize] = 2.0 * p.f11;
+        x[4usize] = 2.0 * p.f12;
+        x[5usize] = -2.0 * p.f12;
+        x[6usize] = 2.0 * p.a * p.a * p.f33 + 2.0 * p.f22;
+        x[7usize] = p.a * p.f33 * p.r0;
+        x[8usize] = 2.0 * p.a * p.f33 * p.r0;
+        x[9usize] = p.f33 * p.r0 * p.r0;
+        x[10usize] = 2.0 * p.d_xp;
+        x[11usize] = p.d_psi;
+        x[12usize] = 2.0 * p.d_ax;
+        x[13usize] = -p.delta0 * p.i_w1 / (p.a * p.r0);
+        x[14usize] = p.a1 * p.i_w1 / (p.a * p.r0);
+        x[15usize] = p.a1 * p.w_app / p.a - 2.0 * p.delta1 * p.f12 / (p.a * p.r0)
+            + p.delta1 * p.w_app / p.a + 2.0 * p.k_xp;
+        x[16usize] = -2.0 * p.f11;
+        x[17usize] = -2.0 * p.delta1 * p.f22 / (p.a * p.r0)
+            + 2.0 * p.a * p.f33 * p.lambda1 / p.r0;
+        x[18usize] = 2.0 * p.f12 + p.k_psi;
+        x[19usize] = 2.0 * p.f33 * p.lambda1;
+        x[20usize] = 2.0 * p.k_ax;
+    }
+    /// M, C and K at `speed` (ft/s) as statically sized matrices.
+    pub fn assemble(p: &Params, speed: f64) -> crate::matrices::Mck<N> {
+        let mut x = [0.0; 21usize];
+        split(p, &mut x);
+        crate::matrices::Mck::at(PARTS, &INDEX, &x, speed)
+    }
+    /// How each body moves: as in the model it varies.
+    pub use super::body_motion;
+    /// The track inputs' matrices B0, B1, B2 ('F', 'G', 'H'), the outputs'
+    /// Y0, Y1, Y2 ('P', 'Q', 'R') and the contacts' positions ('L'), by
+    /// powers of V: (letter, power, number of entries).
+    pub const RESPONSE_PARTS: &[(char, i32, usize)] = &[
+        ('F', 0i32, 4usize),
+        ('G', -1i32, 4usize),
+        ('G', 1i32, 2usize),
+        ('H', 0i32, 2usize),
+        ('P', 0i32, 10usize),
+        ('Q', -1i32, 10usize),
+        ('S', 0i32, 21usize),
+        ('U', -1i32, 14usize),
+        ('T', 0i32, 9usize),
+        ('W', 0i32, 24usize),
+    ];
+    /// Where each entry goes (`modelgen::inputs::Layout`).
+    pub const RESPONSE_INDEX: [u32; 100usize] = [
+        0, 1, 3, 6, 0, 1, 3, 4, 3, 4, 0, 1, 0, 1, 3, 4, 5, 6, 7, 9, 10, 11, 0, 1, 3, 4,
+        5, 6, 7, 9, 10, 11, 0, 7, 12, 15, 17, 18, 21, 23, 24, 27, 29, 31, 36, 39, 41, 42,
+        45, 47, 48, 51, 53, 6, 9, 10, 11, 13, 14, 19, 30, 33, 34, 35, 37, 38, 43, 0, 1,
+        4, 9, 10, 12, 13, 16, 19, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15,
+        16, 17, 18, 19, 20, 21, 22, 23,
+    ];
+    /// Each entry's value: k ≥ 1 the k-th that `response` writes, −k its negative.
+    pub const RESPONSE_VALUE: [i32; 100usize] = [
+        1,
+        -2,
+        -3,
+        4,
+        5,
+        -6,
+        -7,
+        8,
+        9,
+        -10,
+        11,
+        -12,
+        -13,
+        14,
+        13,
+        -15,
+        -16,
+        -13,
+        14,
+        13,
+        -15,
+        16,
+        -14,
+        -17,
+        14,
+        -18,
+        19,
+        -14,
+        -17,
+        14,
+        -18,
+        -19,
+        20,
+        -20,
+        -21,
+        21,
+        22,
+        -23,
+        23,
+        24,
+        20,
+        -20,
+        -25,
+        -20,
+        21,
+        -21,
+        22,
+        -23,
+        23,
+        -24,
+        20,
+        -20,
+        25,
+        20,
+        -20,
+        26,
+        -25,
+        -27,
+        -28,
+        20,
+        20,
+        -20,
+        26,
+        25,
+        27,
+        28,
+        20,
+        20,
+        -20,
+        -20,
+        27,
+        -20,
+        -27,
+        -20,
+        26,
+        -26,
+        29,
+        30,
+        14,
+        17,
+        31,
+        32,
+        33,
+        15,
+        20,
+        34,
+        35,
+        27,
+        26,
+        14,
+        17,
+        31,
+        32,
+        33,
+        15,
+        -20,
+        34,
+        35,
+        27,
+        26,
+    ];
+    /// The distinct values of the response.
+    #[allow(unused_variables)]
+    pub fn response(p: &Params, x: &mut [f64]) {
+        assert_eq!(x.len(), 35usize, "response: wrong number of values");
+        x[0usize] = p.a1 * p.w_app / p.a - 2.0 * p.delta1 * p.f12 / (p.a * p.r0)
+            + p.delta1 * p.w_app / p.a;
+        x[1usize] = p.w_app;
+        x[2usize] = 2.0 * p.delta1 * p.f22 / (p.a * p.r0)
+            - 2.0 * p.a * p.f33 * p.lambda1 / p.r0;
+        x[3usize] = 2.0 * p.f33 * p.lambda1;
+        x[4usize] = 2.0 * p.f11;
+        x[5usize] = 2.0 * p.f11 * p.r0;
+        x[6usize] = 2.0 * p.f12;
+        x[7usize] = 2.0 * p.f12 * p.r0;
+        x[8usize] = p.a1 * p.i_w1 / (p.a * p.r0);
+        x[9usize] = p.i_w1 / p.r0;
+        x[10usize] = p.a1 * p.delta0 * p.i_w2 / (p.a * p.a);
+        x[11usize] = p.delta0 * p.i_w2 / p.a;
+        x[12usize] = (1.0 / 2.0) * p.a1 * p.w_app / p.a - p.delta1 * p.f12 / (p.a * p.r0)
+            + (1.0 / 2.0) * p.delta1 * p.w_app / p.a;
+        x[13usize] = p.f11;
+        x[14usize] = (1.0 / 2.0) * p.w_app;
+        x[15usize] = (1.0 / 2.0) * p.delta1 * p.f12 / (p.a * p.r0)
+            - (1.0 / 4.0) * p.delta1 * p.w_app / p.a;
+        x[16usize] = p.f12;
+        x[17usize] = p.f11 * p.r0;
+        x[18usize] = (1.0 / 2.0) * p.f11;
+        x[19usize] = 1.0;
+        x[20usize] = p.lambda1 / p.r0;
+        x[21usize] = (1.0 / 2.0) * p.lambda1 / p.r0;
+        x[22usize] = p.delta1 / (p.a * p.r0);
+        x[23usize] = (1.0 / 2.0) * p.delta1 / (p.a * p.r0);
+        x[24usize] = (1.0 / 2.0);
+        x[25usize] = p.r0;
+        x[26usize] = p.a;
+        x[27usize] = (1.0 / 2.0) * p.r0;
+        x[28usize] = p.k_fl;
+        x[29usize] = p.g_fl;
+        x[30usize] = p.f22;
+        x[31usize] = p.f33;
+        x[32usize] = p.mu;
+        x[33usize] = p.lambda1;
+        x[34usize] = p.delta1;
+    }
 }

@@ -45,6 +45,9 @@ use crate::model::{Contact, SPEED};
 pub struct Wheel {
     /// Lateral displacement of the wheel's contact point relative to the rail's.
     pub lateral: Lin,
+    /// Lateral displacement of the wheelset's centre relative to the rails
+    /// (what the contact geometry is a function of).
+    pub centre: Lin,
     pub xi_lat: (Lin, Lin),
     pub xi_long: (Lin, Lin),
     pub xi_spin: (Lin, Lin),
@@ -96,6 +99,7 @@ pub fn wheel(c: &Contact, k: usize, kin: &mut Kinematics, side: usize) -> Wheel 
         xi_long: (&jc_long * &inv_v, &jx * &xi_long_disp),
         xi_spin: (&jpsi * &inv_v, &jx * &xi_spin_disp),
         tilt: &(&jx * &delta1.div(a).unwrap_or_default()) + &j[Component::Roll],
+        centre: jx.clone(),
         lateral: jc_lat,
         t_lat: tc_lat,
         t_long: tc_long,
@@ -125,8 +129,11 @@ pub fn assemble(
 ) {
     let [f11, f12, f22, f33] = &c.creep;
     let (span, ctx) = (&c.span, &c.context);
+    let (a, r0) = (&c.gauge, &c.radius);
+    let (lambda1, delta1) = (&c.conicity, &c.contact_angle_difference);
     for side in 0..2 {
         let w = wheel(c, k, kin, side);
+        let s = Expr::int(if side == 0 { 1 } else { -1 });
         if let Some(mu) = &c.saturation {
             let body = &kin.model().bodies[c.body].name;
             let wheel_side = ["left", "right"][side];
@@ -138,6 +145,7 @@ pub fn assemble(
             for xi in [&w.xi_lat, &w.xi_long, &w.xi_spin] {
                 nl.channel(&xi.1, &xi.0);
             }
+            nl.channel(&w.centre, &Lin::zero());
             // The rail's forces on the wheel: the equation reads … − tm·F = 0.
             for tm in [&w.t_lat, &w.t_long, &w.t_yaw] {
                 nl.force(tm, -1);
@@ -146,6 +154,10 @@ pub fn assemble(
                 nl.value(v.clone());
             }
             nl.value(c.load.mul(&Expr::constant(Rational::new(1, 2))));
+            nl.value(s.clone());
+            for v in [lambda1, delta1, a, r0] {
+                nl.value(v.clone());
+            }
         }
         // Row contribution of a force F = Σ coef·ξ acting through test map `tm`:
         // the equation reads … − tm·F = 0, so C += −coef tm ⊗ rate, K += −coef tm ⊗ disp.

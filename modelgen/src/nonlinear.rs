@@ -32,7 +32,10 @@
 //! |-----------|----------------------------------|----------------------------|--------|
 //! | clearance | deflection                       | 1                          | k·count, gap |
 //! | friction  | rate [, normal element's deflection] | 1                      | level·count, amplitude, frequency [, preload, spring of the normal element] |
-//! | contact   | per wheel ξ_lat, ξ_long, ξ_spin  | per wheel F_lat, F_long, M_spin | f11, f12, f22, f33, μ, W_APP/2 |
+//! | contact   | per wheel ξ_lat, ξ_long, ξ_spin, y | per wheel F_lat, F_long, M_spin | f11, f12, f22, f33, μ, W_APP/2, σ, λ1, Δ1, a, r0 |
+//!
+//! (y: the wheelset centre's lateral displacement relative to the rails, the
+//! argument of a contact geometry table; σ = +1 left, −1 right.)
 //!
 //! A `pair` element is two nonlinear elements (as written, and its mirror).
 //! This module knows the laws' layouts, no particular model.
@@ -183,7 +186,9 @@ pub fn listing_section(model: &crate::model::Model, d: &crate::derive::Derived) 
                     ""
                 }
             ),
-            Law::Contact => "contact: f11, f12, f22, f33, mu, W/2".to_string(),
+            Law::Contact => {
+                "contact: f11, f12, f22, f33, mu, W/2, side, lambda1, Delta1, a, r0".to_string()
+            }
         };
         out.push_str(&format!(
             "{:>3}  {} [{law}]: from channel {}, force {}: {}\n",

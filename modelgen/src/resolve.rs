@@ -1041,7 +1041,10 @@ impl<'a> Resolver<'a> {
             );
             self.err(
                 &n.span,
-                format!("found `{}`, expected a declared option{hint}", n.text),
+                format!(
+                    "found `{}`, expected a declared option{hint}",
+                    n.text.trim_start_matches('!')
+                ),
             );
         }
         Some(n.text.clone())
@@ -1551,7 +1554,10 @@ impl<'a> Resolver<'a> {
             self.err_in(
                 inst,
                 &n.span,
-                format!("found `{}`, expected a declared option{hint}", n.text),
+                format!(
+                    "found `{}`, expected a declared option{hint}",
+                    n.text.trim_start_matches('!')
+                ),
             );
         }
         Some(n.text.clone())

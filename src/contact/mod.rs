@@ -298,3 +298,35 @@ pub fn invert(f: [f64; 4], axle_lb: f64, delta0: f64, m: Material) -> Result<Inv
         lateral_radius_mm: 1.0 / (2.0 * b_curv),
     })
 }
+
+/// The contact geometry table of a wheel and rail profile pair, every
+/// `step_mm` over ±`range_mm`, for a simulation's profile contact
+/// ([`crate::nonlinear::ContactTable`]).
+pub fn table(
+    g: &geometry::Geometry,
+    range_mm: f64,
+    step_mm: f64,
+    source: String,
+) -> Result<crate::nonlinear::ContactTable, Error> {
+    let count = (range_mm / step_mm).round() as i64;
+    let ys: Vec<f64> = (-count..=count).map(|k| k as f64 * step_mm).collect();
+    let states = g.sweep(&ys)?;
+    let centre = g.state(0.0)?;
+    const MM: f64 = 1.0 / 304.8;
+    let mut t = crate::nonlinear::ContactTable {
+        y: ys.iter().map(|y| y * MM).collect(),
+        radius: [Vec::new(), Vec::new()],
+        angle: [Vec::new(), Vec::new()],
+        source,
+    };
+    for s in &states {
+        for (k, (w, c)) in [(&s.left, &centre.left), (&s.right, &centre.right)]
+            .into_iter()
+            .enumerate()
+        {
+            t.radius[k].push((w.radius_mm - c.radius_mm) * MM);
+            t.angle[k].push(w.angle_rad - c.angle_rad);
+        }
+    }
+    Ok(t)
+}

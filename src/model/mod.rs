@@ -365,6 +365,12 @@ impl Model {
     /// split by powers of V like the matrices ([`Split`], the same layout; an
     /// unused parameter's is all zero), exact: see `modelgen::partials`.
     pub fn derivatives(&self, values: &[f64]) -> Result<Vec<Split>, Error> {
+        if !self.nonlinear.is_empty() {
+            return Err(Error::new(format!(
+                "model {}: the exact derivatives are of the generated matrices, and this variant's linear matrices also hold its nonlinear elements' stand-ins (friction's equivalent damping); take the sensitivities of the linear model instead",
+                self.name
+            )));
+        }
         let p = self.partials()?;
         let layout = self.layout();
         Ok(p.derivatives(values)

@@ -53,6 +53,10 @@ pub const FRICTION_REGULARISATION: f64 = 1e-3;
 /// One entry of a channel or force map: (row, column, power of V, value).
 type Entry = (usize, usize, i32, f64);
 
+/// A response kernel's layout: its parts (letter, power of V, count), each
+/// entry's index, and each entry's distinct value (±k).
+pub type KernelLayout<'a> = (&'a [(char, i32, usize)], &'a [u32], &'a [i32]);
+
 /// A model's nonlinear elements at one parameter set: the channel maps G0, G1,
 /// the force maps T and the laws' values, evaluated from the generator's
 /// kernel (`modelgen::nonlinear`).
@@ -65,6 +69,44 @@ pub struct Elements {
     values: Vec<f64>,
     /// See [`FRICTION_REGULARISATION`].
     pub regularisation: f64,
+    /// The contact geometry of the wheel and rail profiles, for every
+    /// saturating contact (none: the linear geometry of λ1, Δ1).
+    pub geometry: Option<ContactTable>,
+}
+
+/// The contact geometry as functions of the wheelset's lateral displacement y
+/// relative to the rails (ft, positive to the left): each wheel's rolling
+/// radius and contact angle less their centred values, interpolated linearly
+/// between the rows (outside the table: an error the caller sees as the
+/// table's range, since the flange contact stiffness should stop the wheelset
+/// first).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ContactTable {
+    /// y (ft), increasing.
+    pub y: Vec<f64>,
+    /// r_L(y) − r_L(0), r_R(y) − r_R(0) (ft).
+    pub radius: [Vec<f64>; 2],
+    /// δ_L(y) − δ_L(0), δ_R(y) − δ_R(0) (rad), each wheel's angle positive where
+    /// its radius grows towards its flange.
+    pub angle: [Vec<f64>; 2],
+    /// Where the table came from (profiles and setup, or a file).
+    pub source: String,
+}
+
+impl ContactTable {
+    /// (radius change, angle change) of wheel `side` (0 left, 1 right) at y,
+    /// held at the last row beyond the table.
+    pub fn at(&self, side: usize, y: f64) -> (f64, f64) {
+        let n = self.y.len();
+        let k = match self.y.partition_point(|v| *v <= y) {
+            0 => 0,
+            k if k >= n => n - 2,
+            k => k - 1,
+        };
+        let t = ((y - self.y[k]) / (self.y[k + 1] - self.y[k])).clamp(0.0, 1.0);
+        let lerp = |v: &[f64]| v[k] + t * (v[k + 1] - v[k]);
+        (lerp(&self.radius[side]), lerp(&self.angle[side]))
+    }
 }
 
 impl Elements {
@@ -77,7 +119,7 @@ impl Elements {
         info: &NonlinearInfo,
         n: usize,
         m: usize,
-        layout: (&[(char, i32, usize)], &[u32], &[i32]),
+        layout: KernelLayout<'_>,
         x: &[f64],
     ) -> Result<Elements, Error> {
         let (parts, index, value) = layout;
@@ -88,6 +130,7 @@ impl Elements {
             t: Vec::new(),
             values: vec![0.0; info.values],
             regularisation: FRICTION_REGULARISATION,
+            geometry: None,
         };
         let mut k = 0;
         for &(letter, p, count) in parts {
@@ -121,7 +164,7 @@ impl Elements {
         for e in &info.elements {
             let v = &out.values[e.value..];
             match e.law {
-                Law::Clearance if !(v[1] >= 0.0) => {
+                Law::Clearance if v[1].is_nan() || v[1] < 0.0 => {
                     return Err(Error::new(format!(
                         "nonlinear element `{}`: clearance {} {}, expected ≥ 0",
                         e.name, v[1], e.unit
@@ -133,7 +176,7 @@ impl Elements {
                         e.name, v[1], e.unit, v[2]
                     )));
                 }
-                Law::Contact if !(v[4] > 0.0 && v[5] > 0.0) => {
+                Law::Contact if !(v[4] > 0.0 && v[5] > 0.0 && v[9] != 0.0 && v[10] != 0.0) => {
                     return Err(Error::new(format!(
                         "nonlinear element `{}`: saturation at μ = {} under a load of {} lb, expected both positive",
                         e.name, v[4], v[5]
@@ -238,14 +281,35 @@ impl Elements {
                 }
                 Law::Contact => {
                     let [f11, f12, f22, f33, mu, load] = [p[0], p[1], p[2], p[3], p[4], p[5]];
-                    let (lat, long, spin) = (ch[0], ch[1], ch[2]);
-                    let f_lat = -f11 * lat - f12 * spin;
-                    let f_long = -f33 * long;
-                    let m_spin = f12 * lat - f22 * spin;
-                    let eps = shen_hedrick_elkins(f_lat.hypot(f_long), mu * load);
-                    for (k, lin) in [f_lat, f_long, m_spin].into_iter().enumerate() {
-                        f[e.force + k] = (eps - 1.0) * lin;
+                    let (sigma, lambda1, delta1, a, r0) = (p[6], p[7], p[8], p[9], p[10]);
+                    let kalker = |lat: f64, long: f64, spin: f64| {
+                        [-f11 * lat - f12 * spin, -f33 * long, f12 * lat - f22 * spin]
+                    };
+                    // The linear creepages' forces, which M, C, K carry.
+                    let linear = kalker(ch[0], ch[1], ch[2]);
+                    // The profiles' geometry in place of the linear λ1, Δ1:
+                    // ξ_long's −σ Δr_σ(y)/r0 for −λ1 y/r0, ξ_spin's
+                    // −σ Δδ_σ(y)/r0 for −Δ1 y/(a r0), and the normal load's
+                    // lateral component −(W/2) σ Δδ_σ(y) for −(W/2) Δ1 y/a
+                    // (the report's small-angle form, A.51-A.58, with the
+                    // tables' angle).
+                    let (mut long, mut spin, mut gravity) = (ch[1], ch[2], 0.0);
+                    if let Some(t) = &self.geometry {
+                        let y = ch[3];
+                        let side = usize::from(sigma < 0.0);
+                        let (dr, dd) = t.at(side, y);
+                        long += (lambda1 * y - sigma * dr) / r0;
+                        spin += (delta1 * y / a - sigma * dd) / r0;
+                        gravity = -load * (sigma * dd - delta1 * y / a);
                     }
+                    let [f_lat, f_long, m_spin] = kalker(ch[0], long, spin);
+                    let eps = shen_hedrick_elkins(f_lat.hypot(f_long), mu * load);
+                    for (k, (nl, lin)) in
+                        [f_lat, f_long, m_spin].into_iter().zip(linear).enumerate()
+                    {
+                        f[e.force + k] = eps * nl - lin;
+                    }
+                    f[e.force] += gravity;
                 }
             }
         }

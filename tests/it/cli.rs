@@ -477,7 +477,7 @@ fn model_file_gives_the_built_in_result() {
     ]);
     assert_eq!(code, 2);
     assert!(
-        err.contains("no variant `nope` (variants: consistent, c21_delta1)"),
+        err.contains("no variant `nope` (variants: consistent, c21_delta1, nonlinear)"),
         "{err}"
     );
     let (code, _, err) = run(&[

@@ -126,3 +126,100 @@ fn flange_deadband() {
         "flange force {outside} against k_FL (y − g_FL) = {expect}"
     );
 }
+
+/// Profile contact: a table of a cone's geometry (r_σ − r0 = σ λ1 y,
+/// δ_σ − δ0 = σ Δ1 y/a, the linear model's) changes no force; the table of
+/// S1002 wheels on 60E1 rails (src/contact, EN 13715 and EN 13674-1; gauge
+/// 1437 mm, where the contact point does not jump at the centre), with the
+/// set's λ1, Δ1 replaced by the same profiles' derivatives at the centre,
+/// changes the forces by second order in y near the centre, and at 6 mm,
+/// where the pair's rolling radius is more than 10 % from λ1 y, by more than
+/// ten times what it does at 0.5 mm (the creep forces saturate in both).
+#[test]
+fn profile_tables_reduce_to_the_linear_geometry() {
+    use railstab::contact::{self, geometry, profile};
+    use railstab::nonlinear::ContactTable;
+    let nl = model::find("wheelset_3dof/nonlinear").expect("variant");
+    let v = params::resolve(nl, Some("table_3_1"), &[]).expect("set");
+    let at = |values: &[f64], name: &str| values[nl.parameter_index(name).expect("parameter")];
+    let (lambda1, delta1, a) = (
+        at(&v.values, "lambda1"),
+        at(&v.values, "delta1"),
+        at(&v.values, "a"),
+    );
+    let ys: Vec<f64> = (-100..=100).map(|k| k as f64 * 1e-4).collect();
+    let cone = ContactTable {
+        radius: [
+            ys.iter().map(|y| lambda1 * y).collect(),
+            ys.iter().map(|y| -lambda1 * y).collect(),
+        ],
+        angle: [
+            ys.iter().map(|y| delta1 * y / a).collect(),
+            ys.iter().map(|y| -delta1 * y / a).collect(),
+        ],
+        y: ys,
+        source: "a cone".into(),
+    };
+    let n = nl.n();
+    let forces = |el: &railstab::nonlinear::Elements, y: f64| {
+        let mut q = vec![0.0; n];
+        q[0] = y;
+        q[1] = 2e-4;
+        let qd = vec![0.01; n];
+        let mut f = vec![0.0; n];
+        el.add(100.0, &q, &qd, &mut f);
+        f
+    };
+    let plain = nl.nonlinear_elements(&v.values).expect("elements");
+    let mut coned = plain.clone();
+    coned.geometry = Some(cone);
+    for y in [1e-3, -4e-3] {
+        let (p, c) = (forces(&plain, y), forces(&coned, y));
+        for (x, z) in p.iter().zip(&c) {
+            assert!(
+                (x - z).abs() <= 1e-9 * x.abs().max(1.0),
+                "cone at y = {y}: {p:?} against {c:?}"
+            );
+        }
+    }
+    let setup = geometry::Setup {
+        wheel: profile::load("s1002", profile::Body::Wheel).expect("S1002"),
+        rail: profile::load("60e1", profile::Body::Rail).expect("60E1"),
+        gauge_mm: 1437.0,
+        cant: geometry::DEFAULT_CANT,
+        back_to_back_mm: geometry::DEFAULT_BACK_TO_BACK_MM,
+        r0_mm: geometry::DEFAULT_R0_MM,
+    };
+    let g = geometry::Geometry::new(setup).expect("geometry");
+    let lin = contact::linear(&g).expect("linear");
+    let mut values = v.values.clone();
+    values[nl.parameter_index("lambda1").expect("λ1")] = lin.lambda1;
+    values[nl.parameter_index("delta1").expect("Δ1")] = lin.delta1;
+    values[nl.parameter_index("a").expect("a")] = lin.a_mm / 304.8;
+    let linear = nl.nonlinear_elements(&values).expect("elements");
+    let mut profiled = linear.clone();
+    profiled.geometry = Some(contact::table(&g, 12.0, 0.05, "S1002/60E1".into()).expect("table"));
+    let diff = |y: f64| {
+        let (p, c) = (forces(&linear, y), forces(&profiled, y));
+        p.iter()
+            .zip(&c)
+            .map(|(x, z)| (x - z).abs())
+            .fold(0.0, f64::max)
+    };
+    let (d1, d2, far) = (diff(0.5 / 304.8), diff(1.0 / 304.8), diff(6.0 / 304.8));
+    assert!(
+        d2 > 2.5 * d1 && d2 < 6.0 * d1,
+        "not second order near the centre: {d1:e}, {d2:e}"
+    );
+    let table = profiled.geometry.as_ref().expect("table");
+    let (dr, _) = table.at(0, 6.0 / 304.8);
+    let linear_dr = lin.lambda1 * 6.0 / 304.8;
+    assert!(
+        (dr - linear_dr).abs() > 0.1 * linear_dr.abs(),
+        "S1002/60E1 at 6 mm: r_L − r0 = {dr:e} ft, λ1 y = {linear_dr:e} ft"
+    );
+    assert!(
+        far > 10.0 * d1,
+        "S1002/60E1 at 6 mm: {far:e} against {d1:e} at 0.5 mm"
+    );
+}

@@ -19,7 +19,7 @@ fn partials_are_the_kernels_polynomials() {
         for set in &m.sets {
             let v = params::resolve(m, Some(&set.name), &[]).expect("set");
             let a = p.values(&v.values);
-            let b = m.split(&v.values).values;
+            let b = m.generated_split(&v.values).values;
             for (x, y) in a.iter().zip(&b) {
                 assert!(
                     (x - y).abs() <= 1e-13 * x.abs().max(y.abs()),
