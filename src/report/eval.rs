@@ -18,6 +18,12 @@
 //!   relative to REFERENCE (degrees, in (-180, 180]).
 //! - `unstable_hz(RUN, mph)`: frequencies of the unstable oscillatory modes.
 //! - `param(RUN, NAME)`: a parameter's value.
+//! - `elasticity(RUN, NAME)`: the critical speed's sensitivity to one parameter
+//!   at the run's critical crossing (`numeric::design::rates_of`, the
+//!   implicit-function theorem of `railstab sensitivity`, every parameter's at
+//!   once from the run's cached search); fields `elasticity` (p/V_c · ∂V_c/∂p),
+//!   `derivative` (mph per unit of p), `value` (p), `mph` (V_c), and `why` (the
+//!   reason there is no derivative, "" when there is; both numbers are then NaN).
 //! - `box_load(MODEL, empty, tofc_uniform, tofc_top, cofc_bottom, cofc_uniform)`:
 //!   Figure 5.10's reconstruction (`super::reconstruct`).
 //! - `bisect(r in LO..HI, CONDITION)`: where CONDITION turns true (geometric
@@ -42,6 +48,7 @@ use crate::command;
 use crate::model::params::{self, Override, Values};
 use crate::model::{self, Model};
 use crate::numeric::analysis::{self, Direction, ModeKind, Stability};
+use crate::numeric::design::{self, CriticalRates};
 use crate::report::decl::{Case, Change, Decls, Verdict};
 use crate::report::lang::{Arg, Bind, Cmp, Expr, Op, Piece, Spec, Template};
 use crate::report::reconstruct;
@@ -224,12 +231,16 @@ impl Value {
 /// One critical-speed search, done once by whichever case needs it first.
 type Search = OnceLock<Result<Arc<Stability>, Error>>;
 
+/// One run's parameter derivatives at its critical speed, likewise once.
+type Rates = OnceLock<Result<Arc<CriticalRates>, Error>>;
+
 /// What cases share while they are evaluated: the declarations and every
 /// critical-speed search done so far (cases run in parallel and each search is
 /// done once, whichever case needs it first).
 pub struct Ctx {
     pub decls: &'static Decls,
     runs: Mutex<HashMap<String, Arc<Search>>>,
+    rates: Mutex<HashMap<String, Arc<Rates>>>,
 }
 
 impl Ctx {
@@ -237,7 +248,26 @@ impl Ctx {
         Ctx {
             decls,
             runs: Mutex::new(HashMap::new()),
+            rates: Mutex::new(HashMap::new()),
         }
+    }
+
+    /// Every parameter's derivatives at the run's critical speed, from its
+    /// (shared) search.
+    fn rates(&self, run: &Run) -> Result<Arc<CriticalRates>, Error> {
+        let cell = self
+            .rates
+            .lock()
+            .expect("rates cache")
+            .entry(run.key())
+            .or_default()
+            .clone();
+        cell.get_or_init(|| {
+            let st = self.stability(run)?;
+            let (m, v) = run.values()?;
+            design::rates_of(m, &v, (*st).clone()).map(Arc::new)
+        })
+        .clone()
     }
 
     fn stability(&self, run: &Run) -> Result<Arc<Stability>, Error> {
@@ -812,6 +842,32 @@ impl<'a> Env<'a> {
                     .parameter_index(name)
                     .ok_or_else(|| Error::new(format!("{} has no parameter `{name}`", m.name)))?;
                 Value::Num(v.values[i])
+            }
+            "elasticity" => {
+                let Value::Run(r) = self.pos(args, 0, scope, locals)? else {
+                    return Err(Error::new("expected a run"));
+                };
+                let run = self.changed((*r).clone(), scope)?;
+                let name = Self::word(args, 1)?;
+                let rates = self.ctx.rates(&run)?;
+                let rate = rates.rates.iter().find(|r| r.name == name).ok_or_else(|| {
+                    Error::new(format!("{} does not use a parameter `{name}`", run.model))
+                })?;
+                let (elasticity, derivative) = match rate.rate {
+                    Some(d) => (
+                        rate.elasticity(rates.speed_fps).unwrap_or(f64::NAN),
+                        fps_to_mph(d.speed),
+                    ),
+                    None => (f64::NAN, f64::NAN),
+                };
+                let why = rate.none.as_ref().map_or(String::new(), |n| n.0.clone());
+                Value::Record(Arc::new(BTreeMap::from([
+                    ("elasticity".to_string(), Value::Num(elasticity)),
+                    ("derivative".to_string(), Value::Num(derivative)),
+                    ("value".to_string(), Value::Num(rate.value)),
+                    ("mph".to_string(), Value::Num(fps_to_mph(rates.speed_fps))),
+                    ("why".to_string(), Value::Text(why)),
+                ])))
             }
             "box_load" => {
                 let model = Self::word(args, 0)?;
