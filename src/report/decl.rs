@@ -622,7 +622,7 @@ mod tests {
     #[test]
     fn the_declarations_read() {
         let d = decls();
-        assert!(d.cases.len() >= 49, "{} cases", d.cases.len());
+        assert!(d.cases.len() >= 58, "{} cases", d.cases.len());
         assert!(!d.figures.is_empty());
     }
 }

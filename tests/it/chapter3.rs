@@ -121,6 +121,12 @@ fn reproduce_snapshot() {
             "4.figure-4.11-axle",
             "5.figure-5.4-light",
             "5.figure-5.9-light-flat",
+            "6.wheelset-axle",
+            "6.truck-axle",
+            "6.primary-added",
+            "6.frame-stiffened",
+            "6.interconnection-shear",
+            "6.car-body-flexibility",
         ]
     );
     let explained: Vec<&str> = cases
@@ -142,6 +148,7 @@ fn reproduce_snapshot() {
             "5.figure-5.7-flexible-light",
             "5.figure-5.7-flexible-heavy",
             "5.figure-5.7-rigid-heavy",
+            "6.flat-centroid-height",
         ]
     );
     insta::assert_snapshot!(reproduce::cases_text(&cases));
