@@ -654,6 +654,7 @@ pub fn derive(model: &Model, variant: Option<&str>) -> Result<Derived, Vec<Diagn
     b.diags.extend(output_diags);
     if variant.is_none() {
         b.diags.extend(crate::inputs::check_positions(model));
+        b.diags.extend(crate::nonlinear::check_dims(model));
     }
     let statics = if variant.is_none() {
         crate::statics::derive(model, &mut kin, &|o| on(o, &options_on))

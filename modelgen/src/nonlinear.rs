@@ -219,3 +219,64 @@ pub fn listing_section(model: &crate::model::Model, d: &crate::derive::Derived) 
     }
     out
 }
+
+/// Every term of every nonlinear statement of `model`'s elements has its
+/// dimension (the clearance and amplitude the deflection's, the friction level
+/// a force, a ratio, or the damper's, the frequency 1/s, a clearance spring
+/// the spring's), or a diagnostic at the element: the linear matrices, which
+/// check the linear elements' terms, do not see these.
+pub fn check_dims(model: &crate::model::Model) -> Vec<crate::diag::Diagnostic> {
+    use crate::outputs::unit_of;
+    use crate::units::{Dim, dim_text};
+    let mut out = Vec::new();
+    for g in &model.elements {
+        let e = &g.item;
+        let (defl, _) = unit_of(e.direction, 0, false);
+        let (force, _) = unit_of(e.direction, 0, true);
+        let per = |a: Dim, b: Dim| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+        let mut want: Vec<(&str, &Expr, Dim)> = Vec::new();
+        if let (Some(k), Some(gap)) = (&e.spring, &e.clearance) {
+            want.push(("spring", k, per(force, defl)));
+            want.push(("clearance", gap, defl));
+        }
+        if let Some(f) = &e.friction {
+            let level = if f.damping {
+                per(force, [defl[0], defl[1], defl[2] - 1])
+            } else if let Some((name, _)) = &f.of {
+                // A ratio of the named element's force to this one's.
+                match model.elements.iter().find(|x| &x.item.name == name) {
+                    Some(other) => per(force, unit_of(other.item.direction, 0, true).0),
+                    None => [0, 0, 0],
+                }
+            } else {
+                force
+            };
+            want.push(("friction", &f.level, level));
+            want.push(("amplitude", &f.amplitude, defl));
+            want.push(("frequency", &f.frequency, [0, 0, -1]));
+        }
+        for (what, x, d) in want {
+            let bad = x
+                .terms()
+                .find(|(m, _)| crate::dims::monomial_dim(model, m) != Some(d));
+            if let Some((m, r)) = bad {
+                let t = Expr::term(r, m.clone());
+                let got = crate::dims::monomial_dim(model, m)
+                    .map(|d| dim_text(&d))
+                    .unwrap_or_else(|| "a symbol that is not a parameter".into());
+                out.push(
+                    crate::diag::Diagnostic::new(
+                        e.span.clone(),
+                        format!(
+                            "found a term of dimension {got} (`{t}`) in the {what} of element `{}`, expected {}",
+                            e.name,
+                            dim_text(&d)
+                        ),
+                    )
+                    .in_context(&e.context),
+                );
+            }
+        }
+    }
+    out
+}

@@ -10,8 +10,11 @@
 //! M(V) q̈ + C(V) q̇ + K(V) q + f(V, q, q̇) = 0
 //! ```
 //!
-//! with M, C, K the model's generated matrices (the linear elements only) and
-//! f the generalised force [`Forces::add`] adds.
+//! with M, C, K the model's linear matrices as every analysis sees them
+//! (`Model::split`: the generated matrices of the linear elements plus each
+//! nonlinear law's linear stand-in) and f the generalised force
+//! [`Forces::add`] adds: each law's force less its stand-in's, so that the sum
+//! is the generated matrices' forces plus the laws'.
 
 /// The generalised forces of a model's nonlinear elements at one instant.
 pub trait Forces: Sync {

@@ -75,7 +75,7 @@ fn generate_collects_errors_of_every_file() {
     let diags = modelgen::generate(&dir).expect_err("fixtures fail");
     let files: std::collections::BTreeSet<&str> =
         diags.iter().map(|d| d.span.file.as_str()).collect();
-    assert_eq!(files.len(), 19, "errors from every failing file: {files:?}");
+    assert_eq!(files.len(), 20, "errors from every failing file: {files:?}");
 }
 
 /// Files that derive but do something pointless: each pointless statement is a
