@@ -38,4 +38,4 @@ parameter f_w     "f_W"    1/s   "frequency (Hz) at which the wedge frictions eq
 default a_wx = 0.25  in  "assumption: a quarter inch of lateral motion across the spring group (not the report)"
 default a_wy = 0.25  in  "assumption: a quarter inch of vertical motion (not the report)"
 default a_ww = 0.005 rad "assumption: 5 mrad of warp (not the report)"
-default f_w  = 2     1/s "assumption: near the RBT's hunting frequency (Table 4.2: about 2 Hz; not the report's choice)"
+default f_w  = 2     1/s "assumption: about the hunting frequencies of the Chapter 4 trucks at their linear critical speeds (1.5-2.0 Hz: railstab critical half_car_11dof; not the report)"
