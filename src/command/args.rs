@@ -139,7 +139,7 @@ impl ModelArgs {
     }
 }
 
-/// `hopf` or `bisection`, the ways a crossing speed is found.
+/// `hopf`, `bisection` or `follow`, the ways a crossing speed is found.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum MethodArg {
     /// A coarse scan, then Newton's method on the crossing itself.
@@ -147,6 +147,9 @@ pub enum MethodArg {
     /// A 0.5 mph scan and bisection (the reference).
     #[value(alias = "bisect")]
     Bisection,
+    /// Full solves only where a certificate needs them; the least-damped modes
+    /// followed in between on the quadratic problem.
+    Follow,
 }
 
 impl From<MethodArg> for Method {
@@ -154,6 +157,7 @@ impl From<MethodArg> for Method {
         match m {
             MethodArg::Hopf => Method::Hopf,
             MethodArg::Bisection => Method::Bisection,
+            MethodArg::Follow => Method::Follow,
         }
     }
 }

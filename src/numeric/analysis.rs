@@ -6,6 +6,7 @@ use crate::Error;
 use crate::model::Model;
 use crate::model::params::Values;
 use crate::numeric::eigen;
+use crate::numeric::follow;
 use crate::numeric::hopf;
 use crate::numeric::spectrum::Context;
 use crate::numeric::verdict::Root;
@@ -368,6 +369,19 @@ pub enum Method {
     /// A scan every [`SCAN_STEP_MPH`] and bisection to [`CROSSING_TOL_MPH`]
     /// (full eigenvalue solves only): the reference method.
     Bisection,
+    /// One diagonalisation at each anchor speed, as far apart as the
+    /// perturbation criterion of `follow` allows (first- and second-order
+    /// perturbation of the diagonalised state matrix: no eigenvalue but the
+    /// tracked ones comes to the axis before the next anchor; a heuristic beyond
+    /// the anchor itself, stated there); the tracked (least-damped) eigenvalues
+    /// are followed in between on the quadratic problem, each sign change
+    /// bisected to [`FOLLOW_TOL_MPH`]. The counts must agree from anchor to
+    /// anchor and with a full solve at the range's end, else the whole range is
+    /// solved by [`Method::Hopf`]; where the criterion does not reach
+    /// [`HOPF_SCAN_STEP_MPH`], following breaks down, or the problem has neutral
+    /// modes or a stiff element's constrained limit, that stretch is solved as by
+    /// [`Method::Hopf`].
+    Follow,
 }
 
 impl Method {
@@ -375,6 +389,7 @@ impl Method {
         match self {
             Method::Hopf => "hopf",
             Method::Bisection => "bisection",
+            Method::Follow => "follow",
         }
     }
 
@@ -382,8 +397,9 @@ impl Method {
         match text {
             "hopf" => Ok(Method::Hopf),
             "bisection" | "bisect" => Ok(Method::Bisection),
+            "follow" => Ok(Method::Follow),
             _ => Err(Error::new(format!(
-                "unknown method `{text}` (expected hopf or bisection)"
+                "unknown method `{text}` (expected hopf, bisection or follow)"
             ))),
         }
     }
@@ -395,6 +411,9 @@ pub const HOPF_SCAN_STEP_MPH: f64 = 5.0;
 pub const HOPF_BRACKET_MPH: f64 = 1.0;
 
 pub use crate::numeric::spectrum::CROSSING_TOL_MPH;
+/// How closely [`Method::Follow`] places a sign change of a followed eigenvalue
+/// (it reports the bracket's middle).
+pub const FOLLOW_TOL_MPH: f64 = 1e-4;
 /// Spacing of the first scan; crossings are then refined by bisection.
 pub const SCAN_STEP_MPH: f64 = 0.5;
 /// The most scan steps one search may take (a 5000 mph wide range).
@@ -760,6 +779,137 @@ fn examine(
     examine(ctx, newton, &mid, q, found, seen)
 }
 
+/// [`Method::Hopf`] from sample `p` to `hi`: a coarse scan every
+/// [`HOPF_SCAN_STEP_MPH`] (or less, to end at `hi`), each stretch examined;
+/// returns the last sample (at `hi` to rounding).
+fn hopf_stretch(
+    ctx: &Context,
+    p: Sample,
+    hi: f64,
+    found: &mut Vec<(f64, f64, Direction, Option<f64>)>,
+    seen: &mut NeutralSeen,
+) -> Result<Sample, Error> {
+    let steps = scan_steps(HOPF_SCAN_STEP_MPH, p.v, hi)?;
+    let mut pts = Vec::with_capacity(steps + 1);
+    let lo = p.v;
+    pts.push(p);
+    for i in 1..=steps {
+        let v = lo + (hi - lo) * i as f64 / steps as f64;
+        let s = sample(ctx, v)?;
+        seen.see(v, s.neutral);
+        pts.push(s);
+    }
+    // Newton works on the problem the verdicts came from: the assembled
+    // matrices, or the constrained limit of a stiff element.
+    let stiff = ctx.stiff();
+    let newton = NewtonProblem {
+        split: match &stiff {
+            None => hopf::Split::from_parts(ctx.model.n(), &ctx.parts),
+            Some(s) => hopf::Split::from_parts(s.constraint.reduced(), &s.reduced),
+        },
+        into: stiff.clone(),
+    };
+    for w in pts.windows(2) {
+        examine(ctx, &newton, &w[0], &w[1], found, seen)?;
+    }
+    Ok(pts.pop().expect("at least two points"))
+}
+
+/// [`Method::Follow`] from sample `first` to `hi` (see there and `follow`).
+/// Between anchors no full solve with verdicts is made: an anchor's unstable
+/// count is the followed eigenvalues' (the others are stable by the
+/// criterion at the anchor itself), and it must equal the count followed to it
+/// from the previous anchor, computed from another diagonalisation; the count at
+/// `hi` must equal a full solve's. Where a stretch cannot be followed it is
+/// solved as by [`Method::Hopf`] from a full solve at its start. If any count
+/// disagrees, the whole range is solved as by [`Method::Hopf`] (`Ok(false)`,
+/// nothing added to `found`).
+fn follow_range(
+    ctx: &Context,
+    first: Sample,
+    hi: f64,
+    found: &mut Vec<(f64, f64, Direction, Option<f64>)>,
+    seen: &mut NeutralSeen,
+) -> Result<bool, Error> {
+    let split = ctx.model.split(&ctx.values.values);
+    let problem = follow::Problem::new(&split);
+    let step = mph_to_fps(HOPF_SCAN_STEP_MPH);
+    let mut mine = Vec::new();
+    let mut at = first.v;
+    let mut count_at = first.unstable;
+    // The full solve at `at`, where one was made.
+    let mut full = Some(first);
+    while hi - at > 1e-9 * hi {
+        let followed = match &problem {
+            Some(problem)
+                if ctx.stiff().is_none() && full.as_ref().is_none_or(|p| p.neutral == 0) =>
+            {
+                follow::Anchor::new(problem, at).and_then(|anchor| {
+                    let plan = anchor.plan(hi);
+                    if plan.end - at < step.min(hi - at) {
+                        return None;
+                    }
+                    follow::follow(
+                        problem,
+                        &anchor,
+                        &plan,
+                        mph_to_fps(SCAN_STEP_MPH),
+                        mph_to_fps(FOLLOW_TOL_MPH),
+                    )
+                    .map(|s| (plan.end, s))
+                })
+            }
+            _ => None,
+        };
+        match followed {
+            Some((end, stretch)) => {
+                if stretch.unstable_at_start != count_at {
+                    return Ok(false);
+                }
+                let h = mph_to_fps(FOLLOW_TOL_MPH) / 2.0;
+                mine.extend(stretch.crossings.iter().map(|&(v, rising)| {
+                    let dir = if rising {
+                        Direction::Unstable
+                    } else {
+                        Direction::Stable
+                    };
+                    (v - h, v + h, dir, Some(v))
+                }));
+                at = end;
+                count_at = stretch.unstable_at_end;
+                full = None;
+            }
+            None => {
+                let p = match full.take() {
+                    Some(p) => p,
+                    None => {
+                        let p = sample(ctx, at)?;
+                        seen.see(p.v, p.neutral);
+                        if p.unstable != count_at {
+                            return Ok(false);
+                        }
+                        p
+                    }
+                };
+                let end = (at + step).min(hi);
+                let q = hopf_stretch(ctx, p, end, &mut mine, seen)?;
+                at = q.v;
+                count_at = q.unstable;
+                full = Some(q);
+            }
+        }
+    }
+    if full.is_none() {
+        let q = sample(ctx, at)?;
+        seen.see(q.v, q.neutral);
+        if q.unstable != count_at {
+            return Ok(false);
+        }
+    }
+    found.extend(mine);
+    Ok(true)
+}
+
 /// Every speed in [lo, hi] at which an eigenvalue's real part changes sign,
 /// refined to [`CROSSING_TOL_MPH`] or better; crossings closer together than the
 /// scan step that cancel in count can be missed. Every count behind it is made
@@ -795,27 +945,18 @@ pub fn stability_with(
             // The same range limit as the plain method, whose step a halved
             // stretch may reach.
             scan_steps(SCAN_STEP_MPH, lo_fps, hi_fps)?;
-            let steps = scan_steps(HOPF_SCAN_STEP_MPH, lo_fps, hi_fps)?;
-            let mut pts = Vec::with_capacity(steps + 1);
-            for i in 0..=steps {
-                let v = lo_fps + (hi_fps - lo_fps) * i as f64 / steps as f64;
-                let s = sample(&ctx, v)?;
-                seen.see(v, s.neutral);
-                pts.push(s);
-            }
-            unstable_at_lo = pts[0].unstable;
-            // Newton works on the problem the verdicts came from: the assembled
-            // matrices, or the constrained limit of a stiff element.
-            let stiff = ctx.stiff();
-            let newton = NewtonProblem {
-                split: match &stiff {
-                    None => hopf::Split::from_parts(model.n(), &ctx.parts),
-                    Some(s) => hopf::Split::from_parts(s.constraint.reduced(), &s.reduced),
-                },
-                into: stiff.clone(),
-            };
-            for w in pts.windows(2) {
-                examine(&ctx, &newton, &w[0], &w[1], &mut found, &mut seen)?;
+            let first = sample(&ctx, lo_fps)?;
+            seen.see(lo_fps, first.neutral);
+            unstable_at_lo = first.unstable;
+            hopf_stretch(&ctx, first, hi_fps, &mut found, &mut seen)?;
+        }
+        Method::Follow => {
+            scan_steps(SCAN_STEP_MPH, lo_fps, hi_fps)?;
+            let first = sample(&ctx, lo_fps)?;
+            seen.see(lo_fps, first.neutral);
+            unstable_at_lo = first.unstable;
+            if !follow_range(&ctx, first.clone(), hi_fps, &mut found, &mut seen)? {
+                hopf_stretch(&ctx, first, hi_fps, &mut found, &mut seen)?;
             }
         }
     }

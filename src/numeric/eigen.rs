@@ -667,6 +667,53 @@ pub fn state_matrix(n: usize, m: &[f64], c: &[f64], k: &[f64]) -> Result<Vec<f64
     Ok(out)
 }
 
+/// The state matrix A = [[0, I], [−M⁻¹K, −M⁻¹C]] (faer, column-major) and
+/// Skeel's condition number of M (see [`eigenvalues_bounded`]).
+pub fn state_with_condition(
+    n: usize,
+    m: &[f64],
+    c: &[f64],
+    k: &[f64],
+) -> Result<(Mat<f64>, f64), EigenError> {
+    build_state_cond(n, m, c, k)
+}
+
+/// Every eigenvalue of the real matrix `a` and its right eigenvector, each of
+/// unit 2-norm: columns of X with A X ≈ X Λ, in faer's order (a complex pair
+/// as two adjacent columns, the second the conjugate of the first). The QR
+/// iteration runs on the balanced matrix; the vectors are scaled back to `a`.
+pub fn diagonalise(a: &Mat<f64>) -> Result<(Vec<c64>, Mat<c64>), EigenError> {
+    let dim = a.nrows();
+    let mut b = a.clone();
+    let d = balance(&mut b);
+    let out = evd_with(&b, false, true)?;
+    let u = out.u.ok_or(EigenError::NoConvergence)?;
+    let values = pair_values(&out.s_re, &out.s_im)?;
+    let mut x = Mat::<c64>::zeros(dim, dim);
+    let mut j = 0;
+    while j < dim {
+        let complex = out.s_im[j] != 0.0;
+        for i in 0..dim {
+            let im = if complex { u[(i, j + 1)] } else { 0.0 };
+            x[(i, j)] = c64::new(u[(i, j)] * d[i], im * d[i]);
+            if complex {
+                x[(i, j + 1)] = x[(i, j)].conj();
+            }
+        }
+        j += if complex { 2 } else { 1 };
+    }
+    for j in 0..dim {
+        let norm = (0..dim).map(|i| x[(i, j)].norm_sqr()).sum::<f64>().sqrt();
+        if !(norm > 0.0 && norm.is_finite()) {
+            return Err(EigenError::NoConvergence);
+        }
+        for i in 0..dim {
+            x[(i, j)] /= norm;
+        }
+    }
+    Ok((values.iter().map(|&(re, im)| c64::new(re, im)).collect(), x))
+}
+
 /// Total, deterministic order on eigenvalues: `re` then `im`, both by
 /// `f64::total_cmp`.
 fn cmp_value(a: (f64, f64), b: (f64, f64)) -> Ordering {

@@ -6,6 +6,7 @@ pub mod analysis;
 pub mod continuation;
 pub mod design;
 pub mod eigen;
+pub mod follow;
 pub mod hopf;
 pub mod montecarlo;
 pub mod optimize;

@@ -1,5 +1,6 @@
-//! Critical speeds by the Hopf condition (coarse scan + Newton's method) against
-//! the reference scan-and-bisect method.
+//! Critical speeds by the Hopf condition (coarse scan + Newton's method) and by
+//! following the least-damped modes (`Method::Follow`) against the reference
+//! scan-and-bisect method.
 
 use railstab::model;
 use railstab::model::params;
@@ -25,7 +26,167 @@ fn hopf_agrees_with_bisection_on_a_sample() {
     hopf_agrees_with_bisection(4, 40);
 }
 
+/// The follow method (`Method::Follow`) against the reference on every built-in
+/// model, variant and set: the same crossings as `hopf_agrees_with_bisection`
+/// asks of the Hopf method. Slow, as that one (the reference on every case).
+#[test]
+#[ignore = "slow: .ci/run runs it (cargo test --release --test it -- --ignored)"]
+fn follow_agrees_with_bisection_on_every_built_in_case() {
+    agrees_with_bisection(Method::Follow, 1, 100);
+}
+
+/// The same on the sample of `hopf_agrees_with_bisection_on_a_sample`.
+#[test]
+fn follow_agrees_with_bisection_on_a_sample() {
+    agrees_with_bisection(Method::Follow, 4, 40);
+}
+
+/// The follow method against the reference on 1,000 random perturbed parameter
+/// sets per model (variants included), `perturbed_sets` below;
+/// `RAILSTAB_PERTURBED_SETS=N` runs N per model instead.
+#[test]
+#[ignore = "slow (36,000 reference searches): .ci/run runs it with the other ignored tests"]
+fn follow_agrees_with_bisection_on_1000_perturbed_sets_per_model() {
+    let n = std::env::var("RAILSTAB_PERTURBED_SETS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1000);
+    perturbed_sets(n);
+}
+
+/// The same on 10 perturbed sets per model (360 sets).
+#[test]
+fn follow_agrees_with_bisection_on_perturbed_sets() {
+    perturbed_sets(10);
+}
+
+/// Each model's first set with every parameter the model uses scaled by a
+/// lognormal factor (geometric standard deviation [`SPREAD`], seeded SplitMix64
+/// streams of `montecarlo`: stream `index` of seed [`SEED`] for set `index` of
+/// each model), over 1..200 mph: every crossing the reference finds is found,
+/// in the same direction, within 0.01 mph. A set for which either method cannot
+/// decide a verdict (an error) is counted, must be an error for both, and such
+/// sets must be rare (at most 1 %).
+fn perturbed_sets(per_model: u64) {
+    use railstab::numeric::montecarlo::{Stream, normal_quantile};
+    use rayon::prelude::*;
+    const SEED: u64 = 20;
+    const SPREAD: f64 = 1.25;
+    let (lo, hi) = (mph_to_fps(1.0), mph_to_fps(200.0));
+    let jobs: Vec<(&model::Model, u64)> = model::models()
+        .iter()
+        .flat_map(|m| (0..per_model).map(move |i| (m, i)))
+        .collect();
+    let results: Vec<(String, usize, Result<(), String>, bool)> = jobs
+        .par_iter()
+        .map(|&(m, index)| {
+            let mut v = params::resolve(m, Some(&m.sets[0].name), &[]).expect("set resolves");
+            let mut rng = Stream::new(SEED, index);
+            for (x, used) in v.values.iter_mut().zip(&m.used) {
+                let z = normal_quantile(rng.uniform());
+                if *used {
+                    *x *= (SPREAD.ln() * z).exp();
+                }
+            }
+            let case = format!("{} set {index}", m.name);
+            let plain = analysis::stability_with(m, &v, lo, hi, Method::Bisection);
+            let fast = analysis::stability_with(m, &v, lo, hi, Method::Follow);
+            match (plain, fast) {
+                (Ok(p), Ok(f)) => {
+                    let speeds = |s: &analysis::Stability| {
+                        s.crossings
+                            .iter()
+                            .map(|c| (fps_to_mph(c.speed_fps), c.direction))
+                            .collect::<Vec<_>>()
+                    };
+                    let (ps, fs) = (speeds(&p), speeds(&f));
+                    // Every reference crossing, in order; what the follow
+                    // method finds besides must be windows narrower than the
+                    // reference's scan step, confirmed by the reference's
+                    // count inside them.
+                    let mut extra = Vec::new();
+                    let mut k = 0;
+                    for y in &fs {
+                        if k < ps.len() && ps[k].1 == y.1 && (ps[k].0 - y.0).abs() <= 0.01 {
+                            k += 1;
+                        } else {
+                            extra.push(*y);
+                        }
+                    }
+                    let windows_confirmed = extra.len() % 2 == 0
+                        && extra.chunks(2).all(|w| {
+                            let mid = mph_to_fps(0.5 * (w[0].0 + w[1].0));
+                            w[1].0 - w[0].0 < analysis::SCAN_STEP_MPH
+                                && w[0].1 != w[1].1
+                                && analysis::stability_with(m, &v, mid, mid + 1e-6, Method::Bisection)
+                                    .is_ok_and(|s| {
+                                        let before = p
+                                            .crossings
+                                            .iter()
+                                            .filter(|c| fps_to_mph(c.speed_fps) < w[0].0)
+                                            .map(|c| match c.direction {
+                                                analysis::Direction::Unstable => 2,
+                                                analysis::Direction::Stable => -2,
+                                            })
+                                            .sum::<i64>()
+                                            + p.unstable_at_lo as i64;
+                                        s.unstable_at_lo as i64 != before
+                                    })
+                        });
+                    if !extra.is_empty() {
+                        eprintln!("{case}: found besides the reference's {extra:?} (confirmed: {windows_confirmed})");
+                    }
+                    let same = p.unstable_at_lo == f.unstable_at_lo && k == ps.len() && windows_confirmed;
+                    let r = if same {
+                        Ok(())
+                    } else {
+                        Err(format!("{case}: {ps:?} vs {fs:?}"))
+                    };
+                    (case, ps.len(), r, false)
+                }
+                (Err(_), Err(_)) => (case, 0, Ok(()), true),
+                (p, f) => (
+                    case.clone(),
+                    0,
+                    Err(format!(
+                        "{case}: only one method failed: reference {:?}, follow {:?}",
+                        p.err().map(|e| e.to_string()),
+                        f.err().map(|e| e.to_string())
+                    )),
+                    false,
+                ),
+            }
+        })
+        .collect();
+    let bad: Vec<&String> = results.iter().filter_map(|r| r.2.as_ref().err()).collect();
+    let failed = results.iter().filter(|r| r.3).count();
+    let crossings: usize = results.iter().map(|r| r.1).sum();
+    eprintln!(
+        "{} perturbed sets ({per_model} per model), {crossings} crossings compared, {failed} undecidable for both methods, {} disagreements",
+        results.len(),
+        bad.len()
+    );
+    assert!(
+        bad.is_empty(),
+        "{}",
+        bad.iter()
+            .map(|s| s.as_str())
+            .collect::<Vec<_>>()
+            .join("\n")
+    );
+    assert!(
+        failed * 100 <= results.len(),
+        "{failed} of {} sets undecidable",
+        results.len()
+    );
+    assert!(crossings > results.len() / 2, "{crossings} crossings");
+}
+
 fn hopf_agrees_with_bisection(stride: usize, least: usize) {
+    agrees_with_bisection(Method::Hopf, stride, least);
+}
+
+fn agrees_with_bisection(method: Method, stride: usize, least: usize) {
     let (lo, hi) = (mph_to_fps(1.0), mph_to_fps(200.0));
     let mut cases = 0;
     let mut crossings = 0;
@@ -38,7 +199,8 @@ fn hopf_agrees_with_bisection(stride: usize, least: usize) {
             let v = params::resolve(m, Some(&set.name), &[]).expect("set resolves");
             let plain =
                 analysis::stability_with(m, &v, lo, hi, Method::Bisection).expect("bisection");
-            let fast = analysis::stability_with(m, &v, lo, hi, Method::Hopf).expect("hopf");
+            let fast = analysis::stability_with(m, &v, lo, hi, method)
+                .unwrap_or_else(|e| panic!("{}: {e}", method.as_str()));
             let case = format!("{} --params {}", m.name, set.name);
             assert_eq!(plain.unstable_at_lo, fast.unstable_at_lo, "{case}");
             let speeds = |s: &analysis::Stability| {

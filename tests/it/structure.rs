@@ -210,6 +210,11 @@ const RULES: &[(&str, &[&str], &str)] = &[
     ("numeric/track", &["model"], "track knows no model"),
     ("numeric/eigen", &["model"], "eigen knows only matrices"),
     (
+        "numeric/follow",
+        &["model", "numeric/analysis", "numeric/spectrum"],
+        "follow knows only matrices",
+    ),
+    (
         "model",
         &["numeric", "output", "study", "report", "command", "cli"],
         "the models are below everything that analyses them",
