@@ -165,7 +165,7 @@ fn main() {
         "\nOne critical speed over {lo}..{hi} mph (median wall time; the peer's excludes exporting the matrices):\n"
     );
     println!(
-        "| case | critical speed (railstab / peer / strong peer) | railstab hopf | railstab bisection | NumPy peer | strong peer (5 mph + brentq) | peer ÷ hopf | strong peer ÷ hopf | peer ÷ bisection |\n|---|---|---|---|---|---|---|---|---|"
+        "| case | critical speed (railstab follow / hopf / peer / strong peer) | railstab follow | railstab hopf | railstab bisection | NumPy peer | strong peer (5 mph + brentq) | peer ÷ follow | strong peer ÷ follow | peer ÷ hopf | strong peer ÷ hopf |\n|---|---|---|---|---|---|---|---|---|---|---|"
     );
     for (i, (model, set)) in cases.iter().enumerate() {
         let m = model::find(model).expect("model");
@@ -177,35 +177,40 @@ fn main() {
                 .map(fps_to_mph)
         };
         let crit = run(Method::Hopf);
+        let crit_follow = run(Method::Follow);
         let hopf = median(5, Duration::from_secs(2), || {
             black_box(run(Method::Hopf));
+        });
+        let follow = median(5, Duration::from_secs(2), || {
+            black_box(run(Method::Follow));
         });
         let bisect = median(3, Duration::from_secs(2), || {
             black_box(run(Method::Bisection));
         });
         let fmt = |x: Option<f64>| x.map_or("stable".to_string(), |x| format!("{x:.2}"));
-        let (strong_crit, strong_t, rs) = match &strong {
+        let ratio = |p: &Result<Vec<PeerResult>, String>, t: f64| match p {
+            Ok(p) => format!("{:.1}×", p[i].seconds / t),
+            Err(_) => "–".into(),
+        };
+        let about = |p: &Result<Vec<PeerResult>, String>| match p {
             Ok(p) => (
                 fmt(p[i].critical_mph),
                 format!("{:.1} ms", p[i].seconds * 1e3),
-                format!("{:.1}×", p[i].seconds / hopf),
             ),
-            Err(e) => (format!("({e})"), "–".into(), "–".into()),
+            Err(e) => (format!("({e})"), "–".into()),
         };
-        let (peer_crit, peer_t, r1, r2) = match &peer_plain {
-            Ok(p) => (
-                fmt(p[i].critical_mph),
-                format!("{:.1} ms", p[i].seconds * 1e3),
-                format!("{:.1}×", p[i].seconds / hopf),
-                format!("{:.1}×", p[i].seconds / bisect),
-            ),
-            Err(e) => (format!("({e})"), "–".into(), "–".into(), "–".into()),
-        };
+        let ((peer_crit, peer_t), (strong_crit, strong_t)) = (about(&peer_plain), about(&strong));
         println!(
-            "| {model} {set} | {} / {peer_crit} / {strong_crit} mph | {:.1} ms | {:.1} ms | {peer_t} | {strong_t} | {r1} | {rs} | {r2} |",
+            "| {model} {set} | {} / {} / {peer_crit} / {strong_crit} mph | {:.2} ms | {:.2} ms | {:.1} ms | {peer_t} | {strong_t} | {} | {} | {} | {} |",
+            fmt(crit_follow),
             fmt(crit),
+            follow * 1e3,
             hopf * 1e3,
-            bisect * 1e3
+            bisect * 1e3,
+            ratio(&peer_plain, follow),
+            ratio(&strong, follow),
+            ratio(&peer_plain, hopf),
+            ratio(&strong, hopf),
         );
     }
 }
