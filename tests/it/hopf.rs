@@ -45,7 +45,7 @@ fn follow_agrees_with_bisection_on_a_sample() {
 /// sets per model (variants included), `perturbed_sets` below;
 /// `RAILSTAB_PERTURBED_SETS=N` runs N per model instead.
 #[test]
-#[ignore = "slow (36,000 reference searches): .ci/run runs it with the other ignored tests"]
+#[ignore = "slow (36,000 reference searches, hours on 2 cores): .ci/run runs it with the other ignored tests"]
 fn follow_agrees_with_bisection_on_1000_perturbed_sets_per_model() {
     let n = std::env::var("RAILSTAB_PERTURBED_SETS")
         .ok()
