@@ -15,6 +15,7 @@ pub mod numeric;
 pub mod output;
 pub mod report;
 pub mod response;
+pub mod simulate;
 pub mod speed;
 pub mod study;
 

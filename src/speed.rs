@@ -61,9 +61,21 @@ pub fn split_range(text: &str) -> Option<(&str, &str)> {
 
 /// Parses `LO..HI` (a unit after HI applies to both ends, e.g. `1..600mph`) to ft/s.
 pub fn parse_range(text: &str) -> Result<(f64, f64), Error> {
+    let (l, h) = parse_ends(text, "LO..HI", "1..600mph")?;
+    if l >= h {
+        return Err(Error::new(format!(
+            "empty or reversed speed range `{text}` (expected LO < HI)"
+        )));
+    }
+    Ok((l, h))
+}
+
+/// The two ends of `A..B` in ft/s, in the order written (a unit after B applies
+/// to both); `form` and `example` say what was expected when it is malformed.
+fn parse_ends(text: &str, form: &str, example: &str) -> Result<(f64, f64), Error> {
     let Some((lo, hi)) = split_range(text) else {
         return Err(Error::new(format!(
-            "malformed speed range `{text}` (expected LO..HI with two dots, e.g. `1..600mph`)"
+            "malformed speed range `{text}` (expected {form} with two dots, e.g. `{example}`)"
         )));
     };
     // HI first: a bad unit is the user's text there, while LO may carry HI's unit.
@@ -81,11 +93,6 @@ pub fn parse_range(text: &str) -> Result<(f64, f64), Error> {
         };
         Error::new(format!("in speed range `{text}`: {e}{with}"))
     })?;
-    if l >= h {
-        return Err(Error::new(format!(
-            "empty or reversed speed range `{text}` (expected LO < HI)"
-        )));
-    }
     Ok((l, h))
 }
 
@@ -110,6 +117,38 @@ impl std::str::FromStr for Range {
 }
 
 impl std::fmt::Display for Range {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.text)
+    }
+}
+
+/// A speed ramp FROM..TO as the user wrote it (`120..20mph`: either way, the
+/// ends different), its ends in ft/s.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ramp {
+    pub from: f64,
+    pub to: f64,
+    pub text: String,
+}
+
+impl std::str::FromStr for Ramp {
+    type Err = Error;
+    fn from_str(text: &str) -> Result<Ramp, Error> {
+        let (from, to) = parse_ends(text, "FROM..TO", "120..20mph")?;
+        if from == to {
+            return Err(Error::new(format!(
+                "speed ramp `{text}` has equal ends (expected FROM..TO with FROM != TO)"
+            )));
+        }
+        Ok(Ramp {
+            from,
+            to,
+            text: text.to_string(),
+        })
+    }
+}
+
+impl std::fmt::Display for Ramp {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(&self.text)
     }
@@ -158,5 +197,30 @@ mod tests {
         let (l, h) = parse_range("1..5E2").unwrap();
         assert!((l - mph_to_fps(1.0)).abs() < 1e-12 && (h - mph_to_fps(500.0)).abs() < 1e-9);
         assert!(parse_range("1e-2..1E2mph").is_ok() && parse_range(".5..10").is_ok());
+    }
+
+    #[test]
+    fn ramps() {
+        let r: Ramp = "120..20mph".parse().unwrap();
+        assert!(
+            (r.from - mph_to_fps(120.0)).abs() < 1e-9 && (r.to - mph_to_fps(20.0)).abs() < 1e-9
+        );
+        let r: Ramp = "10..30m/s".parse().unwrap();
+        assert!(r.from < r.to);
+        assert!(
+            "20..20"
+                .parse::<Ramp>()
+                .unwrap_err()
+                .0
+                .contains("equal ends")
+        );
+        assert!("120".parse::<Ramp>().unwrap_err().0.contains("FROM..TO"));
+        assert!(
+            "120..0mph"
+                .parse::<Ramp>()
+                .unwrap_err()
+                .0
+                .contains("out of range")
+        );
     }
 }

@@ -10,6 +10,7 @@ pub mod info;
 pub mod merge;
 pub mod montecarlo;
 pub mod response;
+pub mod simulate;
 pub mod stability;
 
 use std::io::Write;
@@ -133,6 +134,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Error> {
             shard: *shard,
             o,
         })?,
+        Command::Simulate { .. } => simulate::run(&cli.command)?,
         Command::Merge { parts, out } => merge::merge(parts, out.as_deref())?,
         Command::Contact(a) => crate::contact::cli::contact(a)?,
         Command::Conicity(a) => crate::contact::cli::conicity(a)?,

@@ -181,6 +181,33 @@ pub fn frequency(text: &str) -> Result<f64, Error> {
         })
 }
 
+/// A positive, finite number of seconds, with or without `s` (`60s`, `0.002`).
+pub fn seconds(text: &str) -> Result<f64, Error> {
+    let t = text.trim();
+    let t = t.strip_suffix('s').unwrap_or(t).trim();
+    t.parse::<f64>()
+        .ok()
+        .filter(|x| x.is_finite() && *x > 0.0)
+        .ok_or_else(|| {
+            Error::new(format!(
+                "malformed seconds `{text}` (expected a positive number of seconds, e.g. 60s)"
+            ))
+        })
+}
+
+/// A relative tolerance in (0, 0.01].
+pub fn tolerance(text: &str) -> Result<f64, Error> {
+    text.trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|x| *x > 0.0 && *x <= 1e-2)
+        .ok_or_else(|| {
+            Error::new(format!(
+                "malformed tolerance `{text}` (expected a relative tolerance above 0 and at most 0.01, e.g. 1e-8)"
+            ))
+        })
+}
+
 /// A mode's place in `eig`'s order: 1 or more.
 pub fn mode_index(text: &str) -> Result<usize, Error> {
     match text.trim().parse::<usize>() {

@@ -351,6 +351,49 @@ pub enum Command {
         #[arg(long, value_name = "FILE")]
         out: Option<PathBuf>,
     },
+    /// Time-domain simulation from an initial disturbance, at a constant speed
+    /// or along a speed ramp: M q̈ + C q̇ + K q + f(q, q̇) = 0 from the generated
+    /// matrices and the model's nonlinear elements (RADAU5 with error control).
+    Simulate {
+        #[command(flatten)]
+        m: ModelArgs,
+        /// Speed (mph by default; fps, m/s, km/h suffixes accepted).
+        #[arg(long, allow_hyphen_values = true, value_parser = speed::parse, required_unless_present = "ramp", conflicts_with = "ramp")]
+        speed: Option<f64>,
+        /// Instead of --speed: a ramp FROM..TO (e.g. 120..20mph), linear in time over --over.
+        #[arg(
+            long,
+            value_name = "FROM..TO",
+            allow_hyphen_values = true,
+            requires = "over"
+        )]
+        ramp: Option<speed::Ramp>,
+        /// The ramp's length, seconds (e.g. 60s); the speed stays at TO after it.
+        #[arg(long, value_name = "SECONDS", allow_hyphen_values = true, value_parser = args::seconds, requires = "ramp")]
+        over: Option<f64>,
+        /// The initial disturbance: COORD=VALUE (a displacement, ft or rad) or
+        /// COORD'=VALUE (a rate, per second); repeatable or comma separated.
+        #[arg(long, value_name = "COORD=VALUE", allow_hyphen_values = true, value_delimiter = ',', value_parser = crate::simulate::Initial::parse)]
+        initial: Vec<crate::simulate::Initial>,
+        /// Seconds simulated.
+        #[arg(long, value_name = "SECONDS", allow_hyphen_values = true, value_parser = args::seconds)]
+        duration: f64,
+        /// Seconds between output samples (2 ms: ten a cycle at 50 Hz).
+        #[arg(long, value_name = "SECONDS", default_value = "0.002", allow_hyphen_values = true, value_parser = args::seconds)]
+        output_step: f64,
+        /// The integrator's relative tolerance.
+        #[arg(long, value_name = "RTOL", default_value = "1e-8", allow_hyphen_values = true, value_parser = args::tolerance)]
+        tolerance: f64,
+        /// Print the history as JSON: {"time_s": [...], "coordinates": {"NAME": [...]}, ...}.
+        #[arg(long)]
+        json: bool,
+        /// Write the history as CSV to FILE.
+        #[arg(long, value_name = "FILE")]
+        csv: Option<PathBuf>,
+        /// Draw the history to FILE (.svg or .png).
+        #[arg(long, value_name = "FILE")]
+        plot: Option<PathBuf>,
+    },
     /// Check a model file: every error and warning as file:line:column, or (when
     /// it derives) its models and the Appendix-style listing.
     Check {
