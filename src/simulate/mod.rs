@@ -442,7 +442,8 @@ pub fn simulate(system: &System, y0: &[f64], options: &Options) -> Result<Histor
         .rtol(options.rtol)
         .atol(atol)
         .max_steps(usize::MAX)
-        .max_rejects(1000);
+        .max_rejects(1000)
+        .h_max(options.output_step);
     let result = IVP::ode(&rhs, 0.0, options.duration, Y(y0.to_vec()))
         .solout(Sampler(&mut grid))
         .method(method)

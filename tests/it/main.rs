@@ -16,6 +16,7 @@ mod montecarlo;
 mod response;
 mod runtime;
 mod sensitivity;
+mod simulate;
 mod structure;
 mod verdicts;
 

@@ -277,6 +277,11 @@ const RULES: &[(&str, &[&str], &str)] = &[
         ],
         "the reconstruction is arithmetic on bodies the case names",
     ),
+    (
+        "simulate",
+        &["report", "study", "command", "cli", "response"],
+        "the simulation knows the models, matrices and forces, no command line and no case",
+    ),
     ("report", &["cli"], "the report does not run commands"),
 ];
 
