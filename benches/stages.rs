@@ -1,7 +1,8 @@
 //! Benchmarks of every stage (`cargo bench --bench stages`): derivation of the
 //! built-in models (what build.rs does), numeric assembly, eigenvalues, one
 //! critical speed per model by both methods, a 100 × 100 stability map of the
-//! 11-DOF model, and the 23-DOF model over 10,000 random parameter sets.
+//! 11-DOF model, the 23-DOF model over 10,000 random parameter sets, and
+//! simulated seconds per wall second of `railstab simulate` (23 and 11 DOF).
 //! Ratios against the NumPy peer and thread scaling: `benches/side_by_side.rs`.
 
 use std::hint::black_box;
@@ -219,4 +220,37 @@ fn sensitivities_23dof(what: &str) -> f64 {
         let r = railstab::numeric::design::critical_rates(m, &v, lo, hi).expect("rates");
         r.rates.iter().filter_map(|x| x.rate).map(|x| x.speed).sum()
     }
+}
+
+/// Simulated seconds per wall second (`railstab simulate`): 10 s of free
+/// motion from the leading wheelset displaced 0.01 ft, at the default output
+/// step and tolerance, below each model's critical speed (23-DOF loaded
+/// hopper 65.1 mph: at 50 mph; 11-DOF RBT 80.0 mph: at 60 mph). One
+/// iteration is 10 simulated seconds.
+#[divan::bench(args = ["vehicle_23dof", "half_car_11dof"], sample_count = 3, sample_size = 1)]
+fn simulate_10s(model: &str) -> usize {
+    let (set, mph) = match model {
+        "vehicle_23dof" => ("hopper_loaded_new", 50.0),
+        _ => ("rbt", 60.0),
+    };
+    let (m, v) = case(model, set);
+    let initial = [
+        railstab::simulate::Initial::parse(&format!("{}=0.01", m.coordinates[0].name))
+            .expect("initial"),
+    ];
+    let options = railstab::simulate::Options {
+        duration: 10.0,
+        output_step: railstab::simulate::Options::OUTPUT_STEP,
+        rtol: railstab::simulate::Options::RTOL,
+        progress: false,
+    };
+    let h = railstab::simulate::run(
+        m,
+        &v.values,
+        railstab::simulate::Speed::Constant(mph_to_fps(mph)),
+        &initial,
+        &options,
+    )
+    .expect("simulates");
+    black_box(h.steps.accepted)
 }

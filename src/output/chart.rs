@@ -178,6 +178,12 @@ fn segments(points: &[(f64, f64)]) -> Vec<Vec<(f64, f64)>> {
     out
 }
 
+/// A tick at `v` on a linear axis spanning `span`: 0 where it is zero but for
+/// the rounding of the tick arithmetic (`-2.78e-17` on an axis of 0.3).
+fn snap(v: f64, span: f64) -> f64 {
+    if v.abs() < 1e-9 * span.abs() { 0.0 } else { v }
+}
+
 fn tick_text(v: f64) -> String {
     if v == 0.0 {
         return "0".into();
@@ -208,7 +214,7 @@ fn draw_err<E: std::fmt::Display>(e: E) -> Error {
 }
 
 macro_rules! draw_chart {
-    ($area:expr, $c:expr, $xr:expr, $yr:expr) => {{
+    ($area:expr, $c:expr, $xr:expr, $yr:expr, $xs:expr, $ys:expr) => {{
         let c: &Chart = $c;
         let mut chart = ChartBuilder::on($area)
             .caption(&c.title, (FONT, 17))
@@ -223,8 +229,8 @@ macro_rules! draw_chart {
             .y_desc(c.y.label.as_str())
             .label_style((FONT, 13))
             .axis_desc_style((FONT, 14))
-            .x_label_formatter(&|v| tick_text(*v))
-            .y_label_formatter(&|v| tick_text(*v))
+            .x_label_formatter(&|v| tick_text(snap(*v, $xs)))
+            .y_label_formatter(&|v| tick_text(snap(*v, $ys)))
             .light_line_style(RGBColor(235, 235, 235))
             .bold_line_style(RGBColor(210, 210, 210))
             .draw()
@@ -389,10 +395,17 @@ where
     clipped.labels.retain(|l| inside(&l.at));
     let c = &clipped;
     match (c.x.log, c.y.log) {
-        (false, false) => draw_chart!(area, c, x0..x1, y0..y1),
-        (true, false) => draw_chart!(area, c, (x0..x1).log_scale(), y0..y1),
-        (false, true) => draw_chart!(area, c, x0..x1, (y0..y1).log_scale()),
-        (true, true) => draw_chart!(area, c, (x0..x1).log_scale(), (y0..y1).log_scale()),
+        (false, false) => draw_chart!(area, c, x0..x1, y0..y1, x1 - x0, y1 - y0),
+        (true, false) => draw_chart!(area, c, (x0..x1).log_scale(), y0..y1, 0.0, y1 - y0),
+        (false, true) => draw_chart!(area, c, x0..x1, (y0..y1).log_scale(), x1 - x0, 0.0),
+        (true, true) => draw_chart!(
+            area,
+            c,
+            (x0..x1).log_scale(),
+            (y0..y1).log_scale(),
+            0.0,
+            0.0
+        ),
     }
 }
 
@@ -517,6 +530,8 @@ mod tests {
         assert_eq!(tick_text(2.5e-4), "2.5e-4");
         assert_eq!(tick_text(0.25), "0.25");
         assert_eq!(tick_text(100.0), "100");
+        assert_eq!(tick_text(snap(-2.78e-17, 0.3)), "0");
+        assert_eq!(tick_text(snap(1e-6, 3e-5)), "1e-6");
     }
 
     #[test]

@@ -1,8 +1,8 @@
 //! A simulated history as people and scripts read it: the JSON scripts rely
 //! on, the CSV table, the text summary and the figure (coordinates against
-//! time, and the phase plane of the first lateral coordinate against the first
-//! angle after it: the leading wheelset's lateral and yaw in the models whose
-//! coordinates begin with a wheelset's).
+//! time, and over the run's second half the phase plane of the first lateral
+//! coordinate against the first angle after it: the leading wheelset's lateral
+//! and yaw in the models whose coordinates begin with a wheelset's).
 
 use serde_json::{Map, Value, json};
 
@@ -103,11 +103,11 @@ pub fn summary(model: &Model, set: &str, h: &History, what: &str) -> String {
 }
 
 /// At most this many points of a series are drawn (every k-th sample).
-const DRAWN: usize = 4000;
+const DRAWN: usize = 2000;
 
 /// The coordinates against time (lateral ones in ft and angles in rad, each
-/// panel its largest eight) and the phase plane of the first lateral
-/// coordinate against the first angle after it.
+/// panel its largest eight) and, over the second half of the run, the phase
+/// plane of the first lateral coordinate against the first angle after it.
 pub fn figure(model: &Model, h: &History, title: &str) -> Figure {
     let every = h.time.len().div_ceil(DRAWN).max(1);
     let series_of = |i: usize, k: usize| Series {
@@ -148,13 +148,20 @@ pub fn figure(model: &Model, h: &History, title: &str) -> Figure {
         lateral.and_then(|l| (l + 1..model.n()).find(|&i| model.coordinates[i].unit == "rad"));
     if let (Some(x), Some(y)) = (lateral, angle) {
         let (xn, yn) = (&model.coordinates[x].name, &model.coordinates[y].name);
+        // The second half: the motion the run settles into, not its start.
+        let half = h.q.len() / 2;
+        let every = (h.q.len() - half).div_ceil(DRAWN).max(1);
         charts.push(Chart {
-            title: format!("phase plane: {yn} against {xn}"),
+            title: format!("phase plane over the second half of the run: {yn} against {xn}"),
             x: Axis::new(format!("{xn} (ft)")),
             y: Axis::new(format!("{yn} (rad)")),
             series: vec![Series {
                 name: None,
-                points: h.q.iter().step_by(every).map(|q| (q[x], q[y])).collect(),
+                points: h.q[half..]
+                    .iter()
+                    .step_by(every)
+                    .map(|q| (q[x], q[y]))
+                    .collect(),
                 mark: Mark::Line,
                 color: 0,
             }],
