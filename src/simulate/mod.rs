@@ -40,11 +40,21 @@
 //! The Jacobian is exact for a linear model ([[0, I], −M⁻¹[K | C]] at the
 //! speed of the moment), by forward differences with nonlinear forces.
 //!
+//! Two defects of `differential-equations` 0.7's RADAU5 are worked around
+//! here: it starts its first Newton iteration from `State::zeros()`, empty
+//! for a dynamically sized state ([`Y`] has the run's length), and it may keep
+//! the Newton matrices of a longer step when it rejects one (Hairer's code
+//! factors them anew), so that a cascade of rejections on stale matrices ends
+//! in a step-size underflow (a falling ramp through the stiff start did, at
+//! 0.016 s): a rejected step is retried by a new method at the same state.
+//!
 //! # Output
 //!
 //! Samples at exactly k · `output_step` (k = 0, 1, …, up to the duration),
-//! from the step's collocation polynomial (order 3 between steps; the steps'
-//! ends are exact to the tolerance), never from a step landing on them.
+//! from the accepted steps' collocation polynomials. Steps are at most the
+//! output step: the collocation polynomial is of order 3 between the steps'
+//! ends, and at the 70 ms steps the tolerance alone allows on the 11-DOF car
+//! its samples were 10⁻³ off; at 2 ms they are as good as the steps.
 //! Tolerances: `rtol` relative, and `atol` = `rtol` × 10⁻³ × the largest
 //! initial displacement or rate (so a linear run scaled by any factor gives
 //! the same history scaled: the results do not depend on the disturbance's
@@ -55,9 +65,7 @@ pub mod view;
 
 use std::io::IsTerminal as _;
 
-use differential_equations::prelude::{
-    ControlFlag, IVP, ImplicitRungeKutta, Interpolation, Matrix, ODE, Solout, Solution,
-};
+use differential_equations::prelude::{ImplicitRungeKutta, Interpolation, Matrix, ODE};
 use differential_equations::traits::State;
 
 use crate::Error;
@@ -349,35 +357,33 @@ impl ODE<f64, Y> for Rhs<'_> {
 }
 
 /// Samples the solution at k · `step`, k = `next`, … up to `last`, from each
-/// step's dense output, and moves the progress bar.
+/// accepted step's dense output, and moves the progress bar.
 struct Grid {
     step: f64,
     next: usize,
     last: usize,
     bar: indicatif::ProgressBar,
-    failed: Option<String>,
+    samples: Vec<(f64, Y)>,
 }
 
-/// The integrator takes its output strategy by value: this one lends it the grid.
-struct Sampler<'a>(&'a mut Grid);
-
-impl Solout<f64, Y> for Sampler<'_> {
-    fn solout<I>(
+impl Grid {
+    /// The samples in (`t_prev`, `t_curr`] (at t = 0: t = 0 itself); Err at
+    /// the first sample that is not finite (its time).
+    fn take<I>(
         &mut self,
         t_curr: f64,
         t_prev: f64,
         y_curr: &Y,
         y_prev: &Y,
         interpolator: &mut I,
-        solution: &mut Solution<f64, Y>,
-    ) -> ControlFlag<f64, Y>
+    ) -> Result<(), (f64, String)>
     where
         I: Interpolation<f64, Y> + ?Sized,
     {
         // The last sample may lie a rounding past the end of the run.
-        let slack = 1e-9 * self.0.step;
-        while self.0.next <= self.0.last {
-            let t = self.0.next as f64 * self.0.step;
+        let slack = 1e-9 * self.step;
+        while self.next <= self.last {
+            let t = self.next as f64 * self.step;
             if t > t_curr + slack {
                 break;
             }
@@ -386,19 +392,21 @@ impl Solout<f64, Y> for Sampler<'_> {
             } else if t <= t_prev {
                 y_prev.clone()
             } else {
-                match interpolator.interpolate(t) {
-                    Ok(y) => y,
-                    Err(e) => {
-                        self.0.failed = Some(format!("{e:?}"));
-                        return ControlFlag::Terminate;
-                    }
-                }
+                interpolator
+                    .interpolate(t)
+                    .map_err(|e| (t, format!("its dense output failed: {e:?}")))?
             };
-            solution.push(t, y);
-            self.0.next += 1;
+            if !y.0.iter().all(|x| x.is_finite()) {
+                return Err((
+                    t,
+                    "the state is no longer finite (a force law gave a non-finite value, or the motion is unbounded)".into(),
+                ));
+            }
+            self.samples.push((t, y));
+            self.next += 1;
         }
-        self.0.bar.set_position(self.0.next as u64);
-        ControlFlag::Continue
+        self.bar.set_position(self.next as u64);
+        Ok(())
     }
 }
 
@@ -406,6 +414,10 @@ impl Solout<f64, Y> for Sampler<'_> {
 /// duration: the history sampled at k · output step. An integrator failure
 /// is an error naming the time and speed where it happened.
 pub fn simulate(system: &System, y0: &[f64], options: &Options) -> Result<History, Error> {
+    use differential_equations::error::Error as E;
+    use differential_equations::ode::OrdinaryNumericalMethod as _;
+    use differential_equations::status::Status;
+
     check(options)?;
     let n = system.n();
     if y0.len() != 2 * n {
@@ -414,7 +426,8 @@ pub fn simulate(system: &System, y0: &[f64], options: &Options) -> Result<Histor
             y0.len()
         )));
     }
-    let last = (options.duration / options.output_step * (1.0 + 1e-12)).floor() as usize;
+    let tf = options.duration;
+    let last = (tf / options.output_step * (1.0 + 1e-12)).floor() as usize;
     let scale = y0.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     let atol = options.rtol * 1e-3 * if scale > 0.0 { scale } else { 1.0 };
     let bar = if options.progress && std::io::stderr().is_terminal() && last >= 5000 {
@@ -433,78 +446,95 @@ pub fn simulate(system: &System, y0: &[f64], options: &Options) -> Result<Histor
         next: 0,
         last,
         bar,
-        failed: None,
+        samples: Vec::with_capacity(last + 1),
     };
     let rhs = Rhs { system };
-    // Before the method is made: it makes states too.
-    let previous = DIM.with(|d| d.replace(2 * n));
-    let method = ImplicitRungeKutta::radau5()
-        .rtol(options.rtol)
-        .atol(atol)
-        .max_steps(usize::MAX)
-        .max_rejects(1000)
-        .h_max(options.output_step);
-    let result = IVP::ode(&rhs, 0.0, options.duration, Y(y0.to_vec()))
-        .solout(Sampler(&mut grid))
-        .method(method)
-        .solve();
-    DIM.with(|d| d.set(previous));
-    grid.bar.finish_and_clear();
     let failure = |t: f64, why: &str| {
         Error::new(format!(
             "the integration failed at t = {t:.6} s ({:.2} mph): {why}",
             fps_to_mph(system.speed().at(t))
         ))
     };
-    let solution = result.map_err(|e| {
-        use differential_equations::error::Error as E;
-        match e {
-            E::StepSize { t, .. } => failure(
-                t,
-                "the step size underflowed (a force law too steep, or the motion unbounded)",
-            ),
-            E::MaxSteps { t, .. } => failure(t, "too many steps"),
-            E::Stiffness { t, .. } => failure(t, "stiffness detected"),
-            E::LinearAlgebra { t, msg, .. } => failure(t, &msg),
-            other => Error::new(format!("the integration failed: {other:?}")),
+    let from_crate = |e: E<f64, Y>| match e {
+        E::StepSize { t, .. } => failure(
+            t,
+            "the step size underflowed (a force law too steep, or the motion unbounded)",
+        ),
+        E::MaxSteps { t, .. } => failure(t, "too many steps"),
+        E::Stiffness { t, .. } => failure(t, "stiffness detected"),
+        E::LinearAlgebra { t, msg, .. } => failure(t, &msg),
+        other => Error::new(format!("the integration failed: {other:?}")),
+    };
+    // Before the method is made: it makes states too.
+    let previous = DIM.with(|d| d.replace(2 * n));
+    let make = || {
+        ImplicitRungeKutta::radau5()
+            .rtol(options.rtol)
+            .atol(atol)
+            .max_steps(usize::MAX)
+            .max_rejects(1000)
+            .h_max(options.output_step)
+    };
+    let mut solver = make();
+    let mut steps = Steps::default();
+    let result = (|| -> Result<(), Error> {
+        let mut count = |e: differential_equations::stats::Evals| {
+            steps.evaluations += e.function;
+            steps.jacobians += e.jacobian;
+        };
+        count(
+            solver
+                .init(&rhs, 0.0, tf, &Y(y0.to_vec()))
+                .map_err(from_crate)?,
+        );
+        let (t, y) = (solver.t(), solver.y().clone());
+        grid.take(t, t, &y, &y, &mut solver)
+            .map_err(|(t, w)| failure(t, &w))?;
+        while tf - solver.t() > 10.0 * f64::EPSILON * tf.max(1.0) {
+            if solver.t() + solver.h() > tf {
+                solver.set_h(tf - solver.t());
+            }
+            count(solver.step(&rhs).map_err(from_crate)?);
+            if let Status::RejectedStep = solver.status() {
+                steps.rejected += 1;
+                // differential-equations 0.7 may keep the Newton matrices of a
+                // longer step on a rejection (Hairer's RADAU5 factors them anew
+                // for the shorter one), and a cascade of rejections on stale
+                // matrices ends in a step-size underflow: a new method at the
+                // same state, whose first step factors them (its `init` alone
+                // clears the matrices without asking for them again).
+                let (t, y, h) = (solver.t(), solver.y().clone(), solver.h());
+                solver = make();
+                count(solver.init(&rhs, t, tf, &y).map_err(from_crate)?);
+                solver.set_h(h);
+                continue;
+            }
+            steps.accepted += 1;
+            let (t, tp) = (solver.t(), solver.t_prev());
+            let (y, yp) = (solver.y().clone(), solver.y_prev().clone());
+            grid.take(t, tp, &y, &yp, &mut solver)
+                .map_err(|(t, w)| failure(t, &w))?;
         }
-    })?;
-    if let Some(why) = grid.failed {
-        return Err(Error::new(format!(
-            "the integration's dense output failed: {why}"
-        )));
-    }
-    if solution.t.len() != last + 1 {
+        Ok(())
+    })();
+    DIM.with(|d| d.set(previous));
+    grid.bar.finish_and_clear();
+    result?;
+    if grid.samples.len() != last + 1 {
         return Err(failure(
-            solution.t.last().copied().unwrap_or(0.0),
+            grid.samples.last().map_or(0.0, |s| s.0),
             "it stopped before the end of the run",
         ));
     }
-    if let Some((t, _)) = solution
-        .t
+    let time: Vec<f64> = grid.samples.iter().map(|s| s.0).collect();
+    let speed = time.iter().map(|&t| system.speed().at(t)).collect();
+    let (q, qdot) = grid
+        .samples
         .iter()
-        .zip(&solution.y)
-        .find(|(_, y)| !y.0.iter().all(|x| x.is_finite()))
-    {
-        return Err(failure(
-            *t,
-            "the state is no longer finite (the motion is unbounded)",
-        ));
-    }
-    let steps = Steps {
-        accepted: solution.steps.accepted,
-        rejected: solution.steps.rejected,
-        evaluations: solution.evals.function,
-        jacobians: solution.evals.jacobian,
-    };
-    let speed = solution.t.iter().map(|&t| system.speed().at(t)).collect();
-    let (q, qdot) = solution
-        .y
-        .iter()
-        .map(|y| (y.0[..n].to_vec(), y.0[n..].to_vec()))
+        .map(|(_, y)| (y.0[..n].to_vec(), y.0[n..].to_vec()))
         .unzip();
     Ok(History {
-        time: solution.t,
+        time,
         speed,
         q,
         qdot,

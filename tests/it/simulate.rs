@@ -369,3 +369,49 @@ fn a_ramp_reports_its_speed_and_files_are_written() {
     assert!((last[1] - 60.0).abs() < 1e-9);
     assert!(std::fs::read_to_string(&svg).expect("svg").contains("<svg"));
 }
+
+/// A force law that breaks down past |x| = 0.05.
+struct Breaks;
+
+impl Forces for Breaks {
+    fn add(&self, _speed: f64, q: &[f64], _qdot: &[f64], out: &mut [f64]) {
+        if q[0].abs() > 0.05 {
+            out[0] = f64::NAN;
+        }
+    }
+    fn is_empty(&self) -> bool {
+        false
+    }
+}
+
+#[test]
+fn an_integrator_failure_is_an_error_naming_time_and_speed() {
+    let parts = [(('M', 0), vec![2.0]), (('K', 0), vec![50.0])]
+        .into_iter()
+        .collect();
+    let split = Split::from_parts(1, &parts);
+    let system = System::new(&split, &Breaks, Speed::Constant(mph_to_fps(30.0))).expect("system");
+    let e = simulate::simulate(&system, &[0.1, 0.0], &options(1.0, 1e-8)).unwrap_err();
+    eprintln!("{e}");
+    assert!(
+        e.0.starts_with("the integration failed at t = ") && e.0.contains("(30.00 mph)"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_falling_ramp_through_the_stiff_start_completes() {
+    // differential-equations 0.7's RADAU5 kept stale Newton matrices on
+    // rejections: this run ended in a step-size underflow at 0.016 s.
+    let m = model::find("half_car_11dof").expect("model");
+    let v = params::resolve(m, Some("rbt"), &[]).expect("set");
+    let ramp = Speed::Ramp {
+        from: mph_to_fps(120.0),
+        to: mph_to_fps(20.0),
+        over: 6.0,
+    };
+    let initial = [Initial::parse("x_w1=0.01").expect("initial")];
+    let h = simulate::run(m, &v.values, ramp, &initial, &options(1.0, 1e-8)).expect("run");
+    assert_eq!(h.time.len(), 501);
+    assert!((railstab::speed::fps_to_mph(h.speed[500]) - (120.0 - 100.0 / 6.0)).abs() < 1e-9);
+}
