@@ -26,27 +26,31 @@
 //!   explicit method runs at its stability limit there (steps of about 1.6 ms
 //!   for DOP853 where accuracy alone allows 10 ms), and regularised friction
 //!   and clearance laws, steep by construction, make it worse. An L-stable
-//!   implicit method takes the steps that accuracy asks for.
+//!   implicit method takes the steps that accuracy asks for. (The steps are
+//!   capped at the output step, below: on the linear models that cap, not
+//!   stability, binds; the steep force laws are where it matters.)
 //! - **No second nalgebra.** `ode_solvers` (0.6.2, the newest; DOPRI5 and
 //!   DOP853 after Hairer's codes) was evaluated first: it needs nalgebra 0.34
-//!   and simba 0.9 beside the project's nalgebra 0.35 and simba 0.10, which
-//!   cost more cold-build time than the rest of the simulation (README,
-//!   "Simulation", gives the measured figures).
+//!   and simba 0.9 beside the project's nalgebra 0.35 and simba 0.10: 45 s of
+//!   new compile units in a release build, against 12.5 s for
+//!   `differential-equations` (README, "Simulation", says how measured).
 //! - **Not the explicit methods of `differential-equations`:** its
 //!   Dormand–Prince codes stop with a "stiffness detected" error after 15
-//!   detections (every 100 steps, never reset while steps stay at the
-//!   stability limit), which these models reach in a few thousand steps.
+//!   detections (tested every 100 steps, the count reset only when a test
+//!   finds no derivative change at all): a run at the stability limit ends
+//!   there (read in its source, not run here).
 //!
 //! The Jacobian is exact for a linear model ([[0, I], −M⁻¹[K | C]] at the
 //! speed of the moment), by forward differences with nonlinear forces.
 //!
 //! Two defects of `differential-equations` 0.7's RADAU5 are worked around
 //! here: it starts its first Newton iteration from `State::zeros()`, empty
-//! for a dynamically sized state ([`Y`] has the run's length), and it may keep
-//! the Newton matrices of a longer step when it rejects one (Hairer's code
-//! factors them anew), so that a cascade of rejections on stale matrices ends
-//! in a step-size underflow (a falling ramp through the stiff start did, at
-//! 0.016 s): a rejected step is retried by a new method at the same state.
+//! for a dynamically sized state (the state type `Y` here has the run's
+//! length), and it may keep the Newton matrices of a longer step when it
+//! rejects one (Hairer's code factors them anew), so that a cascade of
+//! rejections on stale matrices ends in a step-size underflow (a falling ramp
+//! through the stiff start did, at 0.016 s): a rejected step is retried by a
+//! new method at the same state.
 //!
 //! # Output
 //!
