@@ -17,6 +17,7 @@ mod nonlinear;
 mod response;
 mod runtime;
 mod sensitivity;
+mod simulate;
 mod structure;
 mod verdicts;
 
