@@ -227,12 +227,28 @@ fn sensitivities_23dof(what: &str) -> f64 {
 /// step and tolerance, below each model's critical speed (23-DOF loaded
 /// hopper 65.1 mph: at 50 mph; 11-DOF RBT 80.0 mph: at 60 mph). One
 /// iteration is 10 simulated seconds.
-#[divan::bench(args = ["vehicle_23dof", "half_car_11dof"], sample_count = 3, sample_size = 1)]
+/// The nonlinear variants (friction wedges, flange contact, saturating creep)
+/// the same way, the half car also at 100 mph, where it hunts in a limit cycle.
+#[divan::bench(
+    args = [
+        "vehicle_23dof",
+        "half_car_11dof",
+        "vehicle_23dof/nonlinear",
+        "half_car_11dof/nonlinear",
+        "half_car_11dof/nonlinear@100",
+    ],
+    sample_count = 3,
+    sample_size = 1
+)]
 fn simulate_10s(model: &str) -> usize {
-    let (set, mph) = match model {
-        "vehicle_23dof" => ("hopper_loaded_new", 50.0),
+    let (model, at) = model.split_once('@').unwrap_or((model, ""));
+    let (set, mut mph) = match model {
+        "vehicle_23dof" | "vehicle_23dof/nonlinear" => ("hopper_loaded_new", 50.0),
         _ => ("rbt", 60.0),
     };
+    if let Ok(v) = at.parse::<f64>() {
+        mph = v;
+    }
     let (m, v) = case(model, set);
     let initial = [
         railstab::simulate::Initial::parse(&format!("{}=0.01", m.coordinates[0].name))
@@ -243,6 +259,8 @@ fn simulate_10s(model: &str) -> usize {
         output_step: railstab::simulate::Options::OUTPUT_STEP,
         rtol: railstab::simulate::Options::RTOL,
         progress: false,
+        geometry: None,
+        regularisation: railstab::nonlinear::FRICTION_REGULARISATION,
     };
     let h = railstab::simulate::run(
         m,

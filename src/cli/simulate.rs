@@ -25,6 +25,7 @@ pub fn run(command: &Command) -> Result<String, Error> {
         json,
         csv,
         plot,
+        profiles,
     } = command
     else {
         unreachable!("called for `simulate`")
@@ -49,6 +50,12 @@ pub fn run(command: &Command) -> Result<String, Error> {
         output_step: *output_step,
         rtol: *tolerance,
         progress: true,
+        geometry: match profiles.as_slice() {
+            [] => None,
+            [wheel, rail] => Some(railstab_contact_table(wheel, rail)?),
+            _ => unreachable!("clap takes two"),
+        },
+        regularisation: crate::nonlinear::FRICTION_REGULARISATION,
     };
     let h = simulate::run(model, &values.values, speed, initial, &options)?;
     let set = describe_values(&values);
@@ -125,4 +132,25 @@ fn check_outputs(csv: Option<&Path>, plot: Option<&Path>) -> Result<(), Error> {
         }
     }
     Ok(())
+}
+
+/// The contact geometry table of a wheel and rail profile pair
+/// (`railstab contact`'s profiles, its default track: gauge, cant,
+/// back-to-back, r0), over ±15 mm every 0.05 mm.
+fn railstab_contact_table(
+    wheel: &str,
+    rail: &str,
+) -> Result<crate::nonlinear::ContactTable, Error> {
+    use crate::contact::{geometry, profile};
+    let setup = geometry::Setup {
+        wheel: profile::load(wheel, profile::Body::Wheel)?,
+        rail: profile::load(rail, profile::Body::Rail)?,
+        gauge_mm: geometry::DEFAULT_GAUGE_MM,
+        cant: geometry::DEFAULT_CANT,
+        back_to_back_mm: geometry::DEFAULT_BACK_TO_BACK_MM,
+        r0_mm: geometry::DEFAULT_R0_MM,
+    };
+    let g = geometry::Geometry::new(setup)?;
+    crate::contact::table(&g, 15.0, 0.05, format!("{wheel} wheels on {rail} rails"))
+        .map_err(|e| e.at(format!("--profiles {wheel} {rail}")))
 }

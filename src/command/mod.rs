@@ -393,6 +393,11 @@ pub enum Command {
         /// Draw the history to FILE (.svg or .png).
         #[arg(long, value_name = "FILE")]
         plot: Option<PathBuf>,
+        /// The saturating contacts' geometry from wheel and rail profiles (as
+        /// `railstab contact` takes them, on its default track) instead of the
+        /// set's λ1 and Δ1: e.g. `--profiles s1002 60e1` (a `nonlinear` variant).
+        #[arg(long, num_args = 2, value_names = ["WHEEL", "RAIL"])]
+        profiles: Vec<String>,
     },
     /// Check a model file: every error and warning as file:line:column, or (when
     /// it derives) its models and the Appendix-style listing.

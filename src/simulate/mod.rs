@@ -79,13 +79,30 @@ use crate::speed::fps_to_mph;
 
 pub use system::System;
 
-/// The nonlinear elements' forces of `model` with parameter values `values`.
-///
-/// **The place where a model's own nonlinear elements come in**: until the
-/// generator emits them, every model is linear here (f = 0).
-pub fn forces_of(model: &Model, values: &[f64]) -> Box<dyn Forces> {
-    let _ = (model, values);
-    Box::new(NoForces)
+/// The nonlinear elements' forces of `model` at `values` (its laws less their
+/// linear stand-ins, which `Model::split` holds: see `crate::nonlinear`), with
+/// the contact geometry `geometry` in every saturating contact when given;
+/// `NoForces` for a linear model. A law that cannot act at these values
+/// (a friction's amplitude zero, a negative clearance) is an error naming it.
+pub fn forces_of(
+    model: &Model,
+    values: &[f64],
+    geometry: Option<crate::nonlinear::ContactTable>,
+    regularisation: f64,
+) -> Result<Box<dyn Forces>, Error> {
+    if model.nonlinear.is_empty() {
+        if geometry.is_some() {
+            return Err(Error::new(format!(
+                "model {} has no saturating contact for a contact geometry to act in (its variant `nonlinear`, where there is one, has)",
+                model.name
+            )));
+        }
+        return Ok(Box::new(NoForces));
+    }
+    let mut elements = model.nonlinear_elements(values)?;
+    elements.geometry = geometry;
+    elements.regularisation = regularisation;
+    Ok(Box::new(elements))
 }
 
 /// The speed during a run (ft/s).
@@ -122,7 +139,7 @@ impl Speed {
 }
 
 /// How long, how finely, how accurately.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Options {
     /// Seconds simulated (from t = 0).
     pub duration: f64,
@@ -132,6 +149,11 @@ pub struct Options {
     pub rtol: f64,
     /// A progress bar on stderr when it is a terminal.
     pub progress: bool,
+    /// The wheel and rail profiles' contact geometry for the saturating
+    /// contacts (none: their linear geometry, λ1 and Δ1).
+    pub geometry: Option<crate::nonlinear::ContactTable>,
+    /// The friction laws' regularisation ε (`crate::nonlinear::FRICTION_REGULARISATION`).
+    pub regularisation: f64,
 }
 
 impl Options {
@@ -565,7 +587,12 @@ pub fn run(
         }
     }
     let y0 = initial_state(model, initial)?;
-    let forces = forces_of(model, values);
+    let forces = forces_of(
+        model,
+        values,
+        options.geometry.clone(),
+        options.regularisation,
+    )?;
     let split = model.split(values);
     let system = System::new(&split, forces.as_ref(), speed)?;
     simulate(&system, &y0, options)

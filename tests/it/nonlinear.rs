@@ -223,3 +223,55 @@ fn profile_tables_reduce_to_the_linear_geometry() {
         "S1002/60E1 at 6 mm: {far:e} against {d1:e} at 0.5 mm"
     );
 }
+
+/// The RBT half car with friction wedges, flange contact and saturating creep
+/// (`half_car_11dof/nonlinear`, set rbt; its linear critical speed 79.95 mph):
+/// from the front wheelset displaced by 0.02 ft, the motion dies out at
+/// 60 mph and settles into a limit cycle at 100 mph, the truck hunting with
+/// its wheelsets against the flanges (lateral amplitude above the flangeway
+/// clearance g_FL = 9.1 mm). Halving the friction's regularisation moves the
+/// cycle's amplitude by less than 1 % (measured: see README).
+#[test]
+fn rbt_half_car_dies_out_below_and_hunts_above_its_critical_speed() {
+    use railstab::simulate::{self, Initial, Options, Speed};
+    let nl = model::find("half_car_11dof/nonlinear").expect("variant");
+    let v = params::resolve(nl, Some("rbt"), &[]).expect("set");
+    let gap = v.values[nl.parameter_index("g_fl").expect("g_fl")];
+    let x_t = nl
+        .coordinates
+        .iter()
+        .position(|c| c.name == "x_t")
+        .expect("x_t");
+    let amplitude = |mph: f64, regularisation: f64| {
+        let options = Options {
+            duration: 12.0,
+            output_step: Options::OUTPUT_STEP,
+            rtol: Options::RTOL,
+            progress: false,
+            geometry: None,
+            regularisation,
+        };
+        let initial = [Initial::parse("x_w1=0.02").expect("initial")];
+        let h = simulate::run(
+            nl,
+            &v.values,
+            Speed::Constant(railstab::speed::mph_to_fps(mph)),
+            &initial,
+            &options,
+        )
+        .expect("run");
+        // The largest |x_t| over the last 2 s.
+        let from = h.q.len() - 1000;
+        h.q[from..].iter().map(|q| q[x_t].abs()).fold(0.0, f64::max)
+    };
+    let eps = railstab::nonlinear::FRICTION_REGULARISATION;
+    let below = amplitude(60.0, eps);
+    let above = amplitude(100.0, eps);
+    assert!(below < 0.5 * gap, "60 mph: |x_t| {below} ft at the end");
+    assert!(above > gap, "100 mph: |x_t| {above} ft, clearance {gap} ft");
+    let halved = amplitude(100.0, eps / 2.0);
+    assert!(
+        (halved - above).abs() < 0.01 * above,
+        "regularisation halved: {halved} against {above}"
+    );
+}

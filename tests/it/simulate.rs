@@ -18,6 +18,8 @@ fn options(duration: f64, rtol: f64) -> Options {
         output_step: Options::OUTPUT_STEP,
         rtol,
         progress: false,
+        geometry: None,
+        regularisation: railstab::nonlinear::FRICTION_REGULARISATION,
     }
 }
 
