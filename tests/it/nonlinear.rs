@@ -275,3 +275,98 @@ fn rbt_half_car_dies_out_below_and_hunts_above_its_critical_speed() {
         "regularisation halved: {halved} against {above}"
     );
 }
+
+/// Below its linear critical speed the RBT half car's wedges stick and the
+/// truck and car body oscillate together at about 0.7 Hz (the rigid
+/// vehicle's kinematic frequency): at 30 mph a cycle of 0.0031 ft that the
+/// friction's regularisation, halved, moves by less than 2 %, so it is the
+/// stick-slip of the Coulomb law, not the regularisation's viscous core.
+#[test]
+#[ignore = "slow (two 30 s runs): .ci/run runs it"]
+fn rbt_half_car_stick_slip_cycle_below_the_critical_speed() {
+    use railstab::simulate::{self, Initial, Options, Speed};
+    let nl = model::find("half_car_11dof/nonlinear").expect("variant");
+    let v = params::resolve(nl, Some("rbt"), &[]).expect("set");
+    let x_t = nl
+        .coordinates
+        .iter()
+        .position(|c| c.name == "x_t")
+        .expect("x_t");
+    let amplitude = |regularisation: f64| {
+        let options = Options {
+            duration: 30.0,
+            output_step: Options::OUTPUT_STEP,
+            rtol: Options::RTOL,
+            progress: false,
+            geometry: None,
+            regularisation,
+        };
+        let initial = [Initial::parse("x_w1=0.02").expect("initial")];
+        let h = simulate::run(
+            nl,
+            &v.values,
+            Speed::Constant(railstab::speed::mph_to_fps(30.0)),
+            &initial,
+            &options,
+        )
+        .expect("run");
+        let from = h.q.len() - 1500;
+        h.q[from..].iter().map(|q| q[x_t].abs()).fold(0.0, f64::max)
+    };
+    let eps = railstab::nonlinear::FRICTION_REGULARISATION;
+    let (a, b) = (amplitude(eps), amplitude(eps / 2.0));
+    eprintln!("30 mph: |x_t| {a:e} ft at ε, {b:e} ft at ε/2");
+    assert!(a > 0.002 && a < 0.005, "30 mph cycle {a} ft");
+    assert!(
+        (a - b).abs() < 0.02 * a,
+        "regularisation halved: {b} against {a}"
+    );
+}
+
+/// Every built-in nonlinear variant simulates, at 0.8 and 1.2 times its
+/// linear critical speed (of its first set), for 2 s from its leading
+/// wheelset displaced 0.01 ft, with every sample finite and the motion
+/// bounded by ten times the disturbance (the flanges stop it).
+#[test]
+fn every_nonlinear_variant_simulates_below_and_above_its_critical_speed() {
+    use railstab::numeric::analysis;
+    use railstab::simulate::{self, Initial, Options, Speed};
+    for name in NONLINEAR {
+        let nl = model::find(&format!("{name}/nonlinear")).expect("variant");
+        let v = params::resolve(nl, None, &[]).expect("set");
+        let vc = analysis::stability(nl, &v, 1.0, 900.0)
+            .expect("stability")
+            .critical()
+            .expect("a critical speed")
+            .speed_fps;
+        for factor in [0.8, 1.2] {
+            let options = Options {
+                duration: 2.0,
+                output_step: Options::OUTPUT_STEP,
+                rtol: Options::RTOL,
+                progress: false,
+                geometry: None,
+                regularisation: railstab::nonlinear::FRICTION_REGULARISATION,
+            };
+            let first = &nl.coordinates[0].name;
+            let initial = [Initial::parse(&format!("{first}=0.01")).expect("initial")];
+            let h = simulate::run(
+                nl,
+                &v.values,
+                Speed::Constant(factor * vc),
+                &initial,
+                &options,
+            )
+            .unwrap_or_else(|e| panic!("{name}/nonlinear at {factor} V_c: {e}"));
+            let largest =
+                h.q.iter()
+                    .flat_map(|q| q.iter())
+                    .map(|x| x.abs())
+                    .fold(0.0, f64::max);
+            assert!(
+                largest.is_finite() && largest < 0.1,
+                "{name}/nonlinear at {factor} V_c: largest |q| {largest}"
+            );
+        }
+    }
+}
