@@ -8,6 +8,7 @@
 pub mod cli;
 pub mod command;
 pub mod contact;
+pub mod cycles;
 pub mod matrices;
 pub mod model;
 pub mod nonlinear;

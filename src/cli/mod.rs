@@ -5,6 +5,7 @@
 //! is declared as command lines that `reproduce --figures` builds the same way
 //! (and tests can run them in process); the binary only calls [`main`].
 
+pub mod cycles;
 pub mod design;
 pub mod info;
 pub mod merge;
@@ -133,6 +134,29 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Error> {
             shard: *shard,
             o,
         })?,
+        Command::LimitCycles {
+            m,
+            speeds,
+            intervals,
+            max_points,
+            max_amplitude,
+            regularisation,
+            o,
+        } => cycles::limit_cycles(
+            m,
+            speeds,
+            &crate::cycles::vehicle::Settings {
+                mesh: crate::cycles::collocation::Mesh {
+                    intervals: *intervals,
+                    degree: 4,
+                },
+                max_points: *max_points,
+                max_amplitude: *max_amplitude,
+                regularisation: *regularisation,
+                ..Default::default()
+            },
+            o,
+        )?,
         Command::Merge { parts, out } => merge::merge(parts, out.as_deref())?,
         Command::Contact(a) => crate::contact::cli::contact(a)?,
         Command::Conicity(a) => crate::contact::cli::conicity(a)?,

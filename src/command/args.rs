@@ -181,6 +181,15 @@ pub fn frequency(text: &str) -> Result<f64, Error> {
         })
 }
 
+/// A positive finite number.
+pub fn positive(text: &str) -> Result<f64, Error> {
+    text.trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|f| f.is_finite() && *f > 0.0)
+        .ok_or_else(|| Error::new(format!("malformed `{text}` (expected a positive number)")))
+}
+
 /// A mode's place in `eig`'s order: 1 or more.
 pub fn mode_index(text: &str) -> Result<usize, Error> {
     match text.trim().parse::<usize>() {

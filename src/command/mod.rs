@@ -351,6 +351,32 @@ pub enum Command {
         #[arg(long, value_name = "FILE")]
         out: Option<PathBuf>,
     },
+    /// Limit cycles of a nonlinear vehicle against speed: periodic orbits by
+    /// orthogonal collocation, continued by pseudo-arclength from the Hopf point
+    /// through folds; the nonlinear critical speed (the lowest speed with a
+    /// stable cycle) beside the linear one; with --out the bifurcation diagram.
+    LimitCycles {
+        #[command(flatten)]
+        m: ModelArgs,
+        /// Speed range LO..HI (mph by default) of the Hopf search and the branch.
+        #[arg(long, default_value = "1..200mph", allow_hyphen_values = true)]
+        speeds: speed::Range,
+        /// Mesh intervals over one period (Gauss-Legendre collocation of degree 4).
+        #[arg(long, default_value = "40", value_parser = args::points)]
+        intervals: usize,
+        /// The most points along the branch.
+        #[arg(long = "max-points", default_value = "300", value_parser = args::points)]
+        max_points: usize,
+        /// Stop the branch at this amplitude of the leading wheelset (ft).
+        #[arg(long = "max-amplitude", default_value = "0.2", value_parser = args::positive)]
+        max_amplitude: f64,
+        /// The friction laws' regularisation (tanh over this fraction of the
+        /// stated velocity amplitude).
+        #[arg(long, default_value = "0.001", value_parser = args::positive)]
+        regularisation: f64,
+        #[command(flatten)]
+        o: OutArgs,
+    },
     /// Check a model file: every error and warning as file:line:column, or (when
     /// it derives) its models and the Appendix-style listing.
     Check {

@@ -1,0 +1,319 @@
+//! `limit-cycles`: the branch of cycles of a nonlinear vehicle
+//! ([`crate::cycles::vehicle::limit_cycles`]) as text, JSON, or a bifurcation
+//! diagram with its data beside it.
+
+use std::fmt::Write as _;
+
+use serde::Serialize;
+
+use crate::Error;
+use crate::command::args::{ModelArgs, OutArgs, describe_values};
+use crate::cycles::vehicle::{self, Diagram, Settings};
+use crate::output::chart::{Axis, Chart, Figure, Label, Legend, Mark, Series};
+use crate::output::table::{Cell, Column, Table};
+use crate::speed::{self, fps_to_mph};
+
+#[derive(Serialize)]
+struct PointOut {
+    speed_mph: f64,
+    amplitude: f64,
+    period_s: f64,
+    frequency_hz: f64,
+    stable: bool,
+    unstable_multipliers: usize,
+    largest_multiplier: f64,
+    fold: bool,
+}
+
+#[derive(Serialize)]
+struct DiagramOut<'a> {
+    model: &'a str,
+    params: String,
+    speed_range_mph: [f64; 2],
+    amplitude_coordinate: &'a str,
+    amplitude_unit: &'a str,
+    linear_critical_speed_mph: Option<f64>,
+    linear_frequency_hz: Option<f64>,
+    hopf_speed_mph: Option<f64>,
+    hopf_frequency_hz: Option<f64>,
+    nonlinear_critical_speed_mph: Option<f64>,
+    fold_speeds_mph: Vec<f64>,
+    mesh: [usize; 2],
+    regularisation: f64,
+    end: &'a str,
+    branch: Vec<PointOut>,
+}
+
+fn points(d: &Diagram) -> Vec<PointOut> {
+    (0..d.branch.points.len())
+        .map(|i| {
+            let p = &d.branch.points[i];
+            // The largest non-trivial multiplier's modulus.
+            let trivial = p
+                .multipliers
+                .iter()
+                .enumerate()
+                .min_by(|a, b| {
+                    (a.1.0 - 1.0)
+                        .hypot(a.1.1)
+                        .total_cmp(&(b.1.0 - 1.0).hypot(b.1.1))
+                })
+                .map(|x| x.0);
+            let largest = p
+                .multipliers
+                .iter()
+                .enumerate()
+                .filter(|(k, _)| Some(*k) != trivial)
+                .map(|(_, z)| z.0.hypot(z.1))
+                .fold(0.0, f64::max);
+            PointOut {
+                speed_mph: fps_to_mph(p.orbit.parameter),
+                amplitude: d.amplitude(i),
+                period_s: p.orbit.period,
+                frequency_hz: 1.0 / p.orbit.period,
+                stable: p.stable,
+                unstable_multipliers: p.unstable_multipliers,
+                largest_multiplier: largest,
+                fold: p.fold,
+            }
+        })
+        .collect()
+}
+
+fn table(pts: &[PointOut]) -> Table {
+    let mut t = Table::new(vec![
+        Column::new("speed", Some("mph")),
+        Column::new("amplitude", Some("ft")),
+        Column::new("period", Some("s")),
+        Column::new("frequency", Some("Hz")),
+        Column::plain("stable"),
+        Column::plain("unstable_multipliers"),
+        Column::plain("fold"),
+    ]);
+    for p in pts {
+        t.push(vec![
+            Cell::Num(p.speed_mph),
+            Cell::Num(p.amplitude),
+            Cell::Num(p.period_s),
+            Cell::Num(p.frequency_hz),
+            Cell::Bool(p.stable),
+            Cell::Int(p.unstable_multipliers as i64),
+            Cell::Bool(p.fold),
+        ]);
+    }
+    t
+}
+
+/// The bifurcation diagram: amplitude against speed, stable cycles solid,
+/// unstable dashed; the equilibrium along the axis (solid where stable,
+/// dashed above the Hopf point); the Hopf point and folds marked.
+fn figure(title: &str, d: &Diagram, pts: &[PointOut], lo: f64, hi: f64, note: String) -> Figure {
+    let mut series = Vec::new();
+    let mut run: Vec<(f64, f64)> = Vec::new();
+    let mut stable = None;
+    let flush = |series: &mut Vec<Series>, run: &mut Vec<(f64, f64)>, s: bool| {
+        if run.len() > 1 {
+            series.push(Series {
+                name: None,
+                points: std::mem::take(run),
+                mark: if s { Mark::Line } else { Mark::Dashed },
+                color: 0,
+            });
+        }
+        run.clear();
+    };
+    let start = d.hopf.as_ref().map(|h| (fps_to_mph(h.parameter), 0.0));
+    if let Some(s) = start {
+        run.push(s);
+    }
+    for p in pts {
+        if stable.is_some_and(|s| s != p.stable) {
+            let last = *run.last().expect("a point");
+            flush(&mut series, &mut run, stable.expect("set"));
+            run.push(last);
+        }
+        stable = Some(p.stable);
+        run.push((p.speed_mph, p.amplitude));
+    }
+    flush(&mut series, &mut run, stable.unwrap_or(false));
+    if let Some(s) = series.first_mut() {
+        s.name = Some("cycles (solid stable, dashed unstable)".into());
+    }
+    let (lo, hi) = (fps_to_mph(lo), fps_to_mph(hi));
+    let hopf = d.hopf.as_ref().map(|h| fps_to_mph(h.parameter));
+    let split = hopf.unwrap_or(hi).clamp(lo, hi);
+    series.push(Series {
+        name: Some("equilibrium".into()),
+        points: vec![(lo, 0.0), (split, 0.0)],
+        mark: Mark::Line,
+        color: 1,
+    });
+    if split < hi {
+        series.push(Series {
+            name: None,
+            points: vec![(split, 0.0), (hi, 0.0)],
+            mark: Mark::Dashed,
+            color: 1,
+        });
+    }
+    let mut labels = Vec::new();
+    let mut marks = Vec::new();
+    if let Some(h) = hopf {
+        marks.push((h, 0.0));
+        labels.push(Label {
+            at: (h, 0.0),
+            text: format!("Hopf {h:.1} mph"),
+            color: 2,
+        });
+    }
+    for i in d.folds() {
+        let p = &pts[i];
+        marks.push((p.speed_mph, p.amplitude));
+        labels.push(Label {
+            at: (p.speed_mph, p.amplitude),
+            text: format!("fold {:.1} mph", p.speed_mph),
+            color: 2,
+        });
+    }
+    if let Some(v) = d.linear_critical_fps.map(fps_to_mph) {
+        labels.push(Label {
+            at: (v, 0.0),
+            text: format!("linear critical {v:.1} mph"),
+            color: 3,
+        });
+    }
+    series.push(Series {
+        name: Some("Hopf point, folds".into()),
+        points: marks,
+        mark: Mark::Points,
+        color: 2,
+    });
+    Figure {
+        title: title.into(),
+        size: (900, 560),
+        grid: (1, 1),
+        charts: vec![Chart {
+            title: String::new(),
+            x: Axis::new("speed (mph)").range(lo, hi),
+            y: Axis::new("leading wheelset lateral amplitude (ft)"),
+            series,
+            bands: Vec::new(),
+            labels,
+            legend: Legend::UpperLeft,
+        }],
+        note,
+    }
+}
+
+pub fn limit_cycles(
+    a: &ModelArgs,
+    range: &speed::Range,
+    settings: &Settings,
+    o: &OutArgs,
+) -> Result<String, Error> {
+    o.check()?;
+    let (m, v) = a.resolve()?;
+    let d = vehicle::limit_cycles(m, &v, range.lo, range.hi, settings)?;
+    let pts = points(&d);
+    let coord = &m.coordinates[d.amplitude_index];
+    let folds: Vec<f64> = d.folds().iter().map(|&i| pts[i].speed_mph).collect();
+    if o.out.is_some() {
+        let note = format!(
+            "{} with {}: collocation {}×{} (Gauss-Legendre), pseudo-arclength; linear critical {}, nonlinear critical {}",
+            m.name,
+            describe_values(&v),
+            settings.mesh.intervals,
+            settings.mesh.degree,
+            d.linear_critical_fps
+                .map_or("none".into(), |x| format!("{:.1} mph", fps_to_mph(x))),
+            d.nonlinear_critical_fps()
+                .map_or("none".into(), |x| format!("{:.1} mph", fps_to_mph(x))),
+        );
+        let title = format!("Limit cycles of {} ({})", m.name, describe_values(&v));
+        let fig = figure(&title, &d, &pts, range.lo, range.hi, note);
+        return o.emit(&fig, &table(&pts));
+    }
+    if o.json {
+        return Ok(crate::cli::stability::json_text(&DiagramOut {
+            model: &m.name,
+            params: describe_values(&v),
+            speed_range_mph: [fps_to_mph(range.lo), fps_to_mph(range.hi)],
+            amplitude_coordinate: &coord.name,
+            amplitude_unit: &coord.unit,
+            linear_critical_speed_mph: d.linear_critical_fps.map(fps_to_mph),
+            linear_frequency_hz: d.linear_frequency_hz,
+            hopf_speed_mph: d.hopf.as_ref().map(|h| fps_to_mph(h.parameter)),
+            hopf_frequency_hz: d
+                .hopf
+                .as_ref()
+                .map(|h| h.omega / (2.0 * std::f64::consts::PI)),
+            nonlinear_critical_speed_mph: d.nonlinear_critical_fps().map(fps_to_mph),
+            fold_speeds_mph: folds,
+            mesh: [settings.mesh.intervals, settings.mesh.degree],
+            regularisation: settings.regularisation,
+            end: &d.branch.end,
+            branch: pts,
+        }));
+    }
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "{} with {}, {:.2}..{:.2} mph",
+        m.name,
+        describe_values(&v),
+        fps_to_mph(range.lo),
+        fps_to_mph(range.hi)
+    );
+    let mph = |x: Option<f64>| {
+        x.map_or("none in the range".into(), |x| {
+            format!("{:.2} mph", fps_to_mph(x))
+        })
+    };
+    let _ = writeln!(
+        out,
+        "  linear critical speed:    {}",
+        mph(d.linear_critical_fps)
+    );
+    if let Some(h) = &d.hopf {
+        let _ = writeln!(
+            out,
+            "  Hopf point of the centre: {:.2} mph, {:.3} Hz (where the branch starts)",
+            fps_to_mph(h.parameter),
+            h.omega / (2.0 * std::f64::consts::PI)
+        );
+    }
+    let _ = writeln!(
+        out,
+        "  nonlinear critical speed: {}",
+        mph(d.nonlinear_critical_fps())
+    );
+    for f in &folds {
+        let _ = writeln!(out, "  fold of cycles at {f:.2} mph");
+    }
+    let _ = writeln!(
+        out,
+        "  branch: {} points; ended: {}",
+        pts.len(),
+        d.branch.end
+    );
+    let _ = writeln!(
+        out,
+        "  {:>9} {:>12} {:>9} {:>8}",
+        "mph",
+        format!("{} ({})", coord.name, coord.unit),
+        "Hz",
+        "stable"
+    );
+    for p in &pts {
+        let _ = writeln!(
+            out,
+            "  {:>9.3} {:>12.6} {:>9.4} {:>8}{}",
+            p.speed_mph,
+            p.amplitude,
+            p.frequency_hz,
+            p.stable,
+            if p.fold { "  fold" } else { "" }
+        );
+    }
+    Ok(out)
+}

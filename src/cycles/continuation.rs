@@ -1,0 +1,415 @@
+//! Pseudo-arclength continuation of periodic orbits in the parameter (Keller;
+//! as AUTO): the unknowns X = (orbit, T, p), a predictor along the unit
+//! tangent t, X_pred = X + Δs t, and a corrector that solves the collocation
+//! equations with ⟨X − X_pred, t⟩ = 0 added, so the branch is followed through
+//! folds, where p turns back. The tangent at each point solves the linearised
+//! equations with ⟨t_prev, t⟩ = 1 (which keeps the orientation). The inner
+//! product weighs each state component (`Options::state_weights`, RMS over the
+//! orbit), the period and the parameter, so that a step means about the same
+//! in each.
+//!
+//! The branch starts at a Hopf point: the orbit u ≡ 0 at the Hopf parameter
+//! and period 2π/ω, with the tangent along the eigen-orbit Re(φ e^{2πiτ}); the
+//! first corrector, orthogonal to it, finds a small cycle of the bifurcating
+//! family, on whichever side of the Hopf parameter it lies.
+
+use super::VectorField;
+use super::collocation::{self, Collocation, Condition, Mesh, Orbit};
+
+/// How the branch is followed.
+#[derive(Clone, Debug)]
+pub struct Options {
+    pub mesh: Mesh,
+    /// First, smallest and largest step Δs (in the weighted norm).
+    pub step: f64,
+    pub min_step: f64,
+    pub max_step: f64,
+    pub max_points: usize,
+    /// The branch stops when p leaves this range.
+    pub parameter_range: (f64, f64),
+    /// 1/scale² of each state component, of the period and of the parameter.
+    pub state_weights: Vec<f64>,
+    pub period_weight: f64,
+    pub parameter_weight: f64,
+    /// Newton's convergence: the corrections relative to the unknowns.
+    pub tol: f64,
+    pub max_newton: usize,
+    /// A multiplier counts as outside the unit circle beyond 1 + this.
+    pub multiplier_tol: f64,
+}
+
+/// Where a branch starts: a Hopf point (p, ω) with its complex eigenvector
+/// φ of the field's Jacobian (J φ = iω φ).
+#[derive(Clone, Debug)]
+pub struct Start {
+    pub parameter: f64,
+    pub omega: f64,
+    pub vector: Vec<(f64, f64)>,
+}
+
+/// One point of a branch.
+#[derive(Clone, Debug)]
+pub struct Point {
+    pub orbit: Orbit,
+    /// Floquet multipliers, largest modulus first.
+    pub multipliers: Vec<(f64, f64)>,
+    pub stable: bool,
+    /// Multipliers outside the unit circle (the trivial one not counted).
+    pub unstable_multipliers: usize,
+    pub newton_iterations: usize,
+    /// The parameter's direction along the branch turned between the
+    /// previous point and this one (a fold of cycles).
+    pub fold: bool,
+    /// The collocation residual at the point (per unit of τ).
+    pub residual: f64,
+}
+
+/// A followed branch and why it ended.
+#[derive(Clone, Debug)]
+pub struct Branch {
+    pub points: Vec<Point>,
+    pub end: String,
+}
+
+struct Tangent {
+    u: Vec<f64>,
+    t: f64,
+    p: f64,
+}
+
+fn dot(o: &Options, w: &[f64], a: (&[f64], f64, f64), b: (&[f64], f64, f64)) -> f64 {
+    let d = o.state_weights.len();
+    let mut s = 0.0;
+    for (k, wk) in w.iter().enumerate() {
+        for i in 0..d {
+            s += wk * o.state_weights[i] * a.0[k * d + i] * b.0[k * d + i];
+        }
+    }
+    s + o.period_weight * a.1 * b.1 + o.parameter_weight * a.2 * b.2
+}
+
+fn phase_condition(orbit: &Orbit, reference_derivative: &[f64], w: &[f64]) -> Condition {
+    let d = orbit.dim;
+    let mut nodes = vec![0.0; orbit.nodes.len()];
+    let mut rhs = 0.0;
+    for (k, wk) in w.iter().enumerate() {
+        for i in 0..d {
+            let c = wk * reference_derivative[k * d + i];
+            nodes[k * d + i] = c;
+            rhs -= c * orbit.nodes[k * d + i];
+        }
+    }
+    Condition {
+        nodes,
+        period: 0.0,
+        parameter: 0.0,
+        rhs,
+    }
+}
+
+fn along(o: &Options, w: &[f64], t: &Tangent, rhs: f64) -> Condition {
+    let d = o.state_weights.len();
+    let mut nodes = vec![0.0; t.u.len()];
+    for (k, wk) in w.iter().enumerate() {
+        for i in 0..d {
+            nodes[k * d + i] = wk * o.state_weights[i] * t.u[k * d + i];
+        }
+    }
+    Condition {
+        nodes,
+        period: o.period_weight * t.t,
+        parameter: o.parameter_weight * t.p,
+        rhs,
+    }
+}
+
+/// Newton's method from `pred` with the arclength condition along `t`
+/// through `pred`; the converged orbit, its linearisation and the iterations.
+fn correct(
+    coll: &Collocation,
+    field: &dyn VectorField,
+    o: &Options,
+    pred: &Orbit,
+    t: &Tangent,
+    reference_derivative: &[f64],
+) -> Option<(Orbit, collocation::Linear, usize)> {
+    let w = pred.weights();
+    let mut x = pred.clone();
+    for it in 1..=o.max_newton {
+        let lin = coll.linearise(field, &x)?;
+        let phase = phase_condition(&x, reference_derivative, &w);
+        let off: Vec<f64> = x
+            .nodes
+            .iter()
+            .zip(&pred.nodes)
+            .map(|(a, b)| a - b)
+            .collect();
+        let g = dot(
+            o,
+            &w,
+            (&off, x.period - pred.period, x.parameter - pred.parameter),
+            (&t.u, t.t, t.p),
+        );
+        let extra = along(o, &w, t, -g);
+        let (du, dt, dp) = lin.solve(&x, &phase, &extra, 1.0)?;
+        let scale = x.nodes.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        let step = du.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        for (a, b) in x.nodes.iter_mut().zip(&du) {
+            *a += b;
+        }
+        x.period += dt;
+        x.parameter += dp;
+        if !(x.period > 0.0 && x.period.is_finite() && x.parameter.is_finite()) {
+            return None;
+        }
+        if step <= o.tol * (scale + 1e-12)
+            && dt.abs() <= o.tol * x.period
+            && dp.abs() <= o.tol * (1.0 + x.parameter.abs())
+        {
+            let lin = coll.linearise(field, &x)?;
+            return Some((x, lin, it));
+        }
+    }
+    None
+}
+
+/// The unit tangent at `x` (linearisation `lin`), oriented along `prev`.
+fn tangent(o: &Options, x: &Orbit, lin: &collocation::Linear, prev: &Tangent) -> Option<Tangent> {
+    let w = x.weights();
+    let phase = phase_condition(x, &x.derivative(), &w);
+    let phase = Condition { rhs: 0.0, ..phase };
+    let extra = along(o, &w, prev, 1.0);
+    let (u, t, p) = lin.solve(x, &phase, &extra, 0.0)?;
+    let norm = dot(o, &w, (&u, t, p), (&u, t, p)).sqrt();
+    if !(norm > 0.0 && norm.is_finite()) {
+        return None;
+    }
+    Some(Tangent {
+        u: u.iter().map(|v| v / norm).collect(),
+        t: t / norm,
+        p: p / norm,
+    })
+}
+
+/// Follows the branch of cycles born at `start` until it leaves the
+/// parameter range, `stop` says so, the step falls below the smallest, or
+/// `max_points` points.
+pub fn from_hopf(
+    field: &dyn VectorField,
+    start: &Start,
+    o: &Options,
+    stop: &dyn Fn(&Orbit) -> bool,
+) -> Branch {
+    let d = field.dim();
+    let mesh = o.mesh;
+    let p_nodes = mesh.nodes();
+    let coll = Collocation::new(mesh);
+    let mut x = Orbit {
+        mesh,
+        dim: d,
+        nodes: vec![0.0; p_nodes * d],
+        period: 2.0 * std::f64::consts::PI / start.omega,
+        parameter: start.parameter,
+    };
+    let mut eigen = x.clone();
+    for k in 0..p_nodes {
+        let th = 2.0 * std::f64::consts::PI * x.tau(k);
+        let (c, s) = (th.cos(), th.sin());
+        for i in 0..d {
+            let (re, im) = start.vector[i];
+            eigen.nodes[k * d + i] = re * c - im * s;
+        }
+    }
+    let w = x.weights();
+    let norm = dot(o, &w, (&eigen.nodes, 0.0, 0.0), (&eigen.nodes, 0.0, 0.0)).sqrt();
+    let mut t = Tangent {
+        u: eigen.nodes.iter().map(|v| v / norm).collect(),
+        t: 0.0,
+        p: 0.0,
+    };
+    let mut reference = eigen.derivative();
+    let mut step = o.step;
+    let mut points: Vec<Point> = Vec::new();
+    let end;
+    loop {
+        if points.len() >= o.max_points {
+            end = format!("{} points, the most asked for", o.max_points);
+            break;
+        }
+        let mut pred = x.clone();
+        for (a, b) in pred.nodes.iter_mut().zip(&t.u) {
+            *a += step * b;
+        }
+        pred.period += step * t.t;
+        pred.parameter += step * t.p;
+        let Some((y, lin, iterations)) = correct(&coll, field, o, &pred, &t, &reference) else {
+            step *= 0.5;
+            if step < o.min_step {
+                end = "the corrector did not converge at the smallest step".into();
+                break;
+            }
+            continue;
+        };
+        let Some(t_new) = tangent(o, &y, &lin, &t) else {
+            end = "singular tangent system".into();
+            break;
+        };
+        let mult = collocation::multipliers(&lin.monodromy(p_nodes), d);
+        let (stable, outside) = collocation::stability(&mult, o.multiplier_tol);
+        let fold = !points.is_empty() && t_new.p * t.p < 0.0;
+        let (lo, hi) = o.parameter_range;
+        let outside_range = y.parameter < lo || y.parameter > hi;
+        let stopped = stop(&y);
+        points.push(Point {
+            orbit: y.clone(),
+            multipliers: mult,
+            stable,
+            unstable_multipliers: outside,
+            newton_iterations: iterations,
+            fold,
+            residual: lin.residual,
+        });
+        if outside_range {
+            end = "the branch left the parameter range".into();
+            break;
+        }
+        if stopped {
+            end = "the amplitude limit was reached".into();
+            break;
+        }
+        reference = y.derivative();
+        x = y;
+        t = t_new;
+        if iterations <= 3 {
+            step = (step * 1.5).min(o.max_step);
+        } else if iterations >= 6 {
+            step = (step * 0.6).max(o.min_step);
+        }
+    }
+    Branch { points, end }
+}
+
+/// Newton's method on one orbit at a fixed parameter (period and orbit
+/// unknown), from `guess`, with the phase condition against the guess; the
+/// converged orbit and its multipliers.
+pub fn orbit_at(
+    field: &dyn VectorField,
+    guess: &Orbit,
+    tol: f64,
+    max_newton: usize,
+) -> Option<(Orbit, Vec<(f64, f64)>)> {
+    let coll = Collocation::new(guess.mesh);
+    let w = guess.weights();
+    let reference = guess.derivative();
+    let mut x = guess.clone();
+    for _ in 0..max_newton {
+        let lin = coll.linearise(field, &x)?;
+        let phase = phase_condition(&x, &reference, &w);
+        let fixed = Condition {
+            nodes: vec![0.0; x.nodes.len()],
+            period: 0.0,
+            parameter: 1.0,
+            rhs: 0.0,
+        };
+        let (du, dt, _) = lin.solve(&x, &phase, &fixed, 1.0)?;
+        let scale = x.nodes.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        let step = du.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        for (a, b) in x.nodes.iter_mut().zip(&du) {
+            *a += b;
+        }
+        x.period += dt;
+        if step <= tol * (scale + 1e-12) && dt.abs() <= tol * x.period {
+            let lin = coll.linearise(field, &x)?;
+            let m = collocation::multipliers(&lin.monodromy(x.mesh.nodes()), x.dim);
+            return Some((x, m));
+        }
+    }
+    None
+}
+
+/// The first Hopf point of the equilibrium y = 0 in [lo, hi]: where a complex
+/// pair of the Jacobian ∂F/∂y(0; p) crosses into the right half-plane, by a
+/// scan of `steps` points and bisection (its eigenvalues by nalgebra), the
+/// eigenvector by inverse iteration at iω. None if the rightmost pair does
+/// not cross in the range.
+pub fn hopf_point(field: &dyn VectorField, lo: f64, hi: f64, steps: usize) -> Option<Start> {
+    let d = field.dim();
+    let zero = vec![0.0; d];
+    let jac = |p: f64| {
+        let mut f = vec![0.0; d];
+        field.eval(p, &zero, &mut f);
+        let (mut jy, mut jp) = (vec![0.0; d * d], vec![0.0; d]);
+        field.jacobian(p, &zero, &f, &mut jy, &mut jp);
+        jy
+    };
+    // The rightmost complex eigenvalue (re, im > 0).
+    let rightmost = |p: f64| -> Option<(f64, f64)> {
+        let j = jac(p);
+        nalgebra::DMatrix::from_row_slice(d, d, &j)
+            .complex_eigenvalues()
+            .iter()
+            .filter(|z| z.im > 1e-9 * z.norm())
+            .map(|z| (z.re, z.im))
+            .max_by(|a, b| a.0.total_cmp(&b.0))
+    };
+    let mut prev: Option<(f64, (f64, f64))> = None;
+    let mut found = None;
+    for i in 0..=steps {
+        let p = lo + (hi - lo) * i as f64 / steps as f64;
+        let Some(s) = rightmost(p) else { continue };
+        if let Some((pp, ps)) = prev
+            && ps.0 < 0.0
+            && s.0 >= 0.0
+        {
+            found = Some((pp, p));
+            break;
+        }
+        prev = Some((p, s));
+    }
+    let (mut a, mut b) = found?;
+    for _ in 0..60 {
+        let mid = 0.5 * (a + b);
+        match rightmost(mid) {
+            Some(s) if s.0 < 0.0 => a = mid,
+            _ => b = mid,
+        }
+        if b - a <= 1e-10 * b.abs().max(1.0) {
+            break;
+        }
+    }
+    let p = 0.5 * (a + b);
+    let (_, omega) = rightmost(p)?;
+    // Inverse iteration: (J − iωI) x = x_prev, in real form
+    // [[J, ωI], [−ωI, J]] (xr, xi).
+    let j = jac(p);
+    let mut a2 = faer::Mat::<f64>::zeros(2 * d, 2 * d);
+    for r in 0..d {
+        for c in 0..d {
+            a2[(r, c)] = j[r * d + c];
+            a2[(d + r, d + c)] = j[r * d + c];
+        }
+        a2[(r, d + r)] = omega;
+        a2[(d + r, r)] = -omega;
+    }
+    let lu = a2.partial_piv_lu();
+    let mut x = faer::Mat::<f64>::from_fn(2 * d, 1, |r, _| 1.0 / (1.0 + r as f64));
+    for _ in 0..4 {
+        use faer::linalg::solvers::Solve;
+        x = lu.solve(&x);
+        let n = (0..2 * d)
+            .map(|r| x[(r, 0)] * x[(r, 0)])
+            .sum::<f64>()
+            .sqrt();
+        if !(n > 0.0 && n.is_finite()) {
+            return None;
+        }
+        for r in 0..2 * d {
+            x[(r, 0)] /= n;
+        }
+    }
+    Some(Start {
+        parameter: p,
+        omega,
+        vector: (0..d).map(|r| (x[(r, 0)], x[(d + r, 0)])).collect(),
+    })
+}
