@@ -42,6 +42,15 @@ struct DiagramOut<'a> {
     regularisation: f64,
     end: &'a str,
     branch: Vec<PointOut>,
+    describing_function_critical_speed_mph: Option<f64>,
+    describing_function: Vec<DfOut>,
+}
+
+#[derive(Serialize)]
+struct DfOut {
+    amplitude: f64,
+    speed_mph: f64,
+    frequency_hz: f64,
 }
 
 fn points(d: &Diagram) -> Vec<PointOut> {
@@ -166,12 +175,12 @@ fn figure(title: &str, d: &Diagram, pts: &[PointOut], lo: f64, hi: f64, note: St
             color: 2,
         });
     }
-    for i in d.folds() {
-        let p = &pts[i];
-        marks.push((p.speed_mph, p.amplitude));
+    for (i, v) in d.folds().into_iter().zip(d.fold_speeds()) {
+        let (v, a) = (fps_to_mph(v), pts[i].amplitude);
+        marks.push((v, a));
         labels.push(Label {
-            at: (p.speed_mph, p.amplitude),
-            text: format!("fold {:.1} mph", p.speed_mph),
+            at: (v, a),
+            text: format!("fold {v:.1} mph"),
             color: 2,
         });
     }
@@ -180,6 +189,18 @@ fn figure(title: &str, d: &Diagram, pts: &[PointOut], lo: f64, hi: f64, note: St
             at: (v, 0.0),
             text: format!("linear critical {v:.1} mph"),
             color: 3,
+        });
+    }
+    if !d.describing.is_empty() {
+        series.push(Series {
+            name: Some("describing-function estimate".into()),
+            points: d
+                .describing
+                .iter()
+                .map(|p| (fps_to_mph(p.speed), p.amplitude))
+                .collect(),
+            mark: Mark::LinePoints,
+            color: 4,
         });
     }
     series.push(Series {
@@ -216,7 +237,7 @@ pub fn limit_cycles(
     let d = vehicle::limit_cycles(m, &v, range.lo, range.hi, settings)?;
     let pts = points(&d);
     let coord = &m.coordinates[d.amplitude_index];
-    let folds: Vec<f64> = d.folds().iter().map(|&i| pts[i].speed_mph).collect();
+    let folds: Vec<f64> = d.fold_speeds().into_iter().map(fps_to_mph).collect();
     if o.out.is_some() {
         let note = format!(
             "{} with {}: collocation {}×{} (Gauss-Legendre), pseudo-arclength; linear critical {}, nonlinear critical {}",
@@ -253,6 +274,17 @@ pub fn limit_cycles(
             regularisation: settings.regularisation,
             end: &d.branch.end,
             branch: pts,
+            describing_function_critical_speed_mph: vehicle::describing_critical_fps(&d.describing)
+                .map(fps_to_mph),
+            describing_function: d
+                .describing
+                .iter()
+                .map(|p| DfOut {
+                    amplitude: p.amplitude,
+                    speed_mph: fps_to_mph(p.speed),
+                    frequency_hz: p.omega / (2.0 * std::f64::consts::PI),
+                })
+                .collect(),
         }));
     }
     let mut out = String::new();
@@ -290,6 +322,12 @@ pub fn limit_cycles(
     for f in &folds {
         let _ = writeln!(out, "  fold of cycles at {f:.2} mph");
     }
+    let _ = writeln!(
+        out,
+        "  describing-function estimate of the nonlinear critical speed: {} ({} amplitudes)",
+        mph(vehicle::describing_critical_fps(&d.describing)),
+        d.describing.len()
+    );
     let _ = writeln!(
         out,
         "  branch: {} points; ended: {}",

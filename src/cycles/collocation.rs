@@ -62,13 +62,21 @@ impl Orbit {
     pub fn node(&self, k: usize) -> &[f64] {
         &self.nodes[k * self.dim..(k + 1) * self.dim]
     }
-    /// Half the peak-to-peak excursion of component `i` over the nodes.
+    /// Half the peak-to-peak excursion of component `i`: the collocation
+    /// polynomials sampled at [`AMPLITUDE_SAMPLES`] points per interval.
     pub fn amplitude(&self, i: usize) -> f64 {
-        let (lo, hi) = (0..self.mesh.nodes())
-            .map(|k| self.nodes[k * self.dim + i])
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
-                (a.min(x), b.max(x))
-            });
+        let m = self.mesh.degree;
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for s in 0..AMPLITUDE_SAMPLES {
+            let (l, _) = lagrange(m, s as f64 / AMPLITUDE_SAMPLES as f64);
+            for j in 0..self.mesh.intervals {
+                let x: f64 = (0..=m)
+                    .map(|k| l[k] * self.nodes[(j * m + k) * self.dim + i])
+                    .sum();
+                lo = lo.min(x);
+                hi = hi.max(x);
+            }
+        }
         0.5 * (hi - lo)
     }
     /// The node times τ_k = k/(N m).
@@ -101,6 +109,9 @@ impl Orbit {
             .collect()
     }
 }
+
+/// The points per mesh interval at which [`Orbit::amplitude`] samples the orbit.
+pub const AMPLITUDE_SAMPLES: usize = 16;
 
 /// The m Gauss–Legendre points on (0, 1), by Newton's method on P_m.
 pub fn gauss_points(m: usize) -> Vec<f64> {

@@ -2,8 +2,9 @@
 //! as AUTO): the unknowns X = (orbit, T, p), a predictor along the unit
 //! tangent t, X_pred = X + Δs t, and a corrector that solves the collocation
 //! equations with ⟨X − X_pred, t⟩ = 0 added, so the branch is followed through
-//! folds, where p turns back. The tangent at each point solves the linearised
-//! equations with ⟨t_prev, t⟩ = 1 (which keeps the orientation). The inner
+//! folds, where p turns back. The direction after the first step is the
+//! secant through the last two points (robust where the branch has a corner,
+//! as where a clearance closes; it keeps the orientation). The inner
 //! product weighs each state component (`Options::state_weights`, RMS over the
 //! orbit), the period and the parameter, so that a step means about the same
 //! in each.
@@ -60,6 +61,9 @@ pub struct Point {
     /// The parameter's direction along the branch turned between the
     /// previous point and this one (a fold of cycles).
     pub fold: bool,
+    /// At a fold: the parameter's extremum on the parabola through this point
+    /// and the two before it (against arclength), the fold's estimate.
+    pub fold_parameter: Option<f64>,
     /// The collocation residual at the point (per unit of τ).
     pub residual: f64,
 }
@@ -173,24 +177,6 @@ fn correct(
     None
 }
 
-/// The unit tangent at `x` (linearisation `lin`), oriented along `prev`.
-fn tangent(o: &Options, x: &Orbit, lin: &collocation::Linear, prev: &Tangent) -> Option<Tangent> {
-    let w = x.weights();
-    let phase = phase_condition(x, &x.derivative(), &w);
-    let phase = Condition { rhs: 0.0, ..phase };
-    let extra = along(o, &w, prev, 1.0);
-    let (u, t, p) = lin.solve(x, &phase, &extra, 0.0)?;
-    let norm = dot(o, &w, (&u, t, p), (&u, t, p)).sqrt();
-    if !(norm > 0.0 && norm.is_finite()) {
-        return None;
-    }
-    Some(Tangent {
-        u: u.iter().map(|v| v / norm).collect(),
-        t: t / norm,
-        p: p / norm,
-    })
-}
-
 /// Follows the branch of cycles born at `start` until it leaves the
 /// parameter range, `stop` says so, the step falls below the smallest, or
 /// `max_points` points.
@@ -230,6 +216,9 @@ pub fn from_hopf(
     let mut reference = eigen.derivative();
     let mut step = o.step;
     let mut points: Vec<Point> = Vec::new();
+    // (arclength, parameter) of the last three points, the start included.
+    let mut track: Vec<(f64, f64)> = vec![(0.0, start.parameter)];
+    let mut arclength = 0.0;
     let end;
     loop {
         if points.len() >= o.max_points {
@@ -250,13 +239,33 @@ pub fn from_hopf(
             }
             continue;
         };
-        let Some(t_new) = tangent(o, &y, &lin, &t) else {
-            end = "singular tangent system".into();
+        // The secant from the last point: a kink of the branch (a clearance
+        // closing) turns it without a tangent at the kink to solve for.
+        let off: Vec<f64> = y.nodes.iter().zip(&x.nodes).map(|(a, b)| a - b).collect();
+        let (dt, dp) = (y.period - x.period, y.parameter - x.parameter);
+        let len = dot(o, &w, (&off, dt, dp), (&off, dt, dp)).sqrt();
+        if !(len > 0.0 && len.is_finite()) {
+            end = "the corrector returned to the last point".into();
             break;
+        }
+        let t_new = Tangent {
+            u: off.iter().map(|v| v / len).collect(),
+            t: dt / len,
+            p: dp / len,
         };
         let mult = collocation::multipliers(&lin.monodromy(p_nodes), d);
         let (stable, outside) = collocation::stability(&mult, o.multiplier_tol);
         let fold = !points.is_empty() && t_new.p * t.p < 0.0;
+        arclength += len;
+        track.push((arclength, y.parameter));
+        if track.len() > 3 {
+            track.remove(0);
+        }
+        let fold_parameter = if fold && track.len() == 3 {
+            parabola_extremum(&track)
+        } else {
+            None
+        };
         let (lo, hi) = o.parameter_range;
         let outside_range = y.parameter < lo || y.parameter > hi;
         let stopped = stop(&y);
@@ -267,6 +276,7 @@ pub fn from_hopf(
             unstable_multipliers: outside,
             newton_iterations: iterations,
             fold,
+            fold_parameter,
             residual: lin.residual,
         });
         if outside_range {
@@ -287,6 +297,22 @@ pub fn from_hopf(
         }
     }
     Branch { points, end }
+}
+
+/// The extremum of the parabola through three (s, p) points, if it has one
+/// between the first and the last.
+fn parabola_extremum(pts: &[(f64, f64)]) -> Option<f64> {
+    let [(s0, p0), (s1, p1), (s2, p2)] = [pts[0], pts[1], pts[2]];
+    let d01 = (p1 - p0) / (s1 - s0);
+    let d12 = (p2 - p1) / (s2 - s1);
+    let a = (d12 - d01) / (s2 - s0);
+    if a == 0.0 || !a.is_finite() {
+        return None;
+    }
+    // p(s) = p1 + b (s − s1) + a (s − s1)², b the slope at s1.
+    let b = d01 + a * (s1 - s0);
+    let s_star = s1 - b / (2.0 * a);
+    (s_star >= s0 && s_star <= s2).then(|| p1 + b * (s_star - s1) + a * (s_star - s1).powi(2))
 }
 
 /// Newton's method on one orbit at a fixed parameter (period and orbit

@@ -4,9 +4,11 @@
 //! q̇' = −M⁻¹ (C(V) q̇ + K(V) q + f(V, q, q̇))
 //! ```
 //!
-//! with M, C, K the generated matrices (the linear elements only:
-//! [`Model::generated_split`]) and f the nonlinear elements' forces
-//! ([`Model::nonlinear_elements`]). M does not depend on V in the built-in
+//! with M, C, K the linearised matrices ([`Model::split`]: the linear elements
+//! and each nonlinear element's linear stand-in) and f the nonlinear
+//! elements' forces ([`Model::nonlinear_elements`]), which are each law's
+//! force less its stand-in's ([`Elements::forces`]): together, the linear
+//! elements and the laws. M does not depend on V in the built-in
 //! models; it is then factored once, M⁻¹C_p and M⁻¹K_p formed per power of V,
 //! and a field evaluation is a few matrix-vector products; a model whose M
 //! does depend on V is factored at each evaluation.
@@ -44,7 +46,7 @@ impl VehicleField {
     /// [`crate::nonlinear::FRICTION_REGULARISATION`]).
     pub fn new(model: &Model, values: &[f64], regularisation: f64) -> Result<VehicleField, Error> {
         let n = model.n();
-        let split = model.generated_split(values);
+        let split = model.split(values);
         let mut elements = model.nonlinear_elements(values)?;
         elements.regularisation = regularisation;
         let parts = split.parts();
@@ -192,6 +194,8 @@ pub struct Diagram {
     /// where the branch starts (speed in ft/s).
     pub hopf: Option<super::continuation::Start>,
     pub branch: super::continuation::Branch,
+    /// The describing-function estimate, by amplitude.
+    pub describing: Vec<DfPoint>,
     /// The coordinate whose half peak-to-peak is the amplitude.
     pub amplitude_index: usize,
 }
@@ -222,21 +226,33 @@ impl Default for Settings {
             max_points: 300,
             max_amplitude: 0.2,
             regularisation: crate::nonlinear::FRICTION_REGULARISATION,
-            displacement_scale: 0.01,
+            displacement_scale: 1e-3,
             speed_scale: 5.0,
         }
     }
 }
 
 impl Diagram {
-    /// The lowest speed (ft/s) on the branch with a stable cycle.
+    /// The lowest speed (ft/s) on the branch with a stable cycle: the lowest
+    /// stable point's, or a fold's next to a stable point (its estimate
+    /// between the points, [`super::continuation::Point::fold_parameter`]).
     pub fn nonlinear_critical_fps(&self) -> Option<f64> {
-        self.branch
-            .points
-            .iter()
-            .filter(|p| p.stable)
-            .map(|p| p.orbit.parameter)
-            .min_by(f64::total_cmp)
+        let pts = &self.branch.points;
+        let stable = pts.iter().filter(|p| p.stable).map(|p| p.orbit.parameter);
+        let folds = (0..pts.len())
+            .filter(|&i| pts[i].fold && (pts[i].stable || (i > 0 && pts[i - 1].stable)))
+            .filter_map(|i| pts[i].fold_parameter);
+        stable.chain(folds).min_by(f64::total_cmp)
+    }
+    /// The speed (ft/s) of each fold: its estimate, else the point's.
+    pub fn fold_speeds(&self) -> Vec<f64> {
+        self.folds()
+            .into_iter()
+            .map(|i| {
+                let p = &self.branch.points[i];
+                p.fold_parameter.unwrap_or(p.orbit.parameter)
+            })
+            .collect()
     }
     /// The points where the branch turns (folds), by index.
     pub fn folds(&self) -> Vec<usize> {
@@ -289,19 +305,189 @@ pub fn limit_cycles(
                 state_weights: weights,
                 period_weight: 1.0 / (0.1 * t0).powi(2),
                 parameter_weight: 1.0 / (s.speed_scale * s.speed_scale),
-                tol: 1e-8,
-                max_newton: 10,
+                tol: 1e-7,
+                max_newton: 15,
                 multiplier_tol: 1e-6,
             };
             let max = s.max_amplitude;
             super::continuation::from_hopf(&field, h, &o, &|x| x.amplitude(amplitude_index) > max)
         }
     };
+    let describing = match st.critical() {
+        Some(c) => {
+            let k = 100;
+            let amps: Vec<f64> = (1..=k)
+                .map(|i| s.max_amplitude * (i as f64 / k as f64).powi(2))
+                .collect();
+            describing_function(
+                model,
+                &values.values,
+                s.regularisation,
+                (c.speed_fps, 2.0 * std::f64::consts::PI * c.frequency_hz, &c.mode.vector),
+                &amps,
+                lo,
+                hi,
+            )?
+        }
+        None => Vec::new(),
+    };
     Ok(Diagram {
+        describing,
         linear_critical_fps: st.critical_fps(),
         linear_frequency_hz: st.critical().map(|c| c.frequency_hz),
         hopf,
         branch,
         amplitude_index,
     })
+}
+
+/// One point of the describing-function estimate: at leading-wheelset
+/// amplitude `amplitude`, the speed (ft/s) and frequency (rad/s) at which the
+/// quasi-linear vehicle is neutrally stable.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DfPoint {
+    pub amplitude: f64,
+    pub speed: f64,
+    pub omega: f64,
+}
+
+/// The quadrature points of a describing function over one cycle.
+pub const DF_POINTS: usize = 512;
+
+/// The describing-function estimate (Cooperrider [28]: quasi-linear
+/// equivalent elements per amplitude, the linear Hopf condition solved at
+/// each): at each amplitude A of `amplitudes`, the speed V and frequency ω
+/// with
+///
+/// ```text
+/// (K(V) − ω²M + iωC(V)) x + N(x, ω, V) = 0,   x_lead = A
+/// ```
+///
+/// N the first harmonic of the laws' forces over the cycle q = Re(x e^{iωt})
+/// ([`Elements::first_harmonic`]: every element's describing function on its
+/// channel's motion, the channels' amplitudes from the mode x itself), by
+/// Newton's method (forward differences) from the previous amplitude's
+/// solution, the first from `start` (speed ft/s, ω, the displacements of the
+/// linear crossing mode). Amplitudes where it does not converge, or whose
+/// speed leaves [lo, hi], are left out.
+#[allow(clippy::too_many_arguments)]
+pub fn describing_function(
+    model: &Model,
+    values: &[f64],
+    regularisation: f64,
+    start: (f64, f64, &[(f64, f64)]),
+    amplitudes: &[f64],
+    lo: f64,
+    hi: f64,
+) -> Result<Vec<DfPoint>, Error> {
+    let n = model.n();
+    let lead = amplitude_coordinate(model);
+    let split = model.split(values);
+    let mut el = model.nonlinear_elements(values)?;
+    el.regularisation = regularisation;
+    let (v0, w0, x0) = start;
+    let (lr, li) = x0[lead];
+    let d2 = (lr * lr + li * li).max(f64::MIN_POSITIVE);
+    // x / x_lead: the shape with the lead coordinate 1.
+    let shape: Vec<(f64, f64)> = x0
+        .iter()
+        .map(|&(a, b)| ((a * lr + b * li) / d2, (b * lr - a * li) / d2))
+        .collect();
+    let others: Vec<usize> = (0..n).filter(|&j| j != lead).collect();
+    let dim = 2 * n;
+    let residual = |u: &[f64], amp: f64| -> Vec<f64> {
+        let mut x = vec![(0.0, 0.0); n];
+        x[lead] = (amp, 0.0);
+        for (k, &j) in others.iter().enumerate() {
+            x[j] = (u[k], u[n - 1 + k]);
+        }
+        let (w, v) = (u[dim - 2], u[dim - 1]);
+        let mats = split.at(v);
+        let nl = el.first_harmonic(v, &x, w, DF_POINTS);
+        let mut r = vec![0.0; dim];
+        for i in 0..n {
+            let (mut re, mut im) = nl[i];
+            for j in 0..n {
+                let a = mats.k[i * n + j] - w * w * mats.m[i * n + j];
+                let b = w * mats.c[i * n + j];
+                re += a * x[j].0 - b * x[j].1;
+                im += b * x[j].0 + a * x[j].1;
+            }
+            r[i] = re;
+            r[n + i] = im;
+        }
+        r
+    };
+    let mut out = Vec::new();
+    let mut u: Option<Vec<f64>> = None;
+    let mut prev_amp = 1.0;
+    for &amp in amplitudes {
+        let mut x: Vec<f64> = match &u {
+            None => {
+                let mut x: Vec<f64> = others.iter().map(|&j| shape[j].0 * amp).collect();
+                x.extend(others.iter().map(|&j| shape[j].1 * amp));
+                x.extend([w0, v0]);
+                x
+            }
+            Some(p) => {
+                // The previous solution, the shape scaled to the new amplitude.
+                let mut x: Vec<f64> = p[..dim - 2].iter().map(|v| v * amp / prev_amp).collect();
+                x.extend([p[dim - 2], p[dim - 1]]);
+                x
+            }
+        };
+        let mut converged = false;
+        for _ in 0..30 {
+            let r = residual(&x, amp);
+            let mut jac = Mat::<f64>::zeros(dim, dim);
+            for c in 0..dim {
+                let h = 1e-7 * (x[c].abs() + if c < dim - 2 { amp } else { 1.0 });
+                let mut y = x.clone();
+                y[c] += h;
+                let ry = residual(&y, amp);
+                for i in 0..dim {
+                    jac[(i, c)] = (ry[i] - r[i]) / h;
+                }
+            }
+            let rhs = Mat::<f64>::from_fn(dim, 1, |i, _| -r[i]);
+            let dx = jac.partial_piv_lu().solve(&rhs);
+            let mut big: f64 = 0.0;
+            for c in 0..dim {
+                let d = dx[(c, 0)];
+                // Damped: at most a fifth of the speed or frequency per step.
+                let lim = if c >= dim - 2 { 0.2 * x[c].abs() } else { f64::INFINITY };
+                let d = d.clamp(-lim, lim);
+                x[c] += d;
+                let scale = if c < dim - 2 { amp } else { x[c].abs() };
+                big = big.max(d.abs() / scale);
+            }
+            if !x.iter().all(|v| v.is_finite()) || x[dim - 2] <= 0.0 || x[dim - 1] <= 0.0 {
+                break;
+            }
+            if big < 1e-9 {
+                converged = true;
+                break;
+            }
+        }
+        if converged && x[dim - 1] >= lo && x[dim - 1] <= hi {
+            out.push(DfPoint {
+                amplitude: amp,
+                speed: x[dim - 1],
+                omega: x[dim - 2],
+            });
+            u = Some(x);
+            prev_amp = amp;
+        }
+    }
+    Ok(out)
+}
+
+/// The lowest speed (ft/s) of the describing-function estimate with a stable
+/// cycle: where V rises with the amplitude (a cycle whose growth rate falls
+/// as it grows), the lowest such speed.
+pub fn describing_critical_fps(df: &[DfPoint]) -> Option<f64> {
+    df.windows(2)
+        .filter(|w| w[1].speed > w[0].speed)
+        .map(|w| w[0].speed)
+        .min_by(f64::total_cmp)
 }

@@ -253,6 +253,68 @@ impl Elements {
     }
 }
 
+impl Elements {
+    /// The first harmonic of the generalised force [`Forces::add`] adds over
+    /// one cycle of the motion q(θ) = Re(x e^{iθ}), q̇(θ) = Re(iωx e^{iθ}) at
+    /// speed `speed`: (1/π) ∫₀^{2π} f(θ) e^{−iθ} dθ by the trapezoidal rule on
+    /// `points` points (spectrally accurate for smooth laws, and of the
+    /// regularised ones' accuracy for the rest), so that a linear force
+    /// f = K q + C q̇ gives (K + iωC) x. This is the describing function of
+    /// every law at once, on the channels' actual motions (Gelb and Vander
+    /// Velde, "Multiple-input describing functions and nonlinear system
+    /// design", 1968; the quasi-linear method of Cooperrider [28]): for one
+    /// channel moving sinusoidally it is the closed form ([`clearance_gain`],
+    /// [`friction_gain`]) less the element's linear stand-in, and for the
+    /// saturating creep it is the quadrature of Shen–Hedrick–Elkins' ratio
+    /// over the cycle of the resultant creep force.
+    pub fn first_harmonic(
+        &self,
+        speed: f64,
+        x: &[(f64, f64)],
+        omega: f64,
+        points: usize,
+    ) -> Vec<(f64, f64)> {
+        let n = self.n;
+        let mut out = vec![(0.0, 0.0); n];
+        let (mut q, mut qd, mut f) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        for k in 0..points {
+            let th = 2.0 * PI * k as f64 / points as f64;
+            let (c, s) = (th.cos(), th.sin());
+            for j in 0..n {
+                let (re, im) = x[j];
+                q[j] = re * c - im * s;
+                qd[j] = -omega * (re * s + im * c);
+            }
+            f.iter_mut().for_each(|v| *v = 0.0);
+            self.add(speed, &q, &qd, &mut f);
+            for j in 0..n {
+                out[j].0 += f[j] * c;
+                out[j].1 -= f[j] * s;
+            }
+        }
+        let w = 2.0 / points as f64;
+        out.iter().map(|&(a, b)| (a * w, b * w)).collect()
+    }
+}
+
+/// The describing function of a clearance (deadband) spring of stiffness `k`
+/// and gap `gap` for a sinusoidal deflection of amplitude `a`:
+/// k (1 − (2/π)(asin(g/a) + (g/a)√(1 − (g/a)²))) beyond the gap, 0 within.
+pub fn clearance_gain(k: f64, gap: f64, a: f64) -> f64 {
+    if a <= gap {
+        return 0.0;
+    }
+    let r = gap / a;
+    k * (1.0 - 2.0 / PI * (r.asin() + r * (1.0 - r * r).sqrt()))
+}
+
+/// The describing function of Coulomb friction of force `force` for a
+/// sinusoidal rate of amplitude `rate`: the equivalent viscous damping
+/// 4F/(π R) (Den Hartog [27]).
+pub fn friction_gain(force: f64, rate: f64) -> f64 {
+    4.0 * force / (PI * rate)
+}
+
 /// The ratio of the saturated to the linear creep force, by Shen, Hedrick and
 /// Elkins' modification of Vermeulen and Johnson's law (Z. Y. Shen, J. K.
 /// Hedrick, J. A. Elkins, "A comparison of alternative creep force models for

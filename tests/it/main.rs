@@ -6,6 +6,7 @@ mod chapter4;
 mod chapter5;
 mod cli;
 mod contact;
+mod cycles;
 mod diagnostics;
 mod figures;
 mod generator;

@@ -277,6 +277,25 @@ const RULES: &[(&str, &[&str], &str)] = &[
         ],
         "the reconstruction is arithmetic on bodies the case names",
     ),
+    (
+        "cycles/collocation",
+        &[
+            "model", "nonlinear", "numeric", "output", "study", "report", "command", "cli",
+        ],
+        "collocation knows only a vector field",
+    ),
+    (
+        "cycles/continuation",
+        &[
+            "model", "nonlinear", "numeric", "output", "study", "report", "command", "cli",
+        ],
+        "continuation knows only a vector field",
+    ),
+    (
+        "cycles",
+        &["output", "study", "report", "command", "cli"],
+        "the cycles know no output, study, report or command line",
+    ),
     ("report", &["cli"], "the report does not run commands"),
 ];
 
