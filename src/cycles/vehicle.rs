@@ -323,7 +323,11 @@ pub fn limit_cycles(
                 model,
                 &values.values,
                 s.regularisation,
-                (c.speed_fps, 2.0 * std::f64::consts::PI * c.frequency_hz, &c.mode.vector),
+                (
+                    c.speed_fps,
+                    2.0 * std::f64::consts::PI * c.frequency_hz,
+                    &c.mode.vector,
+                ),
                 &amps,
                 lo,
                 hi,
@@ -455,7 +459,11 @@ pub fn describing_function(
             for c in 0..dim {
                 let d = dx[(c, 0)];
                 // Damped: at most a fifth of the speed or frequency per step.
-                let lim = if c >= dim - 2 { 0.2 * x[c].abs() } else { f64::INFINITY };
+                let lim = if c >= dim - 2 {
+                    0.2 * x[c].abs()
+                } else {
+                    f64::INFINITY
+                };
                 let d = d.clamp(-lim, lim);
                 x[c] += d;
                 let scale = if c < dim - 2 { amp } else { x[c].abs() };

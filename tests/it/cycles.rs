@@ -83,7 +83,11 @@ fn normal_form_branch_fold_and_multipliers_are_the_closed_form() {
         let r2 = r * r;
         // On the closed-form branch, at the closed-form period.
         assert!((mu - (r2 * r2 - r2)).abs() < 1e-6, "μ {mu} r {r}");
-        assert!((p.orbit.period - t).abs() < 1e-6 * t, "T {}", p.orbit.period);
+        assert!(
+            (p.orbit.period - t).abs() < 1e-6 * t,
+            "T {}",
+            p.orbit.period
+        );
         // Its multipliers (largest first: e^{T g'} where it exceeds 1, or the
         // trivial one).
         let growth = (t * 2.0 * r2 * (1.0 - 2.0 * r2)).exp();
@@ -93,7 +97,10 @@ fn normal_form_branch_fold_and_multipliers_are_the_closed_form() {
         let mut want = vec![growth, decay, 1.0];
         want.sort_by(f64::total_cmp);
         for (a, b) in mods.iter().zip(&want) {
-            assert!((a - b).abs() < 1e-5 * b.max(1.0), "{mods:?} against {want:?} at r {r}");
+            assert!(
+                (a - b).abs() < 1e-5 * b.max(1.0),
+                "{mods:?} against {want:?} at r {r}"
+            );
         }
         if (r2 - 0.5).abs() > 1e-3 {
             assert_eq!(p.stable, r2 > 0.5, "r {r}");
@@ -135,9 +142,16 @@ fn wheelset_branch_starts_at_the_linear_critical_speed_and_folds_at_flange_conta
     // The deadband's and the saturation's tangents at the centre are the
     // linear model's: the branch starts at the linear critical speed and
     // frequency.
-    assert!((h.parameter - lin).abs() < 1e-6 * lin, "{} {lin}", h.parameter);
+    assert!(
+        (h.parameter - lin).abs() < 1e-6 * lin,
+        "{} {lin}",
+        h.parameter
+    );
     let f = h.omega / (2.0 * PI);
-    assert!((f - d.linear_frequency_hz.expect("f")).abs() < 1e-5 * f, "{f}");
+    assert!(
+        (f - d.linear_frequency_hz.expect("f")).abs() < 1e-5 * f,
+        "{f}"
+    );
     let p0 = &d.branch.points[0];
     assert!((p0.orbit.parameter - lin).abs() < 0.01 * lin);
     assert!((1.0 / p0.orbit.period - f).abs() < 0.01 * f);
@@ -149,7 +163,10 @@ fn wheelset_branch_starts_at_the_linear_critical_speed_and_folds_at_flange_conta
     assert_eq!(folds.len(), 1, "{folds:?}");
     let gap = v.values[m.parameter_index("g_fl").expect("g_fl")];
     let a = d.amplitude(folds[0]);
-    assert!((a - gap).abs() < 0.02 * gap, "fold amplitude {a}, clearance {gap}");
+    assert!(
+        (a - gap).abs() < 0.02 * gap,
+        "fold amplitude {a}, clearance {gap}"
+    );
     let nl = d.nonlinear_critical_fps().expect("a stable cycle");
     assert!(nl < lin && nl > 0.98 * lin, "{nl} {lin}");
     assert!(d.branch.points.last().expect("points").stable);
