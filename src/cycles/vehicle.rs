@@ -411,11 +411,11 @@ pub fn describing_function(
         let mut r = vec![0.0; dim];
         for i in 0..n {
             let (mut re, mut im) = nl[i];
-            for j in 0..n {
+            for (j, xj) in x.iter().enumerate() {
                 let a = mats.k[i * n + j] - w * w * mats.m[i * n + j];
                 let b = w * mats.c[i * n + j];
-                re += a * x[j].0 - b * x[j].1;
-                im += b * x[j].0 + a * x[j].1;
+                re += a * xj.0 - b * xj.1;
+                im += b * xj.0 + a * xj.1;
             }
             r[i] = re;
             r[n + i] = im;

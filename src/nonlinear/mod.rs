@@ -50,6 +50,10 @@ use crate::Error;
 /// (tests/it/nonlinear.rs) and stated in README.
 pub const FRICTION_REGULARISATION: f64 = 1e-3;
 
+/// The response kernel's parts, indices and values, as
+/// `modelgen::inputs::Layout` lays them out.
+pub type KernelLayout<'a> = (&'a [(char, i32, usize)], &'a [u32], &'a [i32]);
+
 /// One entry of a channel or force map: (row, column, power of V, value).
 type Entry = (usize, usize, i32, f64);
 
@@ -77,7 +81,7 @@ impl Elements {
         info: &NonlinearInfo,
         n: usize,
         m: usize,
-        layout: (&[(char, i32, usize)], &[u32], &[i32]),
+        layout: KernelLayout<'_>,
         x: &[f64],
     ) -> Result<Elements, Error> {
         let (parts, index, value) = layout;
@@ -121,7 +125,7 @@ impl Elements {
         for e in &info.elements {
             let v = &out.values[e.value..];
             match e.law {
-                Law::Clearance if !(v[1] >= 0.0) => {
+                Law::Clearance if v[1].is_nan() || v[1] < 0.0 => {
                     return Err(Error::new(format!(
                         "nonlinear element `{}`: clearance {} {}, expected ≥ 0",
                         e.name, v[1], e.unit
