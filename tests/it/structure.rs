@@ -287,6 +287,39 @@ const RULES: &[(&str, &[&str], &str)] = &[
         &["report", "study", "command", "cli", "response"],
         "the simulation knows the models, matrices and forces, no command line and no case",
     ),
+    (
+        "cycles/collocation",
+        &[
+            "model",
+            "nonlinear",
+            "numeric",
+            "output",
+            "study",
+            "report",
+            "command",
+            "cli",
+        ],
+        "collocation knows only a vector field",
+    ),
+    (
+        "cycles/continuation",
+        &[
+            "model",
+            "nonlinear",
+            "numeric",
+            "output",
+            "study",
+            "report",
+            "command",
+            "cli",
+        ],
+        "continuation knows only a vector field",
+    ),
+    (
+        "cycles",
+        &["output", "study", "report", "command", "cli"],
+        "the cycles know no output, study, report or command line",
+    ),
     ("report", &["cli"], "the report does not run commands"),
 ];
 
