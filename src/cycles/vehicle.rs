@@ -8,10 +8,9 @@
 //! and each nonlinear element's linear stand-in) and f the nonlinear
 //! elements' forces ([`Model::nonlinear_elements`]), which are each law's
 //! force less its stand-in's ([`Elements::forces`]): together, the linear
-//! elements and the laws. M does not depend on V in the built-in
-//! models; it is then factored once, M⁻¹C_p and M⁻¹K_p formed per power of V,
-//! and a field evaluation is a few matrix-vector products; a model whose M
-//! does depend on V is factored at each evaluation.
+//! elements and the laws. The field is the simulation's first-order system
+//! (`crate::simulate::System`), so one place forms it: M factored once where
+//! it does not depend on V.
 //!
 //! The branch starts where the field's own linearisation at the centre has
 //! its Hopf point. That is the linear critical speed (of [`Model::split`])
@@ -27,17 +26,13 @@ use faer::linalg::solvers::Solve;
 use super::VectorField;
 use crate::Error;
 use crate::model::Model;
-use crate::nonlinear::{Elements, Forces};
+use crate::simulate::System;
 
-/// A model at one parameter set as a vector field in the speed.
+/// A model at one parameter set as a vector field in the speed: the
+/// simulation's first-order system ([`System::field`]), evaluated at the
+/// speed the continuation asks for.
 pub struct VehicleField {
-    n: usize,
-    /// M⁻¹ when M does not depend on V.
-    minv: Option<Vec<f64>>,
-    /// (power of V, M⁻¹C_p or C_p, M⁻¹K_p or K_p).
-    parts: Vec<(i32, Vec<f64>, Vec<f64>)>,
-    m_parts: Vec<(i32, Vec<f64>)>,
-    elements: Elements,
+    system: System<'static>,
 }
 
 impl VehicleField {
@@ -45,130 +40,21 @@ impl VehicleField {
     /// regularisation `regularisation` (see
     /// [`crate::nonlinear::FRICTION_REGULARISATION`]).
     pub fn new(model: &Model, values: &[f64], regularisation: f64) -> Result<VehicleField, Error> {
-        let n = model.n();
-        let split = model.split(values);
         let mut elements = model.nonlinear_elements(values)?;
         elements.regularisation = regularisation;
-        let parts = split.parts();
-        let m_parts: Vec<(i32, Vec<f64>)> = parts
-            .iter()
-            .filter(|((c, _), _)| *c == 'M')
-            .map(|((_, p), x)| (*p, x.clone()))
-            .collect();
-        let constant_m = m_parts.iter().all(|(p, _)| *p == 0);
-        let minv = if constant_m {
-            let m = Mat::<f64>::from_fn(n, n, |i, j| {
-                m_parts.iter().map(|(_, x)| x[i * n + j]).sum::<f64>()
-            });
-            let inv = m.partial_piv_lu().solve(Mat::<f64>::identity(n, n));
-            let v: Vec<f64> = (0..n * n).map(|k| inv[(k / n, k % n)]).collect();
-            if !v.iter().all(|x| x.is_finite()) {
-                return Err(Error::new(format!(
-                    "model {}: the mass matrix is singular",
-                    model.name
-                )));
-            }
-            Some(v)
-        } else {
-            None
-        };
-        let mut powers: Vec<i32> = parts
-            .keys()
-            .filter(|(c, _)| *c != 'M')
-            .map(|(_, p)| *p)
-            .collect();
-        powers.sort();
-        powers.dedup();
-        let zero = vec![0.0; n * n];
-        let premultiply = |x: &[f64]| -> Vec<f64> {
-            match &minv {
-                None => x.to_vec(),
-                Some(mi) => {
-                    let mut out = vec![0.0; n * n];
-                    for i in 0..n {
-                        for k in 0..n {
-                            let a = mi[i * n + k];
-                            if a != 0.0 {
-                                for j in 0..n {
-                                    out[i * n + j] += a * x[k * n + j];
-                                }
-                            }
-                        }
-                    }
-                    out
-                }
-            }
-        };
-        let parts = powers
-            .into_iter()
-            .map(|p| {
-                let c = parts.get(&('C', p)).unwrap_or(&zero);
-                let k = parts.get(&('K', p)).unwrap_or(&zero);
-                (p, premultiply(c), premultiply(k))
-            })
-            .collect();
-        Ok(VehicleField {
-            n,
-            minv,
-            parts,
-            m_parts,
-            elements,
-        })
-    }
-
-    pub fn elements(&self) -> &Elements {
-        &self.elements
+        let system = System::field(&model.split(values), elements)
+            .map_err(|e| e.at(format!("model {}", model.name)))?;
+        Ok(VehicleField { system })
     }
 }
 
 impl VectorField for VehicleField {
     fn dim(&self) -> usize {
-        2 * self.n
+        2 * self.system.n()
     }
 
     fn eval(&self, v: f64, y: &[f64], out: &mut [f64]) {
-        let n = self.n;
-        let (q, qd) = y.split_at(n);
-        out[..n].copy_from_slice(qd);
-        // f: the nonlinear forces, M⁻¹f if M is constant.
-        let mut fnl = vec![0.0; n];
-        self.elements.add(v, q, qd, &mut fnl);
-        let mut rhs = match &self.minv {
-            Some(mi) => (0..n)
-                .map(|i| (0..n).map(|k| mi[i * n + k] * fnl[k]).sum::<f64>())
-                .collect(),
-            None => fnl,
-        };
-        for (p, c, k) in &self.parts {
-            let s = v.powi(*p);
-            for i in 0..n {
-                let mut acc = 0.0;
-                for j in 0..n {
-                    acc += c[i * n + j] * qd[j] + k[i * n + j] * q[j];
-                }
-                rhs[i] += s * acc;
-            }
-        }
-        match &self.minv {
-            Some(_) => {
-                for i in 0..n {
-                    out[n + i] = -rhs[i];
-                }
-            }
-            None => {
-                let m = Mat::<f64>::from_fn(n, n, |i, j| {
-                    self.m_parts
-                        .iter()
-                        .map(|(p, x)| v.powi(*p) * x[i * n + j])
-                        .sum::<f64>()
-                });
-                let b = Mat::<f64>::from_fn(n, 1, |i, _| rhs[i]);
-                let x = m.partial_piv_lu().solve(&b);
-                for i in 0..n {
-                    out[n + i] = -x[(i, 0)];
-                }
-            }
-        }
+        self.system.derivative_at(v, y, out)
     }
 }
 

@@ -113,6 +113,24 @@ impl ResponseLayout {
     }
 }
 
+impl ResponseLayout {
+    /// Every entry as (letter, power of V, index, value) for the kernel's
+    /// distinct values `x` (each entry ±one of them).
+    pub fn entries<'a>(
+        &'a self,
+        x: &'a [f64],
+    ) -> impl Iterator<Item = (char, i32, usize, f64)> + 'a {
+        self.parts
+            .iter()
+            .flat_map(|&(letter, p, count)| std::iter::repeat_n((letter, p), count))
+            .zip(self.index.iter().zip(&self.value))
+            .map(move |((letter, p), (&idx, &v))| {
+                let val = x[v.unsigned_abs() as usize - 1];
+                (letter, p, idx as usize, if v < 0 { -val } else { val })
+            })
+    }
+}
+
 impl Kernel {
     /// The interpreter of `program`, of `response` (its response to the track), and
     /// the same derivation's terms (`partials`) for its parameter derivatives.
@@ -270,8 +288,7 @@ impl Model {
             &self.nonlinear,
             self.n(),
             self.response.inputs.len(),
-            (&layout.parts, &layout.index, &layout.value),
-            &x,
+            layout.entries(&x),
         )
         .map_err(|e| e.at(format!("model {}", self.name)))
     }

@@ -27,6 +27,16 @@ pub trait Forces: Sync {
     fn is_empty(&self) -> bool;
 }
 
+/// A reference to forces is forces (a simulation may borrow them).
+impl<T: Forces + ?Sized> Forces for &T {
+    fn add(&self, speed: f64, q: &[f64], qdot: &[f64], out: &mut [f64]) {
+        (**self).add(speed, q, qdot, out)
+    }
+    fn is_empty(&self) -> bool {
+        (**self).is_empty()
+    }
+}
+
 /// The forces of a model with no nonlinear element.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct NoForces;
@@ -55,10 +65,6 @@ pub const FRICTION_REGULARISATION: f64 = 1e-3;
 
 /// One entry of a channel or force map: (row, column, power of V, value).
 type Entry = (usize, usize, i32, f64);
-
-/// A response kernel's layout: its parts (letter, power of V, count), each
-/// entry's index, and each entry's distinct value (±k).
-pub type KernelLayout<'a> = (&'a [(char, i32, usize)], &'a [u32], &'a [i32]);
 
 /// A model's nonlinear elements at one parameter set: the channel maps G0, G1,
 /// the force maps T and the laws' values, evaluated from the generator's
@@ -113,19 +119,17 @@ impl ContactTable {
 }
 
 impl Elements {
-    /// The elements `info` describes, from the response kernel's parts
-    /// (`parts`, `index`, `value` as `modelgen::inputs::Layout` lays them out,
-    /// the distinct values `x`), for a model of `n` coordinates and `m` inputs.
+    /// The elements `info` describes, from the response kernel's entries
+    /// (letter, power of V, index, value: `modelgen::inputs::Layout`'s), for a
+    /// model of `n` coordinates and `m` inputs.
     /// An element whose law cannot act (a friction's amplitude or frequency
     /// zero, a negative gap) is an error naming it.
     pub fn new(
         info: &NonlinearInfo,
         n: usize,
         m: usize,
-        layout: KernelLayout<'_>,
-        x: &[f64],
+        entries: impl Iterator<Item = (char, i32, usize, f64)>,
     ) -> Result<Elements, Error> {
-        let (parts, index, value) = layout;
         let mut out = Elements {
             n,
             info: info.clone(),
@@ -135,34 +139,27 @@ impl Elements {
             regularisation: FRICTION_REGULARISATION,
             geometry: None,
         };
-        let mut k = 0;
-        for &(letter, p, count) in parts {
-            for e in k..k + count {
-                let idx = index[e] as usize;
-                let v = value[e];
-                let val = x[v.unsigned_abs() as usize - 1] * if v < 0 { -1.0 } else { 1.0 };
-                match letter {
-                    'S' | 'U' => {
-                        let (c, j) = (idx / (n + m), idx % (n + m));
-                        // The track's inputs are not simulated: u = 0.
-                        if j < n {
-                            out.g[usize::from(letter == 'U')].push((c, j, p, val));
-                        }
+        for (letter, p, idx, val) in entries {
+            match letter {
+                'S' | 'U' => {
+                    let (c, j) = (idx / (n + m), idx % (n + m));
+                    // The track's inputs are not simulated: u = 0.
+                    if j < n {
+                        out.g[usize::from(letter == 'U')].push((c, j, p, val));
                     }
-                    'T' => {
-                        let f = info.forces.max(1);
-                        out.t.push((idx / f, idx % f, p, val));
-                    }
-                    'W' if p == 0 => out.values[idx] += val,
-                    'W' => {
-                        return Err(Error::new(format!(
-                            "a nonlinear element's law value {idx} depends on the speed (V^{p}), which the laws do not take"
-                        )));
-                    }
-                    _ => {}
                 }
+                'T' => {
+                    let f = info.forces.max(1);
+                    out.t.push((idx / f, idx % f, p, val));
+                }
+                'W' if p == 0 => out.values[idx] += val,
+                'W' => {
+                    return Err(Error::new(format!(
+                        "a nonlinear element's law value {idx} depends on the speed (V^{p}), which the laws do not take"
+                    )));
+                }
+                _ => {}
             }
-            k += count;
         }
         for e in &info.elements {
             let v = &out.values[e.value..];

@@ -119,32 +119,25 @@ impl System {
         ];
         let contacts = m / 3;
         let mut positions = vec![0.0; contacts];
-        let mut k = 0;
-        for &(letter, p, count) in &layout.parts {
-            let f = speed.powi(p);
-            for e in k..k + count {
-                let idx = layout.index[e] as usize;
-                let v = layout.value[e];
-                let val = x[v.unsigned_abs() as usize - 1] * if v < 0 { -1.0 } else { 1.0 } * f;
-                match letter {
-                    'F' => B[0][idx] += val,
-                    'G' => B[1][idx] += val,
-                    'H' => B[2][idx] += val,
-                    'P' => Y[0][idx] += val,
-                    'Q' => Y[1][idx] += val,
-                    'R' => Y[2][idx] += val,
-                    'L' => positions[idx] += val,
-                    // The nonlinear elements' maps (`crate::nonlinear`).
-                    'S' | 'U' | 'T' | 'W' => {}
-                    other => {
-                        return Err(Error::new(format!(
-                            "model `{}`: unknown response part `{other}`",
-                            model.name
-                        )));
-                    }
+        for (letter, p, idx, val) in layout.entries(&x) {
+            let val = val * speed.powi(p);
+            match letter {
+                'F' => B[0][idx] += val,
+                'G' => B[1][idx] += val,
+                'H' => B[2][idx] += val,
+                'P' => Y[0][idx] += val,
+                'Q' => Y[1][idx] += val,
+                'R' => Y[2][idx] += val,
+                'L' => positions[idx] += val,
+                // The nonlinear elements' maps (`crate::nonlinear`).
+                'S' | 'U' | 'T' | 'W' => {}
+                other => {
+                    return Err(Error::new(format!(
+                        "model `{}`: unknown response part `{other}`",
+                        model.name
+                    )));
                 }
             }
-            k += count;
         }
         let front = positions.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
         let mut kinds = Vec::with_capacity(m);

@@ -10,6 +10,10 @@
 //! Σ_p V^p (−M⁻¹[K_p | C_p]) y: at a constant speed the powers are summed
 //! once and an evaluation is one n × 2n product. When M depends on V, M(V),
 //! C(V), K(V) are assembled and M(V) factored at every evaluation.
+//!
+//! The same system as a function of the speed ([`System::field`],
+//! [`System::derivative_at`]) is the vector field the limit cycles continue
+//! in V (`crate::cycles::vehicle`).
 
 use std::collections::BTreeMap;
 
@@ -25,7 +29,7 @@ use super::Speed;
 pub struct System<'a> {
     n: usize,
     speed: Speed,
-    forces: &'a dyn Forces,
+    forces: Box<dyn Forces + 'a>,
     kind: Kind,
 }
 
@@ -48,7 +52,22 @@ fn dense(n: usize, a: &[f64]) -> DMatrix<f64> {
 impl<'a> System<'a> {
     /// The system of `split`'s matrices and `forces`, driven at `speed`.
     /// M must be invertible (at every speed of the run when it depends on V).
-    pub fn new(split: &Split, forces: &'a dyn Forces, speed: Speed) -> Result<System<'a>, Error> {
+    pub fn new(split: &Split, forces: impl Forces + 'a, speed: Speed) -> Result<System<'a>, Error> {
+        Self::build(split, Box::new(forces), speed, true)
+    }
+
+    /// The system at any speed, evaluated by [`System::derivative_at`]: the
+    /// powers of V kept apart (its [`System::speed`] is a placeholder).
+    pub fn field(split: &Split, forces: impl Forces + 'a) -> Result<System<'a>, Error> {
+        Self::build(split, Box::new(forces), Speed::Constant(1.0), false)
+    }
+
+    fn build(
+        split: &Split,
+        forces: Box<dyn Forces + 'a>,
+        speed: Speed,
+        sum_constant_speed: bool,
+    ) -> Result<System<'a>, Error> {
         let n = split.n();
         let parts = split.parts();
         let m_powers: Vec<i32> = parts
@@ -92,7 +111,7 @@ impl<'a> System<'a> {
             .into_iter()
             .map(|(p, b)| (p, row_major(&(-(&m_inv * b)))))
             .collect();
-        if let Speed::Constant(v) = speed {
+        if let (Speed::Constant(v), true) = (speed, sum_constant_speed) {
             // One product per evaluation: the powers summed at this speed.
             let mut sum = vec![0.0; 2 * n * n];
             for (p, x) in &parts {
@@ -167,8 +186,13 @@ impl<'a> System<'a> {
 
     /// ẏ at time `t` for state `y` (2n entries), into `dy`.
     pub fn derivative(&self, t: f64, y: &[f64], dy: &mut [f64]) {
+        self.derivative_at(self.speed.at(t), y, dy)
+    }
+
+    /// ẏ at speed `v` (ft/s) for state `y`, into `dy`: for a system built by
+    /// [`System::new`] at a constant speed, only that speed.
+    pub fn derivative_at(&self, v: f64, y: &[f64], dy: &mut [f64]) {
         let n = self.n;
-        let v = self.speed.at(t);
         let (q, qdot) = y.split_at(n);
         dy[..n].copy_from_slice(qdot);
         let acc = &mut dy[n..];

@@ -75,7 +75,7 @@ fn free_decay_matches_the_least_damped_eigenvalue() {
     }
     let split = m.split(&v.values);
     let forces = railstab::nonlinear::NoForces;
-    let system = System::new(&split, &forces, Speed::Constant(speed)).expect("system");
+    let system = System::new(&split, forces, Speed::Constant(speed)).expect("system");
     let h = simulate::simulate(&system, &y0, &options(15.0, 1e-9)).expect("run");
     let (sigma, omega) = prony(&h, Options::OUTPUT_STEP);
     let (de, dw) = (
