@@ -100,6 +100,14 @@ pub fn cases_json(cases: &[Case]) -> Value {
     })
 }
 
+/// `reproduce --json`'s document: [`cases_json`] pretty-printed, one line feed.
+pub fn json_text(cases: &[Case]) -> String {
+    format!(
+        "{}\n",
+        serde_json::to_string_pretty(&cases_json(cases)).expect("json")
+    )
+}
+
 /// What is compared: the cases per chapter, from the declarations.
 pub fn summary(d: &Decls) -> String {
     let mut t = Table::new(vec![
@@ -190,11 +198,7 @@ pub fn stream(json: bool, out: &mut dyn std::io::Write) -> Result<(), Error> {
             cases.push(c);
             Ok(())
         })?;
-        let text = format!(
-            "{}\n",
-            serde_json::to_string_pretty(&cases_json(&cases)).expect("json")
-        );
-        return crate::output::files::write_stdout(out, text.as_bytes());
+        return crate::output::files::write_stdout(out, json_text(&cases).as_bytes());
     }
     crate::output::files::write_stdout(out, summary(d).as_bytes())?;
     let mut cases: Vec<Case> = Vec::new();

@@ -86,8 +86,8 @@ fn crossings_are_refined_to_the_axis() {
 /// The whole comparison, pinned: a change in any figure shows in review.
 #[test]
 fn reproduce_snapshot() {
-    let cases = reproduce::all_cases().expect("cases");
-    for c in &cases {
+    let cases = crate::cases();
+    for c in cases {
         if c.verdict == Verdict::NotReproduced {
             assert!(
                 !c.note.is_empty() && !c.hypotheses.is_empty(),
@@ -151,7 +151,7 @@ fn reproduce_snapshot() {
             "6.flat-centroid-height",
         ]
     );
-    insta::assert_snapshot!(reproduce::cases_text(&cases));
+    insta::assert_snapshot!(reproduce::cases_text(cases));
 }
 
 /// Wickens' flexible track (the report's reference [5], Chapter 2, p. 10): the

@@ -52,20 +52,30 @@ fn generated_mirror_is_fresh() {
     );
 }
 
+/// The same inputs give the same bytes: a copy of models/ written in another
+/// order, from another path, derived here gives exactly what build.rs derived
+/// (another process, with its own hash seeds, at the build scripts' opt-level)
+/// and compiled; no absolute path and no CR in any file. (One derivation: the
+/// build script's is the other.)
 #[test]
 fn generation_is_deterministic() {
     let app = crate::root().join("appendix");
-    let a = modelgen::generate_with(&crate::root().join("models"), Some(&app))
-        .expect("models generate");
-    let b = modelgen::generate_with(&crate::root().join("models"), Some(&app))
-        .expect("models generate");
-    assert_eq!(a, b);
-    // A copy written in another order, from another path, gives the same bytes.
+    let compiled = read_dir(&Path::new(env!("OUT_DIR")).join("modelgen"));
     let d = crate::scratch("determinism");
     crate::copy_models(&d);
     let c = modelgen::generate_with(&d, Some(&app)).expect("copied models generate");
-    assert_eq!(a, c);
-    for (name, text) in &a {
+    let derived: BTreeMap<String, String> = c.iter().cloned().collect();
+    assert_eq!(derived.len(), c.len(), "a file name generated twice");
+    assert!(
+        derived == compiled,
+        "a derivation differs from build.rs's: {:?}",
+        derived
+            .keys()
+            .chain(compiled.keys())
+            .filter(|k| derived.get(*k) != compiled.get(*k))
+            .collect::<Vec<_>>()
+    );
+    for (name, text) in &c {
         assert!(
             !text.contains(d.to_string_lossy().as_ref())
                 && !text.contains(crate::root().to_string_lossy().as_ref()),

@@ -3,7 +3,7 @@
 //! (`RAILSTAB_BLESS=1 cargo test --release --workspace golden`) and stating the
 //! difference in the commit.
 
-use crate::{root, run};
+use crate::root;
 
 /// Compares `actual` with the golden file `name` (tests/it/golden/); with
 /// `RAILSTAB_BLESS=1` it rewrites the file instead.
@@ -29,10 +29,13 @@ fn check(name: &str, actual: &str) {
     }
 }
 
-/// `railstab reproduce --json`, every case, byte for byte.
+/// `railstab reproduce --json`, every case, byte for byte (the document
+/// `reproduce --json` prints, `reproduce::json_text`, of the cases the chapter
+/// snapshot reads too: evaluated once).
 #[test]
 fn reproduce_json_is_the_golden_file() {
-    let (code, out, err) = run(&["reproduce", "--json"]);
-    assert_eq!(code, 0, "{err}");
-    check("reproduce.json", &out);
+    check(
+        "reproduce.json",
+        &railstab::report::reproduce::json_text(crate::cases()),
+    );
 }

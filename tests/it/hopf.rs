@@ -54,10 +54,11 @@ fn follow_agrees_with_bisection_on_1000_perturbed_sets_per_model() {
     perturbed_sets(n);
 }
 
-/// The same on 10 perturbed sets per model (360 sets).
+/// The same on 3 perturbed sets per model (108 sets; the ignored test above
+/// runs 20 per model in `.ci/run`, a superset: the streams are per set index).
 #[test]
 fn follow_agrees_with_bisection_on_perturbed_sets() {
-    perturbed_sets(10);
+    perturbed_sets(3);
 }
 
 /// Each model's first set with every parameter the model uses scaled by a

@@ -24,6 +24,14 @@ mod verdicts;
 
 use std::path::{Path, PathBuf};
 
+/// Every `reproduce` case, evaluated once for the tests that read them (the
+/// golden JSON and the chapter snapshot).
+pub fn cases() -> &'static [railstab::report::reproduce::Case] {
+    static CASES: std::sync::OnceLock<Vec<railstab::report::reproduce::Case>> =
+        std::sync::OnceLock::new();
+    CASES.get_or_init(|| railstab::report::reproduce::all_cases().expect("cases"))
+}
+
 /// The repository root.
 pub fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
