@@ -462,10 +462,19 @@ pub fn write_all(dir: &Path) -> Result<String, Error> {
 
 /// Writes the figure set into `dir` (a staging directory); the file names written.
 fn write_into(dir: &Path) -> Result<Vec<String>, Error> {
+    use rayon::prelude::*;
     let ctx = Ctx::new(decl::decls());
+    // The figures in parallel (each writes its own files), kept in declaration
+    // order; the first error in that order is the one reported.
+    let drawn: Vec<Result<Option<Written>, Error>> = ctx
+        .decls
+        .figures
+        .par_iter()
+        .map(|f| draw(dir, f, &ctx))
+        .collect();
     let mut written = Vec::new();
-    for f in &ctx.decls.figures {
-        written.extend(draw(dir, f, &ctx)?);
+    for w in drawn {
+        written.extend(w?);
     }
     let mut cases = Vec::new();
     reproduce::evaluate_each(&ctx, |c| {
