@@ -1,11 +1,36 @@
 //! Bad model files: every error of a file, each with file:line:column, what was
 //! found and what was expected (ISLE-style pass/fail fixture folders).
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
+
+/// Runs `check` on each `*.model` of tests/models/`folder`, in name order, with
+/// the snapshot suffix and input file `insta::glob!` would set (the same
+/// snapshot files; glob! needs insta's `glob` feature, which brings globset
+/// and the regex crates: some 50 s of CPU on a clean build of the tests).
+fn each_fixture(folder: &str, check: impl Fn(&Path)) {
+    let dir = crate::root().join("tests/models").join(folder);
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .expect("fixture folder")
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "model"))
+        .collect();
+    paths.sort();
+    assert!(!paths.is_empty(), "no fixtures in {}", dir.display());
+    for path in &paths {
+        let mut settings = insta::Settings::clone_current();
+        // As glob!: no suffix when the folder holds one file.
+        if paths.len() > 1 {
+            settings.set_snapshot_suffix(path.file_name().expect("name").to_string_lossy());
+        }
+        settings.set_input_file(path);
+        settings.bind(|| check(path));
+    }
+}
 
 #[test]
 fn fail_fixtures_report_every_error() {
-    insta::glob!("../models/fail", "*.model", |path| {
+    each_fixture("fail", |path| {
         let dir = path.parent().expect("dir");
         let file = path
             .file_name()
@@ -33,7 +58,7 @@ fn fail_fixtures_report_every_error() {
 
 #[test]
 fn pass_fixtures_generate() {
-    insta::glob!("../models/pass", "*.model", |path| {
+    each_fixture("pass", |path| {
         let dir = path.parent().expect("dir");
         let file = path
             .file_name()
@@ -82,7 +107,7 @@ fn generate_collects_errors_of_every_file() {
 /// warning with file:line:col, found and expected.
 #[test]
 fn warn_fixtures_derive_with_warnings() {
-    insta::glob!("../models/warn", "*.model", |path| {
+    each_fixture("warn", |path| {
         let dir = path.parent().expect("dir");
         let file = path
             .file_name()
