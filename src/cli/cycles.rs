@@ -30,7 +30,8 @@ struct DiagramOut<'a> {
     model: &'a str,
     params: String,
     speed_range_mph: [f64; 2],
-    amplitude_coordinate: &'a str,
+    /// What the amplitude is half the peak-to-peak of (ft).
+    amplitude_measure: &'a str,
     amplitude_unit: &'a str,
     linear_critical_speed_mph: Option<f64>,
     linear_frequency_hz: Option<f64>,
@@ -216,7 +217,7 @@ fn figure(title: &str, d: &Diagram, pts: &[PointOut], lo: f64, hi: f64, note: St
         charts: vec![Chart {
             title: String::new(),
             x: Axis::new("speed (mph)").range(lo, hi),
-            y: Axis::new("leading wheelset lateral amplitude (ft)"),
+            y: Axis::new("leading wheelset lateral amplitude relative to the rails (ft)"),
             series,
             bands: Vec::new(),
             labels,
@@ -236,7 +237,6 @@ pub fn limit_cycles(
     let (m, v) = a.resolve()?;
     let d = vehicle::limit_cycles(m, &v, range.lo, range.hi, settings)?;
     let pts = points(&d);
-    let coord = &m.coordinates[d.amplitude_index];
     let folds: Vec<f64> = d.fold_speeds().into_iter().map(fps_to_mph).collect();
     if o.out.is_some() {
         let note = format!(
@@ -259,8 +259,8 @@ pub fn limit_cycles(
             model: &m.name,
             params: describe_values(&v),
             speed_range_mph: [fps_to_mph(range.lo), fps_to_mph(range.hi)],
-            amplitude_coordinate: &coord.name,
-            amplitude_unit: &coord.unit,
+            amplitude_measure: &d.measure.name,
+            amplitude_unit: "ft",
             linear_critical_speed_mph: d.linear_critical_fps.map(fps_to_mph),
             linear_frequency_hz: d.linear_frequency_hz,
             hopf_speed_mph: d.hopf.as_ref().map(|h| fps_to_mph(h.parameter)),
@@ -336,11 +336,13 @@ pub fn limit_cycles(
     );
     let _ = writeln!(
         out,
+        "  amplitude: half the peak-to-peak of {}",
+        d.measure.name
+    );
+    let _ = writeln!(
+        out,
         "  {:>9} {:>12} {:>9} {:>8}",
-        "mph",
-        format!("{} ({})", coord.name, coord.unit),
-        "Hz",
-        "stable"
+        "mph", "amplitude ft", "Hz", "stable"
     );
     for p in &pts {
         let _ = writeln!(

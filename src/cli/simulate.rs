@@ -26,6 +26,7 @@ pub fn run(command: &Command) -> Result<String, Error> {
         csv,
         plot,
         profiles,
+        regularisation,
     } = command
     else {
         unreachable!("called for `simulate`")
@@ -55,9 +56,10 @@ pub fn run(command: &Command) -> Result<String, Error> {
             [wheel, rail] => Some(railstab_contact_table(wheel, rail)?),
             _ => unreachable!("clap takes two"),
         },
-        regularisation: crate::nonlinear::FRICTION_REGULARISATION,
+        regularisation: *regularisation,
     };
     let h = simulate::run(model, &values.values, speed, initial, &options)?;
+    let lateral = model.leading_lateral(&values.values)?;
     let set = describe_values(&values);
     let what = describe_run(&speed, ramp.as_ref().map(|r| r.text.as_str()), initial);
     let mut files: Vec<(PathBuf, Vec<u8>)> = Vec::new();
@@ -81,10 +83,10 @@ pub fn run(command: &Command) -> Result<String, Error> {
     if *json {
         return Ok(format!(
             "{}\n",
-            serde_json::to_string(&view::json(model, &h)).expect("json")
+            serde_json::to_string(&view::json(model, &h, lateral.as_ref())).expect("json")
         ));
     }
-    let mut out = view::summary(model, &set, &h, &what);
+    let mut out = view::summary(model, &set, &h, &what, lateral.as_ref());
     for (p, _) in &files {
         out.push_str(&format!("wrote {}\n", p.display()));
     }

@@ -398,6 +398,10 @@ pub enum Command {
         /// set's λ1 and Δ1: e.g. `--profiles s1002 60e1` (a `nonlinear` variant).
         #[arg(long, num_args = 2, value_names = ["WHEEL", "RAIL"])]
         profiles: Vec<String>,
+        /// The friction laws' regularisation (tanh over this fraction of the
+        /// stated velocity amplitude), as `limit-cycles` takes it.
+        #[arg(long, default_value = "0.001", value_parser = args::positive)]
+        regularisation: f64,
     },
     /// Limit cycles of a nonlinear vehicle against speed: periodic orbits by
     /// orthogonal collocation, continued by pseudo-arclength from the Hopf point

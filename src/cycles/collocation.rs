@@ -65,14 +65,24 @@ impl Orbit {
     /// Half the peak-to-peak excursion of component `i`: the collocation
     /// polynomials sampled at [`AMPLITUDE_SAMPLES`] points per interval.
     pub fn amplitude(&self, i: usize) -> f64 {
+        let mut c = vec![0.0; i + 1];
+        c[i] = 1.0;
+        self.amplitude_along(&c)
+    }
+    /// Half the peak-to-peak excursion of the linear measure Σ_i c_i u_i (c
+    /// over the first `c.len()` components), sampled as [`Orbit::amplitude`].
+    pub fn amplitude_along(&self, c: &[f64]) -> f64 {
         let m = self.mesh.degree;
+        let at: Vec<f64> = self
+            .nodes
+            .chunks_exact(self.dim)
+            .map(|u| c.iter().zip(u).map(|(a, b)| a * b).sum())
+            .collect();
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         for s in 0..AMPLITUDE_SAMPLES {
             let (l, _) = lagrange(m, s as f64 / AMPLITUDE_SAMPLES as f64);
             for j in 0..self.mesh.intervals {
-                let x: f64 = (0..=m)
-                    .map(|k| l[k] * self.nodes[(j * m + k) * self.dim + i])
-                    .sum();
+                let x: f64 = (0..=m).map(|k| l[k] * at[j * m + k]).sum();
                 lo = lo.min(x);
                 hi = hi.max(x);
             }

@@ -26,6 +26,7 @@ use faer::linalg::solvers::Solve;
 use super::VectorField;
 use crate::Error;
 use crate::model::Model;
+use crate::model::lateral::Lateral;
 use crate::simulate::System;
 
 /// A model at one parameter set as a vector field in the speed: the
@@ -58,15 +59,17 @@ impl VectorField for VehicleField {
     }
 }
 
-/// The coordinate whose amplitude measures a cycle: the first named `x_w1`,
-/// else `x`, else the first coordinate.
-pub fn amplitude_coordinate(model: &Model) -> usize {
-    let names: Vec<&str> = model.coordinates.iter().map(|c| c.name.as_str()).collect();
-    names
-        .iter()
-        .position(|c| *c == "x_w1")
-        .or_else(|| names.iter().position(|c| *c == "x"))
-        .unwrap_or(0)
+/// The measure whose half peak-to-peak is a cycle's amplitude: the leading
+/// wheelset's lateral displacement relative to the rails
+/// ([`Model::leading_lateral`]); an error for a model without a wheel-rail
+/// contact.
+pub fn amplitude_measure(model: &Model, values: &[f64]) -> Result<Lateral, Error> {
+    model.leading_lateral(values)?.ok_or_else(|| {
+        Error::new(format!(
+            "model {} has no wheel-rail contact whose lateral displacement could measure a cycle",
+            model.name
+        ))
+    })
 }
 
 /// What `limit-cycles` computes for a model.
@@ -82,8 +85,9 @@ pub struct Diagram {
     pub branch: super::continuation::Branch,
     /// The describing-function estimate, by amplitude.
     pub describing: Vec<DfPoint>,
-    /// The coordinate whose half peak-to-peak is the amplitude.
-    pub amplitude_index: usize,
+    /// The measure whose half peak-to-peak is the amplitude
+    /// ([`amplitude_measure`]).
+    pub measure: Lateral,
 }
 
 /// How `limit_cycles` works: the continuation's options but the range and
@@ -146,9 +150,11 @@ impl Diagram {
             .filter(|&i| self.branch.points[i].fold)
             .collect()
     }
-    /// Each point's amplitude (ft or the coordinate's unit).
+    /// Each point's amplitude (ft): half the peak-to-peak of the measure.
     pub fn amplitude(&self, i: usize) -> f64 {
-        self.branch.points[i].orbit.amplitude(self.amplitude_index)
+        self.branch.points[i]
+            .orbit
+            .amplitude_along(&self.measure.coefficients)
     }
 }
 
@@ -164,7 +170,7 @@ pub fn limit_cycles(
     let field = VehicleField::new(model, &values.values, s.regularisation)?;
     let steps = ((hi - lo) / 1.0).ceil().clamp(10.0, 2000.0) as usize;
     let hopf = super::continuation::hopf_point(&field, lo, hi, steps);
-    let amplitude_index = amplitude_coordinate(model);
+    let measure = amplitude_measure(model, &values.values)?;
     let n = model.n();
     let branch = match &hopf {
         None => super::continuation::Branch {
@@ -195,8 +201,8 @@ pub fn limit_cycles(
                 max_newton: 15,
                 multiplier_tol: 1e-6,
             };
-            let max = s.max_amplitude;
-            super::continuation::from_hopf(&field, h, &o, &|x| x.amplitude(amplitude_index) > max)
+            let (max, c) = (s.max_amplitude, &measure.coefficients);
+            super::continuation::from_hopf(&field, h, &o, &|x| x.amplitude_along(c) > max)
         }
     };
     let describing = match st.critical() {
@@ -227,12 +233,12 @@ pub fn limit_cycles(
         linear_frequency_hz: st.critical().map(|c| c.frequency_hz),
         hopf,
         branch,
-        amplitude_index,
+        measure,
     })
 }
 
-/// One point of the describing-function estimate: at leading-wheelset
-/// amplitude `amplitude`, the speed (ft/s) and frequency (rad/s) at which the
+/// One point of the describing-function estimate: at amplitude `amplitude`
+/// of the measure ([`amplitude_measure`]), the speed (ft/s) and frequency (rad/s) at which the
 /// quasi-linear vehicle is neutrally stable.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DfPoint {
@@ -250,10 +256,12 @@ pub const DF_POINTS: usize = 512;
 /// with
 ///
 /// ```text
-/// (K(V) − ω²M + iωC(V)) x + N(x, ω, V) = 0,   x_lead = A
+/// (K(V) − ω²M + iωC(V)) x + N(x, ω, V) = 0,   c·x = A
 /// ```
 ///
-/// N the first harmonic of the laws' forces over the cycle q = Re(x e^{iωt})
+/// c the amplitude measure ([`amplitude_measure`]: the leading wheelset's
+/// lateral relative to the rails), N the first harmonic of the laws' forces
+/// over the cycle q = Re(x e^{iωt})
 /// ([`Elements::first_harmonic`]: every element's describing function on its
 /// channel's motion, the channels' amplitudes from the mode x itself), by
 /// Newton's method (forward differences) from the previous amplitude's
@@ -271,26 +279,29 @@ pub fn describing_function(
     hi: f64,
 ) -> Result<Vec<DfPoint>, Error> {
     let n = model.n();
-    let lead = amplitude_coordinate(model);
+    let coef = amplitude_measure(model, values)?.coefficients;
     let split = model.split(values);
     let mut el = model.nonlinear_elements(values)?;
     el.regularisation = regularisation;
     let (v0, w0, x0) = start;
-    let (lr, li) = x0[lead];
+    // c·x, complex.
+    let measure = |x: &[(f64, f64)]| {
+        coef.iter()
+            .zip(x)
+            .fold((0.0, 0.0), |(re, im), (c, x)| (re + c * x.0, im + c * x.1))
+    };
+    let (lr, li) = measure(x0);
     let d2 = (lr * lr + li * li).max(f64::MIN_POSITIVE);
-    // x / x_lead: the shape with the lead coordinate 1.
+    // x / (c·x): the shape whose measure is 1.
     let shape: Vec<(f64, f64)> = x0
         .iter()
         .map(|&(a, b)| ((a * lr + b * li) / d2, (b * lr - a * li) / d2))
         .collect();
-    let others: Vec<usize> = (0..n).filter(|&j| j != lead).collect();
-    let dim = 2 * n;
+    // The unknowns: Re x, Im x, ω, V; the equations: the dynamic ones' real
+    // and imaginary parts, and c·x = A (real).
+    let dim = 2 * n + 2;
     let residual = |u: &[f64], amp: f64| -> Vec<f64> {
-        let mut x = vec![(0.0, 0.0); n];
-        x[lead] = (amp, 0.0);
-        for (k, &j) in others.iter().enumerate() {
-            x[j] = (u[k], u[n - 1 + k]);
-        }
+        let x: Vec<(f64, f64)> = (0..n).map(|j| (u[j], u[n + j])).collect();
         let (w, v) = (u[dim - 2], u[dim - 1]);
         let mats = split.at(v);
         let nl = el.first_harmonic(v, &x, w, DF_POINTS);
@@ -306,6 +317,9 @@ pub fn describing_function(
             r[i] = re;
             r[n + i] = im;
         }
+        let (mr, mi) = measure(&x);
+        r[2 * n] = mr - amp;
+        r[2 * n + 1] = mi;
         r
     };
     let mut out = Vec::new();
@@ -314,8 +328,8 @@ pub fn describing_function(
     for &amp in amplitudes {
         let mut x: Vec<f64> = match &u {
             None => {
-                let mut x: Vec<f64> = others.iter().map(|&j| shape[j].0 * amp).collect();
-                x.extend(others.iter().map(|&j| shape[j].1 * amp));
+                let mut x: Vec<f64> = shape.iter().map(|s| s.0 * amp).collect();
+                x.extend(shape.iter().map(|s| s.1 * amp));
                 x.extend([w0, v0]);
                 x
             }

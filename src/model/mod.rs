@@ -6,6 +6,7 @@
 
 pub mod builtin;
 pub mod file;
+pub mod lateral;
 pub mod params;
 
 use std::borrow::Cow;

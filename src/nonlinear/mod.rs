@@ -192,6 +192,34 @@ impl Elements {
         &self.info
     }
 
+    /// The lateral channel y of the first saturating contact (in the
+    /// elements' order: the model's first wheel), the wheelset centre's
+    /// lateral displacement relative to the rails that its flange and contact
+    /// geometry see, as coefficients over the coordinates: (the element's
+    /// name, the coefficients). None when there is no saturating contact, or
+    /// when the channel has a rate or speed term (a displacement has none).
+    pub fn contact_lateral(&self) -> Option<(String, Vec<f64>)> {
+        let e = self
+            .info
+            .elements
+            .iter()
+            .find(|e| matches!(e.law, Law::Contact))?;
+        let c = e.channel + 3;
+        if self.g[1].iter().any(|x| x.0 == c) {
+            return None;
+        }
+        let mut out = vec![0.0; self.n];
+        for &(ci, j, p, val) in &self.g[0] {
+            if ci == c {
+                if p != 0 {
+                    return None;
+                }
+                out[j] += val;
+            }
+        }
+        Some((e.name.clone(), out))
+    }
+
     /// The channels at speed `v` (ft/s) for coordinates `q` and rates `qdot`.
     pub fn channels(&self, v: f64, q: &[f64], qdot: &[f64]) -> Vec<f64> {
         let mut c = vec![0.0; self.info.channels];

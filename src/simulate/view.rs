@@ -8,13 +8,17 @@ use serde_json::{Map, Value, json};
 
 use super::History;
 use crate::model::Model;
+use crate::model::lateral::Lateral;
 use crate::output::chart::{Axis, Chart, Figure, Legend, Mark, Series};
 use crate::output::table::{Cell, Column, Table};
 use crate::speed::fps_to_mph;
 
 /// `{"time_s": [...], "coordinates": {"NAME": [...], ...}, "speed_mph": [...],
-/// "steps": {...}}` in report units; keys in sorted order (deterministic bytes).
-pub fn json(model: &Model, h: &History) -> Value {
+/// "lateral_to_rails": {"measure": "...", "ft": [...]}, "steps": {...}}` in
+/// report units, `lateral_to_rails` the leading wheelset's lateral relative to
+/// the rails (`crate::model::lateral`; null for a model without a wheel-rail
+/// contact); keys in sorted order (deterministic bytes).
+pub fn json(model: &Model, h: &History, lateral: Option<&Lateral>) -> Value {
     let mut coords = Map::new();
     for (i, c) in model.coordinates.iter().enumerate() {
         coords.insert(
@@ -26,6 +30,10 @@ pub fn json(model: &Model, h: &History) -> Value {
         "time_s": h.time,
         "coordinates": coords,
         "speed_mph": h.speed.iter().map(|v| fps_to_mph(*v)).collect::<Vec<f64>>(),
+        "lateral_to_rails": lateral.map(|l| json!({
+            "measure": l.name,
+            "ft": h.q.iter().map(|q| l.at(q)).collect::<Vec<f64>>(),
+        })),
         "steps": {
             "accepted": h.steps.accepted,
             "rejected": h.steps.rejected,
@@ -68,9 +76,18 @@ fn tail_start(h: &History) -> usize {
     h.time.iter().position(|t| *t >= end - window).unwrap_or(0)
 }
 
-/// The text summary: the run, the integrator's work, and for every
-/// coordinate its largest excursion and its amplitude at the end.
-pub fn summary(model: &Model, set: &str, h: &History, what: &str) -> String {
+/// The text summary: the run, the integrator's work, for every coordinate its
+/// largest excursion and its amplitude at the end, and the same of the leading
+/// wheelset's lateral relative to the rails (`lateral`, when the model has a
+/// wheel-rail contact; with its half peak-to-peak at the end, the amplitude
+/// `limit-cycles` reports).
+pub fn summary(
+    model: &Model,
+    set: &str,
+    h: &History,
+    what: &str,
+    lateral: Option<&Lateral>,
+) -> String {
     let end = h.time.last().copied().unwrap_or(0.0);
     let from = tail_start(h);
     let mut out = format!(
@@ -99,6 +116,22 @@ pub fn summary(model: &Model, set: &str, h: &History, what: &str) -> String {
         ]);
     }
     out.push_str(&t.text());
+    if let Some(l) = lateral {
+        let y: Vec<f64> = h.q.iter().map(|q| l.at(q)).collect();
+        let (lo, hi) = y[from..]
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+                (a.min(*x), b.max(*x))
+            });
+        out.push_str(&format!(
+            "{}: max |y| {:.4e} ft, over the last {:.3} s max |y| {:.4e} ft and half peak-to-peak {:.4e} ft\n",
+            l.name,
+            y.iter().fold(0.0f64, |m, x| m.max(x.abs())),
+            end - h.time[from],
+            y[from..].iter().fold(0.0f64, |m, x| m.max(x.abs())),
+            0.5 * (hi - lo)
+        ));
+    }
     out
 }
 

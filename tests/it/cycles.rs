@@ -200,3 +200,52 @@ fn describing_function_of_the_flange_is_the_deadband_closed_form() {
         assert!(h[0].1.abs() < 1e-6 * k * a, "A {a}: quadrature {}", h[0].1);
     }
 }
+
+/// The amplitude measure is the leading wheelset's lateral relative to the
+/// rails, derived from the model: in the nonlinear variants the first
+/// contact's lateral channel y, in the linear models the kinematics of the
+/// first contact's body; the two derivations agree (rigid rails), and in the
+/// half car it is the wheelset's lateral relative to its truck plus the
+/// truck's lateral and ℓ times its yaw, not `x_w1` alone.
+#[test]
+fn amplitude_measure_is_the_leading_wheelset_relative_to_the_rails() {
+    for (name, set) in [
+        ("wheelset_3dof", "table_3_1"),
+        ("half_car_11dof", "mft"),
+        ("vehicle_23dof", "hopper_empty_new"),
+    ] {
+        let lin = railstab::model::find(name).expect("model");
+        let nl = railstab::model::find(&format!("{name}/nonlinear")).expect("variant");
+        let v = railstab::model::params::resolve(nl, Some(set), &[]).expect("set");
+        let a = nl
+            .leading_lateral(&v.values)
+            .expect("measure")
+            .expect("a contact");
+        assert!(
+            a.name.starts_with("y of ") && a.name.contains(".contact"),
+            "{}",
+            a.name
+        );
+        let vl = railstab::model::params::resolve(lin, Some(set), &[]).expect("set");
+        let b = lin
+            .leading_lateral(&vl.values)
+            .expect("measure")
+            .expect("a contact");
+        assert!(b.name.contains("relative to the track"), "{}", b.name);
+        for (x, y) in a.coefficients.iter().zip(&b.coefficients) {
+            assert!((x - y).abs() < 1e-12, "{name}: {a:?} against {b:?}");
+        }
+    }
+    let m = railstab::model::find("half_car_11dof/nonlinear").expect("model");
+    let v = railstab::model::params::resolve(m, Some("mft"), &[]).expect("set");
+    let c = m
+        .leading_lateral(&v.values)
+        .expect("measure")
+        .expect("a contact")
+        .coefficients;
+    let at = |q: &str| c[m.coordinates.iter().position(|x| x.name == q).expect("q")];
+    let l = v.values[m.parameter_index("l").expect("ℓ")];
+    assert_eq!((at("x_w1"), at("x_t")), (1.0, 1.0));
+    assert!((at("psi_t") - l).abs() < 1e-12 * l, "{c:?}");
+    assert_eq!(c.iter().filter(|x| **x != 0.0).count(), 3, "{c:?}");
+}
