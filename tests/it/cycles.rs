@@ -249,3 +249,380 @@ fn amplitude_measure_is_the_leading_wheelset_relative_to_the_rails() {
     assert!((at("psi_t") - l).abs() < 1e-12 * l, "{c:?}");
     assert_eq!(c.iter().filter(|x| **x != 0.0).count(), 3, "{c:?}");
 }
+
+// Issue 17's cross-checks: the continuation's cycles against long simulations
+// by the time integrator (RADAU5, `railstab::simulate`), on the nonlinear
+// wheelset (table_3_1: Hopf point 303.46 mph, fold at flange contact
+// 300.34 mph, stable cycles at the flanges beyond it; no friction, so the
+// regularisation does not enter, and both sides use the same, the default).
+// The simulations integrate `simulate::System`, the same first-order system
+// the continuation's field evaluates; the collocation solves for the orbit,
+// the integrator steps it in time: two different discretisations.
+
+use railstab::cycles::collocation::{Collocation, Orbit};
+use railstab::cycles::vehicle::{self, Diagram, Settings, VehicleField};
+use railstab::model::Model;
+use railstab::model::lateral::Lateral;
+use railstab::model::params::Values;
+use railstab::simulate::{self, Speed, System};
+use railstab::speed::{fps_to_mph, mph_to_fps};
+
+/// A nonlinear model at a parameter set, its diagram over a speed range with
+/// the friction laws' regularisation `reg`, which its simulations use too.
+struct Case {
+    m: &'static Model,
+    v: Values,
+    d: Diagram,
+    reg: f64,
+}
+
+impl Case {
+    fn new(model: &str, set: &str, mph: (f64, f64), reg: f64) -> Case {
+        let m = railstab::model::find(model).expect("model");
+        let v = railstab::model::params::resolve(m, Some(set), &[]).expect("set");
+        let s = Settings {
+            regularisation: reg,
+            ..Settings::default()
+        };
+        let d = vehicle::limit_cycles(m, &v, mph_to_fps(mph.0), mph_to_fps(mph.1), &s)
+            .expect("diagram");
+        Case { m, v, d, reg }
+    }
+}
+
+/// The nonlinear wheelset's diagram over 250..360 mph, computed once.
+fn wheelset() -> &'static Case {
+    static W: std::sync::OnceLock<Case> = std::sync::OnceLock::new();
+    W.get_or_init(|| {
+        Case::new(
+            "wheelset_3dof/nonlinear",
+            "table_3_1",
+            (250.0, 360.0),
+            railstab::nonlinear::FRICTION_REGULARISATION,
+        )
+    })
+}
+
+impl Case {
+    fn field(&self) -> VehicleField {
+        VehicleField::new(self.m, &self.v.values, self.reg).expect("field")
+    }
+    fn lateral(&self) -> &Lateral {
+        &self.d.measure
+    }
+    /// The cycle at `mph` on the stable or the unstable part of the branch:
+    /// Newton's method at that speed from the branch's nearest point of that
+    /// stability; the orbit and its multipliers.
+    fn cycle_at(&self, mph: f64, stable: bool) -> (Orbit, Vec<(f64, f64)>) {
+        let v = mph_to_fps(mph);
+        let pts = &self.d.branch.points;
+        let i = (0..pts.len())
+            .filter(|&i| pts[i].stable == stable)
+            .min_by(|&a, &b| {
+                let da = (pts[a].orbit.parameter - v).abs();
+                da.total_cmp(&(pts[b].orbit.parameter - v).abs())
+            })
+            .expect("a point of that stability");
+        let mut guess = pts[i].orbit.clone();
+        guess.parameter = v;
+        let (o, mult) = railstab::cycles::continuation::orbit_at(&self.field(), &guess, 1e-10, 20)
+            .expect("the cycle at that speed");
+        let (is_stable, _) = railstab::cycles::collocation::stability(&mult, 1e-6);
+        assert_eq!(is_stable, stable, "{mph} mph: {mult:?}");
+        (o, mult)
+    }
+    /// A run of the model from `y0` (q, q̇) at `speed`, sampled every
+    /// `step` s; the history and the measure at each sample.
+    fn run(&self, speed: Speed, y0: &[f64], duration: f64, step: f64) -> (Vec<f64>, Vec<f64>) {
+        let forces = simulate::forces_of(self.m, &self.v.values, None, self.reg).expect("forces");
+        let split = self.m.split(&self.v.values);
+        let sys = System::new(&split, forces.as_ref(), speed).expect("system");
+        let o = simulate::Options {
+            duration,
+            output_step: step,
+            rtol: 1e-9,
+            progress: false,
+            geometry: None,
+            regularisation: self.reg,
+        };
+        let h = simulate::simulate(&sys, y0, &o).expect("run");
+        let y = h.q.iter().map(|q| self.lateral().at(q)).collect();
+        (h.time, y)
+    }
+}
+
+/// The motion of `y` (sampled at `t`) from `from` on: its amplitude (half
+/// the peak-to-peak) and its period (the mean spacing of the upward zero
+/// crossings, each interpolated linearly between samples).
+fn settled(t: &[f64], y: &[f64], from: f64) -> (f64, f64) {
+    let k0 = t
+        .iter()
+        .position(|x| *x >= from)
+        .expect("from within the run");
+    let ups: Vec<f64> = (k0..y.len() - 1)
+        .filter(|&k| y[k] < 0.0 && y[k + 1] >= 0.0)
+        .map(|k| t[k] + (t[k + 1] - t[k]) * (-y[k]) / (y[k + 1] - y[k]))
+        .collect();
+    assert!(ups.len() >= 3, "{} crossings after {from} s", ups.len());
+    let period = (ups[ups.len() - 1] - ups[0]) / (ups.len() - 1) as f64;
+    let (lo, hi) = y[k0..]
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (a.min(*x), b.max(*x))
+        });
+    (0.5 * (hi - lo), period)
+}
+
+/// Stable cycles of the continuation are the cycles long simulations settle
+/// into: at 305, 320 and 340 mph, from the leading wheelset displaced
+/// 0.04 ft (outside the cycle, which is in flange contact), 10 s at
+/// rtol 1e-9 sampled every 0.5 ms, measured over the last 5 s (the
+/// transients' largest non-trivial multiplier is 0.07 per period of 0.11 s).
+/// Amplitude (half the peak-to-peak of the leading wheelset's lateral
+/// relative to the rails) and period agree within 0.5 % (measured:
+/// amplitude 0.030917 ft at 305 mph within 5e-7, 0.032959 at 320 within
+/// 8.4e-5, 0.035340 at 340 within 1.2e-4; period 0.11633 s within 6.4e-6,
+/// 0.11023 within 2.1e-5, 0.10348 within 1.9e-5).
+#[test]
+fn stable_cycles_are_where_long_simulations_settle() {
+    let w = wheelset();
+    let n = w.m.n();
+    for mph in [305.0, 320.0, 340.0] {
+        let (o, _) = w.cycle_at(mph, true);
+        let a = o.amplitude_along(&w.lateral().coefficients);
+        let mut y0 = vec![0.0; 2 * n];
+        y0[0] = 0.04;
+        let (t, y) = w.run(Speed::Constant(mph_to_fps(mph)), &y0, 10.0, 5e-4);
+        let (sa, sp) = settled(&t, &y, 5.0);
+        eprintln!(
+            "{mph} mph: continuation A {a:.6} ft T {:.6} s; simulation A {sa:.6} ({:+.1e}) T {sp:.6} ({:+.1e})",
+            o.period,
+            sa / a - 1.0,
+            sp / o.period - 1.0
+        );
+        assert!((sa / a - 1.0).abs() < 5e-3, "{mph} mph: A {sa} against {a}");
+        assert!(
+            (sp / o.period - 1.0).abs() < 5e-3,
+            "{mph} mph: T {sp} against {}",
+            o.period
+        );
+    }
+}
+
+/// The unstable Floquet direction of a cycle: the eigenvector of its
+/// monodromy matrix (at τ = 0) for the real multiplier outside the unit
+/// circle, scaled so that its largest displacement is 1 (ft or rad).
+fn unstable_direction(field: &VehicleField, o: &Orbit, n: usize) -> (f64, Vec<f64>) {
+    let d = o.dim;
+    let lin = Collocation::new(o.mesh)
+        .linearise(field, o)
+        .expect("linearisation");
+    let mono = nalgebra::DMatrix::from_row_slice(d, d, &lin.monodromy(o.mesh.nodes()));
+    let lambda = mono
+        .complex_eigenvalues()
+        .iter()
+        .filter(|z| z.im.abs() < 1e-9 && z.re > 1.0 + 1e-3)
+        .map(|z| z.re)
+        .fold(f64::NAN, f64::max);
+    assert!(lambda.is_finite(), "no real multiplier outside the circle");
+    let svd = (&mono - nalgebra::DMatrix::identity(d, d) * lambda).svd(false, true);
+    let vt = svd.v_t.expect("V^T");
+    let k = svd.singular_values.imin();
+    let mut v: Vec<f64> = vt.row(k).iter().copied().collect();
+    let s = v[..n].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    v.iter_mut().for_each(|x| *x /= s);
+    (lambda, v)
+}
+
+/// The unstable cycle at 301 mph (between the fold, 300.34 mph, and the Hopf
+/// point, 303.46 mph: amplitude 0.02446 ft, multiplier 1.0252 per period of
+/// 0.1180 s, a growth of 0.21 s⁻¹) separates the decay to the centre from the
+/// hunting at the flanges: started on it, displaced ±1e-3 (ft, rad; the
+/// rates alike) along its unstable Floquet direction, one run decays to the
+/// equilibrium (whose least-damped mode decays at 0.164 s⁻¹ at 301 mph) and
+/// the other grows to the stable cycle at the same speed (0.030123 ft,
+/// period 0.118164 s, from the continuation). Measured: the decaying side's
+/// envelope is 6.6e-5 ft over 55..60 s (0.27 % of the unstable cycle's
+/// amplitude; asserted below 5 %) and shrinks at 0.1624 s⁻¹ over 40..60 s,
+/// the centre's 0.1640 within 1 % (asserted within 5 %), at the mode's
+/// period (0.11745 s); the growing side's amplitude and period over 45..60 s
+/// equal the stable cycle's within 1e-5 (asserted within 0.5 %).
+#[test]
+fn unstable_cycle_separates_decay_from_hunting() {
+    let w = wheelset();
+    let n = w.m.n();
+    let mph = 301.0;
+    let (unstable, _) = w.cycle_at(mph, false);
+    let (stable, _) = w.cycle_at(mph, true);
+    let (au, a_s) = (
+        unstable.amplitude_along(&w.lateral().coefficients),
+        stable.amplitude_along(&w.lateral().coefficients),
+    );
+    let (lambda, dir) = unstable_direction(&w.field(), &unstable, n);
+    eprintln!(
+        "{mph} mph: unstable cycle A {au:.6} ft T {:.6} s multiplier {lambda:.6}; stable cycle A {a_s:.6} ft T {:.6} s",
+        unstable.period, stable.period
+    );
+    // The centre's least-damped mode at this speed.
+    let sigma = railstab::numeric::analysis::modes(w.m, &w.v, mph_to_fps(mph))
+        .expect("modes")
+        .iter()
+        .filter(|m| m.im > 0.0)
+        .map(|m| m.re)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let peak = |t: &[f64], y: &[f64], a: f64, b: f64| {
+        t.iter()
+            .zip(y)
+            .filter(|(t, _)| **t >= a && **t <= b)
+            .fold(0.0f64, |m, (_, y)| m.max(y.abs()))
+    };
+    let mut outcomes = Vec::new();
+    for sign in [1.0, -1.0] {
+        let y0: Vec<f64> = unstable
+            .node(0)
+            .iter()
+            .zip(&dir)
+            .map(|(u, v)| u + sign * 1e-3 * v)
+            .collect();
+        let (t, y) = w.run(Speed::Constant(mph_to_fps(mph)), &y0, 60.0, 5e-4);
+        let end = peak(&t, &y, 55.0, 60.0);
+        // The envelope's rate of change over the last 15 s.
+        let rate = (end / peak(&t, &y, 40.0, 45.0)).ln() / 15.0;
+        let (a, p) = settled(&t, &y, 45.0);
+        eprintln!(
+            "  displaced {sign:+}: over 45..60 s amplitude {a:.4e} ft, period {p:.6} s; envelope {end:.3e} ft at 55..60 s, changing at {rate:.4} s⁻¹ (centre's σ {sigma:.4} s⁻¹)"
+        );
+        outcomes.push((a, p, rate, end));
+    }
+    // One side decays, the other hunts on the stable cycle.
+    let (decay, grow) = if outcomes[0].0 < outcomes[1].0 {
+        (outcomes[0], outcomes[1])
+    } else {
+        (outcomes[1], outcomes[0])
+    };
+    // The decaying side: far inside the unstable cycle and shrinking at the
+    // rate of the centre's least-damped mode, the linear decay to the
+    // equilibrium.
+    assert!(decay.3 < 0.05 * au, "decaying side {decay:?}");
+    assert!(
+        (decay.2 / sigma - 1.0).abs() < 0.05,
+        "decaying side {decay:?}, σ {sigma}"
+    );
+    assert!(
+        (grow.0 / a_s - 1.0).abs() < 5e-3,
+        "growing side {grow:?} against A {a_s}"
+    );
+    assert!(
+        (grow.1 / stable.period - 1.0).abs() < 5e-3,
+        "growing side {grow:?} against T {}",
+        stable.period
+    );
+}
+
+/// A speed ramp down through the fold: started on the stable cycle at
+/// 310 mph, the speed falling at r mph/s to 290 mph; the cycle dies where
+/// the envelope (the largest |y| over the last period) falls below half the
+/// amplitude at the fold point (0.0303 ft). It survives to the fold
+/// (300.34 mph: above it the cycle exists and attracts) and dies within a
+/// margin r·τ below it, τ = √(2 ln 2/(k r)) the time for the amplitude to
+/// halve if its decay rate grew from zero at the fold (where the stable and
+/// unstable cycles meet, multiplier 1) as fast as the equilibrium's does
+/// along the ramp: k r, k = −dσ/dV = 0.066 s⁻¹ per mph the slope of the
+/// least-damped eigenvalue's real part at the fold (σ = −0.208 s⁻¹ there).
+/// That is, a margin of √(2 r ln 2/k): 3.24 mph at 0.5 mph/s, 6.48 at 2.
+/// Measured: the cycle dies at 297.82 mph (2.53 mph below the fold) at
+/// 0.5 mph/s, at 294.69 (5.65 below) at 2 mph/s; decaying at the
+/// equilibrium's rate at the fold from the moment the fold is passed
+/// would give r ln 2/|σ| = 1.67 and 6.67 mph, so the lag grows more slowly
+/// than the ramp rate (about as r^0.6, as in a slow passage through a fold;
+/// the ignored test below at 0.1 mph/s).
+fn ramp_through_the_fold(r: f64) {
+    let w = wheelset();
+    let fold = fps_to_mph(w.d.fold_speeds()[0]);
+    let a_fold = w.d.amplitude(w.d.folds()[0]);
+    let (o, _) = w.cycle_at(310.0, true);
+    // The least-damped mode of the centre about the fold: its decay rate σ
+    // and slope k.
+    let sigma = |mph: f64| {
+        railstab::numeric::analysis::modes(w.m, &w.v, mph_to_fps(mph))
+            .expect("modes")
+            .iter()
+            .filter(|m| m.im > 0.0)
+            .map(|m| m.re)
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
+    let k = (sigma(fold + 0.5) - sigma(fold - 0.5)) / 1.0;
+    let margin = (2.0 * r * std::f64::consts::LN_2 / k).sqrt();
+    let over = 20.0 / r;
+    let speed = Speed::Ramp {
+        from: mph_to_fps(310.0),
+        to: mph_to_fps(290.0),
+        over,
+    };
+    let step = 1e-3;
+    let (t, y) = w.run(speed, o.node(0), over, step);
+    let win = (o.period / step).ceil() as usize;
+    let death = (win..y.len())
+        .find(|&k| y[k - win..k].iter().all(|x| x.abs() < 0.5 * a_fold))
+        .map(|k| fps_to_mph(speed.at(t[k])))
+        .expect("the cycle dies on the ramp");
+    eprintln!(
+        "ramp {r} mph/s: fold {fold:.3} mph (A {a_fold:.5} ft), σ {:.4} s⁻¹ and k {k:.4} s⁻¹/mph there; dies at {death:.3} mph, {:.3} below the fold; margin {margin:.3} mph (r ln2/|σ| {:.3})",
+        sigma(fold),
+        fold - death,
+        r * std::f64::consts::LN_2 / sigma(fold).abs()
+    );
+    assert!(death < fold, "died at {death} mph, above the fold {fold}");
+    assert!(
+        death > fold - margin,
+        "died at {death} mph, more than {margin} below the fold {fold}"
+    );
+}
+
+#[test]
+fn speed_ramp_loses_the_cycle_just_below_the_fold() {
+    ramp_through_the_fold(0.5);
+    ramp_through_the_fold(2.0);
+}
+
+/// The slow ramp (200 s simulated, 7 s here): 0.1 mph/s, margin 1.45 mph;
+/// measured: dies at 299.45 mph, 0.90 mph below the fold (r ln2/|σ| 0.33).
+#[test]
+#[ignore]
+fn slow_speed_ramp_loses_the_cycle_just_below_the_fold() {
+    ramp_through_the_fold(0.1);
+}
+
+/// The half car (mft, regularisation 0.05 in both, as README's diagram): its
+/// stable branch at 120 mph (hunting at the flanges, amplitude 0.0357 ft,
+/// 2.33 Hz) against a 30 s simulation from the leading wheelset displaced
+/// 0.02 ft relative to its truck, sampled every 1 ms, measured over
+/// 20..30 s; within 0.5 %. Ignored: the branch from the Hopf point (77 mph)
+/// to 125 mph and the run take 25 s here. Measured: amplitude 0.035676 ft
+/// (continuation) against 0.035679 (+9.9e-5), period 0.429906 s against
+/// 0.429877 (−6.7e-5).
+#[test]
+#[ignore]
+fn half_car_stable_cycle_is_where_a_long_simulation_settles() {
+    let c = Case::new("half_car_11dof/nonlinear", "mft", (60.0, 125.0), 0.05);
+    let n = c.m.n();
+    let mph = 120.0;
+    let (o, _) = c.cycle_at(mph, true);
+    let a = o.amplitude_along(&c.lateral().coefficients);
+    let mut y0 = vec![0.0; 2 * n];
+    y0[0] = 0.02;
+    let (t, y) = c.run(Speed::Constant(mph_to_fps(mph)), &y0, 30.0, 1e-3);
+    let (sa, sp) = settled(&t, &y, 20.0);
+    eprintln!(
+        "half car {mph} mph: continuation A {a:.6} ft T {:.6} s; simulation A {sa:.6} ({:+.1e}) T {sp:.6} ({:+.1e})",
+        o.period,
+        sa / a - 1.0,
+        sp / o.period - 1.0
+    );
+    assert!((sa / a - 1.0).abs() < 5e-3, "A {sa} against {a}");
+    assert!(
+        (sp / o.period - 1.0).abs() < 5e-3,
+        "T {sp} against {}",
+        o.period
+    );
+}
