@@ -165,7 +165,8 @@ fn axis_range(axis: &Axis, vals: Vec<f64>) -> (f64, f64) {
     }
 }
 
-fn segments(points: &[(f64, f64)]) -> Vec<Vec<(f64, f64)>> {
+#[doc(hidden)] // public for the unit tests in tests/it
+pub fn segments(points: &[(f64, f64)]) -> Vec<Vec<(f64, f64)>> {
     let mut out = vec![Vec::new()];
     for p in points {
         if p.0.is_finite() && p.1.is_finite() {
@@ -180,11 +181,13 @@ fn segments(points: &[(f64, f64)]) -> Vec<Vec<(f64, f64)>> {
 
 /// A tick at `v` on a linear axis spanning `span`: 0 where it is zero but for
 /// the rounding of the tick arithmetic (`-2.78e-17` on an axis of 0.3).
-fn snap(v: f64, span: f64) -> f64 {
+#[doc(hidden)] // public for the unit tests in tests/it
+pub fn snap(v: f64, span: f64) -> f64 {
     if v.abs() < 1e-9 * span.abs() { 0.0 } else { v }
 }
 
-fn tick_text(v: f64) -> String {
+#[doc(hidden)] // public for the unit tests in tests/it
+pub fn tick_text(v: f64) -> String {
     if v == 0.0 {
         return "0".into();
     }
@@ -481,63 +484,4 @@ pub fn png(f: &Figure) -> Result<Vec<u8>, Error> {
         wr.finish().map_err(draw_err)?;
     }
     Ok(out)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn fig() -> Figure {
-        Figure {
-            title: "t".into(),
-            size: (400, 300),
-            grid: (1, 1),
-            charts: vec![Chart {
-                title: "c".into(),
-                x: Axis::new("x (mph)"),
-                y: Axis::new("y (Hz)").log(true),
-                series: vec![Series {
-                    name: Some("a".into()),
-                    points: vec![(0.0, 1.0), (1.0, 10.0), (f64::NAN, f64::NAN), (2.0, 5.0)],
-                    mark: Mark::LinePoints,
-                    color: 0,
-                }],
-                bands: vec![Band {
-                    x: (0.0, 1.0),
-                    y: (1.0, 2.0),
-                    color: 1,
-                }],
-                labels: vec![],
-                legend: Legend::UpperLeft,
-            }],
-            note: "n".into(),
-        }
-    }
-
-    #[test]
-    fn renders_deterministically() {
-        let f = fig();
-        assert_eq!(svg(&f).unwrap(), svg(&f).unwrap());
-        let p = png(&f).unwrap();
-        assert_eq!(&p[1..4], b"PNG");
-        assert_eq!(p, png(&f).unwrap());
-    }
-
-    #[test]
-    fn tick_texts() {
-        assert_eq!(tick_text(1.2e6), "1.2e6");
-        assert_eq!(tick_text(2e6), "2e6");
-        assert_eq!(tick_text(2.5e-4), "2.5e-4");
-        assert_eq!(tick_text(0.25), "0.25");
-        assert_eq!(tick_text(100.0), "100");
-        assert_eq!(tick_text(snap(-2.78e-17, 0.3)), "0");
-        assert_eq!(tick_text(snap(1e-6, 3e-5)), "1e-6");
-    }
-
-    #[test]
-    fn breaks_lines_at_nan() {
-        let s = segments(&[(0.0, 0.0), (f64::NAN, 0.0), (1.0, 1.0), (2.0, 2.0)]);
-        assert_eq!(s.len(), 2);
-        assert_eq!(s[1].len(), 2);
-    }
 }

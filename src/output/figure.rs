@@ -533,7 +533,8 @@ fn bodies(model: &Model, values: &Values, mode: &Mode) -> Vec<Body> {
 /// Moves labels down, in order, until none is within `dy` (vertically) of an
 /// earlier one that is within `dx` horizontally, so that close phasor tips keep
 /// legible labels.
-fn separate_labels(labels: &mut [Label], dy: f64, dx: f64) {
+#[doc(hidden)] // public for the unit tests in tests/it
+pub fn separate_labels(labels: &mut [Label], dy: f64, dx: f64) {
     for i in 1..labels.len() {
         for _ in 0..labels.len() {
             let (x, y) = labels[i].at;
@@ -782,26 +783,4 @@ pub fn mode_table(model: &Model, mode: &Mode) -> Table {
         ]);
     }
     t
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn close_labels_move_apart() {
-        let l = |x: f64, y: f64| Label {
-            at: (x, y),
-            text: String::new(),
-            color: 0,
-        };
-        let mut ls = vec![l(0.5, 0.5), l(0.55, 0.52), l(0.52, 0.49), l(-0.5, 0.5)];
-        separate_labels(&mut ls, 0.09, 0.6);
-        for i in 0..3 {
-            for j in 0..i {
-                assert!((ls[i].at.1 - ls[j].at.1).abs() >= 0.09 - 1e-12, "{i} {j}");
-            }
-        }
-        assert_eq!(ls[3].at, (-0.5, 0.5), "far enough to the side: stays");
-    }
 }

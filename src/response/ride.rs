@@ -30,20 +30,3 @@ pub fn wd(f: f64) -> c64 {
     let ht = (one + s * (1.0 / w3)) / (one + s * (1.0 / (q4 * w4)) + s * s * (1.0 / (w4 * w4)));
     hh * hl * ht
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn wd_is_about_one_below_two_hz_and_falls_as_one_over_f_above() {
-        // ISO 2631-1 Table 3 (Wd): 1.0 Hz ≈ 1.011 (factor 1011/1000), 8 Hz ≈ 0.253, 16 Hz ≈ 0.125.
-        assert!((wd(1.0).norm() - 1.011).abs() < 0.01, "{}", wd(1.0).norm());
-        assert!((wd(8.0).norm() - 0.253).abs() < 0.01, "{}", wd(8.0).norm());
-        assert!(
-            (wd(16.0).norm() - 0.125).abs() < 0.005,
-            "{}",
-            wd(16.0).norm()
-        );
-    }
-}
