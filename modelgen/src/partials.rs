@@ -40,11 +40,14 @@ pub struct Partials {
     /// The row-major index of each value, part after part.
     pub index: Vec<u32>,
     /// Distinct monomials: (parameter, power) factors, parameters increasing.
-    monomials: Vec<Vec<(u32, i32)>>,
+    #[doc(hidden)] // public for the unit tests in modelgen/tests/unit.rs
+    pub monomials: Vec<Vec<(u32, i32)>>,
     /// Each value's terms: (coefficient, monomial).
-    values: Vec<Vec<(f64, u32)>>,
+    #[doc(hidden)] // public for the unit tests in modelgen/tests/unit.rs
+    pub values: Vec<Vec<(f64, u32)>>,
     /// The exact coefficients, for the text form.
-    exact: Vec<Vec<(i128, i128)>>,
+    #[doc(hidden)] // public for the unit tests in modelgen/tests/unit.rs
+    pub exact: Vec<Vec<(i128, i128)>>,
 }
 
 /// The derivatives of every value with respect to one parameter: (value, ∂value/∂p)
@@ -390,28 +393,4 @@ pub fn registry(files: &[(&Model, &[Derived])]) -> String {
     }
     s.push_str("];\n");
     s
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn derivative_of_a_term_at_zero() {
-        // x = 3 a^2 b / c: ∂x/∂a = 6 a b / c, ∂x/∂b = 3 a²/c, ∂x/∂c = −3 a² b/c².
-        let p = Partials {
-            n: 1,
-            params: 3,
-            parts: vec![('K', 0, 1)],
-            index: vec![0],
-            monomials: vec![vec![(0, 2), (1, 1), (2, -1)]],
-            values: vec![vec![(3.0, 0)]],
-            exact: vec![vec![(3, 1)]],
-        };
-        let d = p.derivatives(&[2.0, 0.0, 4.0]);
-        assert_eq!(d[0], vec![(0, 0.0)]);
-        assert_eq!(d[1], vec![(0, 3.0)]);
-        assert_eq!(d[2], vec![(0, -0.0)]);
-        assert_eq!(Partials::parse(&p.to_text("# h\n")), Ok(p));
-    }
 }

@@ -178,21 +178,3 @@ pub fn powers_text<'a>(factors: impl IntoIterator<Item = (&'a str, i32)>) -> Str
 pub fn dim_text(d: &Dim) -> String {
     powers_text(["lb", "ft", "s"].into_iter().zip(d.iter().copied()))
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn si_twins_of_report_units() {
-        let (f, u) = si("lb*ft/rad").expect("converts");
-        assert_eq!(u, "N*m/rad");
-        assert!((f - 1.355_817_948).abs() < 1e-9);
-        assert_eq!(si("slug*ft^2").expect("converts").1, "kg*m^2");
-        assert_eq!(si("lb*s/ft").expect("converts").1, "N*s/m");
-        assert_eq!(si("ft/s^2").expect("converts").1, "m/s^2");
-        assert!(si("1").is_none() && si("rad").is_none() && si("s").is_none());
-        assert!(si("furlong").is_none());
-        assert_eq!(parse_powers("1/s"), Some(vec![("s", -1)]));
-    }
-}
