@@ -1,8 +1,9 @@
 //! The structure ARCHITECTURE.md claims ("What each module may not know"),
 //! checked by reading the sources, so that it stays true: what each module
 //! imports (`use crate::…`, `use super::…` and `crate::…` paths in code, unit
-//! tests left out), no import circle between files or between folders, and the
-//! report's case knowledge (which model and set) in src/report/cases.txt only.
+//! tests left out), no import circle between files or between folders, the
+//! report's case knowledge (which model and set) in src/report/cases.txt only,
+//! and no unit tests in the libraries' sources (they would not run).
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
@@ -469,6 +470,43 @@ fn case_knowledge_is_only_in_the_declarations() {
     // And the declarations do name them.
     let decls = railstab::report::decl::SOURCE;
     assert!(decls.contains("half_car_11dof") && decls.contains("table_3_1"));
+}
+
+/// No unit tests in the libraries' sources: their `[lib]` has `test = false`
+/// (Cargo.toml, modelgen/Cargo.toml: one compilation of each library), so a test
+/// there would never run. Unit tests live in tests/it/unit_*.rs and
+/// modelgen/tests/unit.rs, through the public API.
+#[test]
+fn no_unit_tests_in_the_libraries() {
+    fn walk(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
+        for e in std::fs::read_dir(dir).expect("read sources") {
+            let p = e.expect("entry").path();
+            if p.is_dir() {
+                walk(&p, out);
+            } else if p.extension().is_some_and(|x| x == "rs") {
+                out.push(p);
+            }
+        }
+    }
+    let mut files = Vec::new();
+    walk(&root().join("src"), &mut files);
+    walk(&root().join("modelgen").join("src"), &mut files);
+    files.sort();
+    let mut found = Vec::new();
+    for f in &files {
+        let text = std::fs::read_to_string(f).expect("read source");
+        for (i, line) in text.lines().enumerate() {
+            let l = line.trim_start();
+            if l.starts_with("#[test]") || l.starts_with("#[cfg(test)]") {
+                let rel = f.strip_prefix(root()).expect("under the root");
+                found.push(format!("{}:{}", rel.display(), i + 1));
+            }
+        }
+    }
+    assert!(
+        found.is_empty(),
+        "unit tests in the libraries would not run (move them to tests/): {found:?}"
+    );
 }
 
 /// The checks see what they look for: an import through a `use` tree, a path in
