@@ -143,11 +143,14 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Error> {
             max_points,
             max_amplitude,
             regularisation,
+            vary,
+            speed,
+            fold_curve,
+            points,
+            displacement_scale,
             o,
-        } => cycles::limit_cycles(
-            m,
-            speeds,
-            &crate::cycles::vehicle::Settings {
+        } => {
+            let settings = crate::cycles::vehicle::Settings {
                 mesh: crate::cycles::collocation::Mesh {
                     intervals: *intervals,
                     degree: 4,
@@ -155,10 +158,22 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Error> {
                 max_points: *max_points,
                 max_amplitude: *max_amplitude,
                 regularisation: *regularisation,
+                displacement_scale: *displacement_scale,
                 ..Default::default()
-            },
-            o,
-        )?,
+            };
+            match (vary, fold_curve) {
+                (Some(vary), _) => cycles::parameter_cycles(
+                    m,
+                    speeds,
+                    speed.expect("clap requires --speed"),
+                    vary,
+                    &settings,
+                    o,
+                )?,
+                (None, Some(f)) => cycles::fold_curve(m, speeds, f, *points, &settings, o)?,
+                (None, None) => cycles::limit_cycles(m, speeds, &settings, o)?,
+            }
+        }
         Command::Merge { parts, out } => merge::merge(parts, out.as_deref())?,
         Command::Contact(a) => crate::contact::cli::contact(a)?,
         Command::Conicity(a) => crate::contact::cli::conicity(a)?,

@@ -422,6 +422,25 @@ pub enum Command {
         /// stated velocity amplitude).
         #[arg(long, default_value = "0.001", value_parser = args::positive)]
         regularisation: f64,
+        /// Continue in a parameter at --speed instead: NAME=LO..HI in its
+        /// unit, NAME*=LO..HI as a ratio to the set's value; the branch from
+        /// the Hopf point in the parameter and from each cycle the speed
+        /// branch (over --speeds) has at --speed.
+        #[arg(long, value_name = "NAME=LO..HI", allow_hyphen_values = true, value_parser = Vary::parse, requires = "speed", conflicts_with = "fold_curve")]
+        vary: Option<Vary>,
+        /// The fixed speed of a parameter branch (mph by default).
+        #[arg(long, allow_hyphen_values = true, value_parser = speed::parse)]
+        speed: Option<f64>,
+        /// The fold curve: the speed branch's folds and nonlinear critical
+        /// speed at --points values of NAME=LO..HI[:log] (NAME*= for ratios).
+        #[arg(long = "fold-curve", value_name = "NAME=LO..HI[:log]", allow_hyphen_values = true, value_parser = Vary::parse)]
+        fold_curve: Option<Vary>,
+        /// Points along the fold curve.
+        #[arg(long, default_value = "8", value_parser = args::points)]
+        points: usize,
+        /// The scale of displacements in the arclength norm (ft, rad).
+        #[arg(long = "displacement-scale", default_value = "0.001", value_parser = args::positive)]
+        displacement_scale: f64,
         #[command(flatten)]
         o: OutArgs,
     },

@@ -189,8 +189,7 @@ pub fn from_hopf(
     let d = field.dim();
     let mesh = o.mesh;
     let p_nodes = mesh.nodes();
-    let coll = Collocation::new(mesh);
-    let mut x = Orbit {
+    let x = Orbit {
         mesh,
         dim: d,
         nodes: vec![0.0; p_nodes * d],
@@ -208,17 +207,110 @@ pub fn from_hopf(
     }
     let w = x.weights();
     let norm = dot(o, &w, (&eigen.nodes, 0.0, 0.0), (&eigen.nodes, 0.0, 0.0)).sqrt();
-    let mut t = Tangent {
+    let t = Tangent {
         u: eigen.nodes.iter().map(|v| v / norm).collect(),
         t: 0.0,
         p: 0.0,
     };
-    let mut reference = eigen.derivative();
-    let mut step = o.step;
-    let mut points: Vec<Point> = Vec::new();
-    // (arclength, parameter) of the last three points, the start included.
-    let mut track: Vec<(f64, f64)> = vec![(0.0, start.parameter)];
-    let mut arclength = 0.0;
+    let reference = eigen.derivative();
+    let track = vec![(0.0, start.parameter)];
+    follow(field, o, stop, x, t, reference, Vec::new(), track, o.step)
+}
+
+/// Follows the branch through `guess` (an orbit near one at its parameter)
+/// towards increasing parameter (`direction` > 0) or decreasing: the orbit
+/// at the guess's parameter by Newton's method ([`orbit_at`]), a second
+/// one a step of the parameter on (the step `Options::step` of the weighted
+/// norm, all in the parameter), and from the secant through the two the
+/// pseudo-arclength continuation of [`from_hopf`]. None when the first orbit
+/// does not converge; the branch starts with the two orbits.
+pub fn from_orbit(
+    field: &dyn VectorField,
+    guess: &Orbit,
+    direction: f64,
+    o: &Options,
+    stop: &dyn Fn(&Orbit) -> bool,
+) -> Option<Branch> {
+    let coll = Collocation::new(guess.mesh);
+    let point = |x: Orbit| -> Option<Point> {
+        let lin = coll.linearise(field, &x)?;
+        let mult = collocation::multipliers(&lin.monodromy(x.mesh.nodes()), x.dim);
+        let (stable, outside) = collocation::stability(&mult, o.multiplier_tol);
+        Some(Point {
+            orbit: x,
+            multipliers: mult,
+            stable,
+            unstable_multipliers: outside,
+            newton_iterations: 0,
+            fold: false,
+            fold_parameter: None,
+            residual: lin.residual,
+        })
+    };
+    let (x0, _) = orbit_at(field, guess, o.tol, o.max_newton)?;
+    let mut dp = direction.signum() * o.step / o.parameter_weight.sqrt();
+    let mut second = None;
+    for _ in 0..8 {
+        let mut g = x0.clone();
+        g.parameter += dp;
+        if let Some((x1, _)) = orbit_at(field, &g, o.tol, o.max_newton) {
+            second = Some(x1);
+            break;
+        }
+        dp *= 0.5;
+    }
+    let first = point(x0.clone())?;
+    let Some(x1) = second else {
+        return Some(Branch {
+            points: vec![first],
+            end: "no orbit a step of the parameter on".into(),
+        });
+    };
+    let w = x1.weights();
+    let off: Vec<f64> = x1.nodes.iter().zip(&x0.nodes).map(|(a, b)| a - b).collect();
+    let (dt, dpp) = (x1.period - x0.period, x1.parameter - x0.parameter);
+    let len = dot(o, &w, (&off, dt, dpp), (&off, dt, dpp)).sqrt();
+    let t = Tangent {
+        u: off.iter().map(|v| v / len).collect(),
+        t: dt / len,
+        p: dpp / len,
+    };
+    let track = vec![(0.0, x0.parameter), (len, x1.parameter)];
+    let reference = x1.derivative();
+    let second = point(x1.clone())?;
+    Some(follow(
+        field,
+        o,
+        stop,
+        x1,
+        t,
+        reference,
+        vec![first, second],
+        track,
+        o.step,
+    ))
+}
+
+/// The continuation from the last orbit `x` along `t`, appending to
+/// `points`; `track` holds the (arclength, parameter) of the last points.
+#[allow(clippy::too_many_arguments)]
+fn follow(
+    field: &dyn VectorField,
+    o: &Options,
+    stop: &dyn Fn(&Orbit) -> bool,
+    mut x: Orbit,
+    mut t: Tangent,
+    mut reference: Vec<f64>,
+    mut points: Vec<Point>,
+    mut track: Vec<(f64, f64)>,
+    mut step: f64,
+) -> Branch {
+    let d = field.dim();
+    let mesh = x.mesh;
+    let p_nodes = mesh.nodes();
+    let coll = Collocation::new(mesh);
+    let w = x.weights();
+    let mut arclength = track.last().map_or(0.0, |t| t.0);
     let end;
     loop {
         if points.len() >= o.max_points {
@@ -353,8 +445,9 @@ pub fn orbit_at(
     None
 }
 
-/// The first Hopf point of the equilibrium y = 0 in [lo, hi]: where a complex
-/// pair of the Jacobian ∂F/∂y(0; p) crosses into the right half-plane, by a
+/// The first Hopf point of the equilibrium y = 0 in [lo, hi]: where the
+/// rightmost complex pair of the Jacobian ∂F/∂y(0; p) crosses the imaginary
+/// axis (into the right half-plane as p rises, or out of it), by a
 /// scan of `steps` points and bisection (its eigenvalues by nalgebra), the
 /// eigenvector by inverse iteration at iω. None if the rightmost pair does
 /// not cross in the range.
@@ -384,19 +477,20 @@ pub fn hopf_point(field: &dyn VectorField, lo: f64, hi: f64, steps: usize) -> Op
         let p = lo + (hi - lo) * i as f64 / steps as f64;
         let Some(s) = rightmost(p) else { continue };
         if let Some((pp, ps)) = prev
-            && ps.0 < 0.0
-            && s.0 >= 0.0
+            && (ps.0 < 0.0) != (s.0 < 0.0)
         {
-            found = Some((pp, p));
+            found = Some((pp, p, ps.0 < 0.0));
             break;
         }
         prev = Some((p, s));
     }
-    let (mut a, mut b) = found?;
+    // `stable_first`: the centre is stable at a (the crossing is into the
+    // right half-plane as p rises), else unstable at a.
+    let (mut a, mut b, stable_first) = found?;
     for _ in 0..60 {
         let mid = 0.5 * (a + b);
         match rightmost(mid) {
-            Some(s) if s.0 < 0.0 => a = mid,
+            Some(s) if (s.0 < 0.0) == stable_first => a = mid,
             _ => b = mid,
         }
         if b - a <= 1e-10 * b.abs().max(1.0) {

@@ -19,6 +19,7 @@
 
 pub mod collocation;
 pub mod continuation;
+pub mod parameter;
 pub mod vehicle;
 
 /// A smooth (or piecewise smooth) vector field y' = F(y; p) of dimension

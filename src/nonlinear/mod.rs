@@ -17,7 +17,7 @@
 //! is the generated matrices' forces plus the laws'.
 
 /// The generalised forces of a model's nonlinear elements at one instant.
-pub trait Forces: Sync {
+pub trait Forces: Send + Sync {
     /// Adds the nonlinear elements' generalised force f(V, q, q̇) (one entry per
     /// coordinate, in the rows of M, C and K; report units) to `out`, at speed
     /// `speed` (ft/s).

@@ -7,6 +7,7 @@ mod chapter5;
 mod cli;
 mod contact;
 mod cycles;
+mod cycles_parameter;
 mod diagnostics;
 mod figures;
 mod generator;
