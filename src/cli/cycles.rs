@@ -455,8 +455,7 @@ pub fn parameter_cycles(
                 .collect(),
         })
         .collect();
-    if let Some(path) = &o.out {
-        let _ = path;
+    if o.out.is_some() {
         let mut series = Vec::new();
         for (k, b) in branches.iter().enumerate() {
             let mut run: Vec<(f64, f64)> = Vec::new();
@@ -501,8 +500,8 @@ pub fn parameter_cycles(
             grid: (1, 1),
             charts: vec![Chart {
                 title: String::new(),
-                x: Axis::new(&format!("{} ({unit})", vary.label())).range(vary.lo, vary.hi),
-                y: Axis::new(&format!("{} amplitude ({})", coord.name, coord.unit)),
+                x: Axis::new(format!("{} ({unit})", vary.label())).range(vary.lo, vary.hi),
+                y: Axis::new(format!("{} amplitude ({})", coord.name, coord.unit)),
                 series,
                 bands: Vec::new(),
                 labels: Vec::new(),
@@ -673,7 +672,7 @@ pub fn fold_curve(
             grid: (1, 1),
             charts: vec![Chart {
                 title: String::new(),
-                x: Axis::new(&format!("{} ({unit})", vary.label())),
+                x: Axis::new(format!("{} ({unit})", vary.label())),
                 y: Axis::new("speed (mph)"),
                 series,
                 bands: Vec::new(),
