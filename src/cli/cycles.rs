@@ -260,7 +260,7 @@ pub fn limit_cycles(
             params: describe_values(&v),
             speed_range_mph: [fps_to_mph(range.lo), fps_to_mph(range.hi)],
             amplitude_measure: &d.measure.name,
-            amplitude_unit: "ft",
+            amplitude_unit: &d.measure.unit,
             linear_critical_speed_mph: d.linear_critical_fps.map(fps_to_mph),
             linear_frequency_hz: d.linear_frequency_hz,
             hopf_speed_mph: d.hopf.as_ref().map(|h| fps_to_mph(h.parameter)),
@@ -385,7 +385,7 @@ struct ParamDiagramOut<'a> {
     parameter_unit: String,
     parameter_range: [f64; 2],
     set_value: f64,
-    amplitude_coordinate: &'a str,
+    amplitude_measure: &'a str,
     amplitude_unit: &'a str,
     hopf_parameter: Option<f64>,
     hopf_frequency_hz: Option<f64>,
@@ -422,7 +422,6 @@ pub fn parameter_cycles(
     let field = vehicle::VehicleField::new(m, &v.values, settings.regularisation)?;
     let seeds = parameter::cycles_at_speed(&field, &d, speed_fps);
     let pd = parameter::parameter_branches(m, &v, vary, speed_fps, &seeds, 100, settings)?;
-    let coord = &m.coordinates[pd.amplitude_index];
     let unit = unit_of(m, vary);
     let branches: Vec<ParamBranchOut> = pd
         .branches
@@ -447,7 +446,7 @@ pub fn parameter_cycles(
                 .iter()
                 .map(|p| ParamPointOut {
                     parameter: p.orbit.parameter,
-                    amplitude: p.orbit.amplitude(pd.amplitude_index),
+                    amplitude: p.orbit.amplitude_along(&pd.measure.coefficients),
                     period_s: p.orbit.period,
                     frequency_hz: 1.0 / p.orbit.period,
                     stable: p.stable,
@@ -503,7 +502,7 @@ pub fn parameter_cycles(
             charts: vec![Chart {
                 title: String::new(),
                 x: Axis::new(format!("{} ({unit})", vary.label())).range(vary.lo, vary.hi),
-                y: Axis::new(format!("{} amplitude ({})", coord.name, coord.unit)),
+                y: Axis::new(format!("amplitude ({})", pd.measure.unit)),
                 series,
                 bands: Vec::new(),
                 labels: Vec::new(),
@@ -519,7 +518,7 @@ pub fn parameter_cycles(
         let mut t = Table::new(vec![
             Column::plain("branch"),
             Column::new("parameter", Some(&unit)),
-            Column::new("amplitude", Some(&coord.unit)),
+            Column::new("amplitude", Some(&pd.measure.unit)),
             Column::new("period", Some("s")),
             Column::plain("stable"),
             Column::plain("fold"),
@@ -546,8 +545,8 @@ pub fn parameter_cycles(
         parameter_unit: unit,
         parameter_range: [vary.lo, vary.hi],
         set_value: pd.set_value,
-        amplitude_coordinate: &coord.name,
-        amplitude_unit: &coord.unit,
+        amplitude_measure: &pd.measure.name,
+        amplitude_unit: &pd.measure.unit,
         hopf_parameter: pd.hopf.as_ref().map(|h| h.parameter),
         hopf_frequency_hz: pd
             .hopf

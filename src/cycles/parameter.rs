@@ -187,7 +187,9 @@ pub struct ParameterDiagram {
     /// The Hopf point of the centre in the parameter range.
     pub hopf: Option<Start>,
     pub branches: Vec<(Origin, Branch)>,
-    pub amplitude_index: usize,
+    /// The amplitude's measure ([`vehicle::amplitude_measure`] at the set's
+    /// values).
+    pub measure: crate::model::lateral::Lateral,
 }
 
 impl ParameterDiagram {
@@ -251,12 +253,12 @@ pub fn parameter_branches(
 ) -> Result<ParameterDiagram, Error> {
     let field = ParameterField::new(model, &values.values, vary, speed, s.regularisation)?;
     let set_value = current(model, &values.values, vary)?;
-    let amplitude_index = vehicle::amplitude_coordinate(model);
+    let measure = vehicle::amplitude_measure(model, &values.values)?;
     let n = model.n();
     let range = (vary.lo, vary.hi);
     let scale = (vary.hi - vary.lo) / 40.0;
     let max = s.max_amplitude;
-    let stop = |x: &Orbit| x.amplitude(amplitude_index) > max;
+    let stop = |x: &Orbit| x.amplitude_along(&measure.coefficients) > max;
     let hopf = continuation::hopf_point(&field, vary.lo, vary.hi, scan);
     let mut branches = Vec::new();
     if let Some(h) = &hopf {
@@ -268,7 +270,7 @@ pub fn parameter_branches(
     // fifth of the norm's displacement scale.
     let min = 0.2 * s.displacement_scale;
     let seeded_stop = |x: &Orbit| {
-        let a = x.amplitude(amplitude_index);
+        let a = x.amplitude_along(&measure.coefficients);
         a > max || a < min
     };
     for seed in seeds {
@@ -288,7 +290,7 @@ pub fn parameter_branches(
         set_value,
         hopf,
         branches,
-        amplitude_index,
+        measure,
     })
 }
 

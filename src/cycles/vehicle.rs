@@ -61,14 +61,27 @@ impl VectorField for VehicleField {
 
 /// The measure whose half peak-to-peak is a cycle's amplitude: the leading
 /// wheelset's lateral displacement relative to the rails
-/// ([`Model::leading_lateral`]); an error for a model without a wheel-rail
-/// contact.
+/// ([`Model::leading_lateral`]); for a model without a wheel-rail contact
+/// (a test oscillator, say), its first coordinate, so named.
 pub fn amplitude_measure(model: &Model, values: &[f64]) -> Result<Lateral, Error> {
-    model.leading_lateral(values)?.ok_or_else(|| {
+    if let Some(l) = model.leading_lateral(values)? {
+        return Ok(l);
+    }
+    let first = model.coordinates.first().ok_or_else(|| {
         Error::new(format!(
-            "model {} has no wheel-rail contact whose lateral displacement could measure a cycle",
+            "model {} has no coordinate whose motion could measure a cycle",
             model.name
         ))
+    })?;
+    let mut coefficients = vec![0.0; model.n()];
+    coefficients[0] = 1.0;
+    Ok(Lateral {
+        name: format!(
+            "{} (the first coordinate: the model has no wheel-rail contact)",
+            first.name
+        ),
+        coefficients,
+        unit: first.unit.clone(),
     })
 }
 

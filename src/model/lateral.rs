@@ -28,6 +28,8 @@ pub struct Lateral {
     pub name: String,
     /// One per coordinate.
     pub coefficients: Vec<f64>,
+    /// The unit of the measure (ft for a lateral displacement).
+    pub unit: String,
 }
 
 impl Lateral {
@@ -51,6 +53,7 @@ impl Model {
                     "y of {element}: the wheelset's lateral displacement relative to the rails"
                 ),
                 coefficients: c,
+                unit: "ft".into(),
             }));
         }
         // The body of the first contact: its track inputs are named after it.
@@ -72,6 +75,7 @@ impl Model {
                 "lateral displacement of {body} (its first contact's body) relative to the track"
             ),
             coefficients: c,
+            unit: "ft".into(),
         }))
     }
 }

@@ -223,7 +223,7 @@ fn wheelset_conicity_branch_passes_through_the_speed_branch() {
     let mut g = hb.points[i].orbit.clone();
     g.parameter = 1.0;
     let (x, _) = railstab::cycles::continuation::orbit_at(&field, &g, 1e-10, 20).expect("orbit");
-    let (y, k) = (&seeds[0], d.amplitude_index);
+    let (y, c) = (&seeds[0], &d.measure.coefficients);
     // The same discrete equations but for the orbit's phase against the
     // uniform mesh, which the phase condition fixes differently in the two
     // continuations: agreement to the mesh's error (measured 9e-7 in the
@@ -238,10 +238,10 @@ fn wheelset_conicity_branch_passes_through_the_speed_branch() {
     // interval), so its peak is found to about 1 − cos(π/(40·S)) against the
     // phase: 1e-4 measured.
     assert!(
-        (x.amplitude(k) - y.amplitude(k)).abs() < 5e-4 * y.amplitude(k),
+        (x.amplitude_along(c) - y.amplitude_along(c)).abs() < 5e-4 * y.amplitude_along(c),
         "A {} against {}",
-        x.amplitude(k),
-        y.amplitude(k)
+        x.amplitude_along(c),
+        y.amplitude_along(c)
     );
     // The seeded branches: towards smaller λ1 the stable cycle shrinks to
     // the same fold.
