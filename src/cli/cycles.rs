@@ -9,6 +9,8 @@ use serde::Serialize;
 use crate::Error;
 use crate::command::args::{ModelArgs, OutArgs, describe_values};
 use crate::cycles::vehicle::{self, Diagram, Settings};
+use crate::model::Model;
+use crate::model::params::Values;
 use crate::output::chart::{Axis, Chart, Figure, Label, Legend, Mark, Series};
 use crate::output::table::{Cell, Column, Table};
 use crate::speed::{self, fps_to_mph};
@@ -227,6 +229,44 @@ fn figure(title: &str, d: &Diagram, pts: &[PointOut], lo: f64, hi: f64, note: St
     }
 }
 
+/// The bifurcation diagram of a computed branch and its data, titled and
+/// noted: what `--out` writes.
+fn drawn(
+    m: &Model,
+    v: &Values,
+    d: &Diagram,
+    pts: &[PointOut],
+    range: &speed::Range,
+    settings: &Settings,
+) -> (Figure, Table) {
+    let note = format!(
+        "{} with {}: collocation {}×{} (Gauss-Legendre), pseudo-arclength; linear critical {}, nonlinear critical {}",
+        m.name,
+        describe_values(v),
+        settings.mesh.intervals,
+        settings.mesh.degree,
+        d.linear_critical_fps
+            .map_or("none".into(), |x| format!("{:.1} mph", fps_to_mph(x))),
+        d.nonlinear_critical_fps()
+            .map_or("none".into(), |x| format!("{:.1} mph", fps_to_mph(x))),
+    );
+    let title = format!("Limit cycles of {} ({})", m.name, describe_values(v));
+    (figure(&title, d, pts, range.lo, range.hi, note), table(pts))
+}
+
+/// The bifurcation diagram of `limit-cycles` and its data, computed: what
+/// `--out` draws, and what `reproduce --figures` draws for a declared
+/// `limit-cycles` command ([`crate::command::Command::response_figure`]).
+pub fn diagram_figure(
+    a: &ModelArgs,
+    range: &speed::Range,
+    settings: &Settings,
+) -> Result<(Figure, Table), Error> {
+    let (m, v) = a.resolve()?;
+    let d = vehicle::limit_cycles(m, &v, range.lo, range.hi, settings)?;
+    Ok(drawn(m, &v, &d, &points(&d), range, settings))
+}
+
 pub fn limit_cycles(
     a: &ModelArgs,
     range: &speed::Range,
@@ -239,20 +279,8 @@ pub fn limit_cycles(
     let pts = points(&d);
     let folds: Vec<f64> = d.fold_speeds().into_iter().map(fps_to_mph).collect();
     if o.out.is_some() {
-        let note = format!(
-            "{} with {}: collocation {}×{} (Gauss-Legendre), pseudo-arclength; linear critical {}, nonlinear critical {}",
-            m.name,
-            describe_values(&v),
-            settings.mesh.intervals,
-            settings.mesh.degree,
-            d.linear_critical_fps
-                .map_or("none".into(), |x| format!("{:.1} mph", fps_to_mph(x))),
-            d.nonlinear_critical_fps()
-                .map_or("none".into(), |x| format!("{:.1} mph", fps_to_mph(x))),
-        );
-        let title = format!("Limit cycles of {} ({})", m.name, describe_values(&v));
-        let fig = figure(&title, &d, &pts, range.lo, range.hi, note);
-        return o.emit(&fig, &table(&pts));
+        let (fig, t) = drawn(m, &v, &d, &pts, range, settings);
+        return o.emit(&fig, &t);
     }
     if o.json {
         return Ok(crate::cli::stability::json_text(&DiagramOut {

@@ -513,7 +513,8 @@ impl Command {
 }
 
 impl Command {
-    /// The figure and data of a response command (`frf`, `response`), None for the others.
+    /// The figure and data of a command that draws its own figure (`frf`,
+    /// `response`, `limit-cycles`: what its `--out` writes), None for the others.
     pub fn response_figure(
         &self,
     ) -> Result<Option<(crate::output::chart::Figure, crate::output::table::Table)>, Error> {
@@ -559,8 +560,40 @@ impl Command {
                     sw.table(),
                 )
             }
+            Command::LimitCycles { m, speeds, .. } => crate::cli::cycles::diagram_figure(
+                m,
+                speeds,
+                &self.limit_cycles_settings().expect("limit-cycles"),
+            )?,
             _ => return Ok(None),
         }))
+    }
+}
+
+impl Command {
+    /// How a `limit-cycles` command line continues its branch, None for the
+    /// other commands.
+    pub fn limit_cycles_settings(&self) -> Option<crate::cycles::vehicle::Settings> {
+        let Command::LimitCycles {
+            intervals,
+            max_points,
+            max_amplitude,
+            regularisation,
+            ..
+        } = self
+        else {
+            return None;
+        };
+        Some(crate::cycles::vehicle::Settings {
+            mesh: crate::cycles::collocation::Mesh {
+                intervals: *intervals,
+                degree: 4,
+            },
+            max_points: *max_points,
+            max_amplitude: *max_amplitude,
+            regularisation: *regularisation,
+            ..Default::default()
+        })
     }
 }
 

@@ -307,7 +307,8 @@ fn study_about(f: &Figure, study: &Study, c: &Computed) -> Result<String, Error>
 /// mode at a critical speed the range does not hold).
 fn draw(dir: &Path, f: &Figure, ctx: &Ctx) -> Result<Option<Written>, Error> {
     let plain = Env::with_facts(ctx, BTreeMap::new());
-    // A response command (`frf`, `response`) draws its own figure, no study.
+    // A command that draws its own figure (`frf`, `response`, `limit-cycles`):
+    // what its `--out` writes, no study.
     let words: Vec<&str> = f.command.iter().map(String::as_str).collect();
     let parsed = command::parse(&words).map_err(|e| e.at(&f.id))?;
     if let Some((fig, table)) = parsed.command.response_figure().map_err(|e| e.at(&f.id))? {

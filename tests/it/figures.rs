@@ -127,6 +127,8 @@ fn reproduce_figures_writes_the_set_and_an_index() {
         "fig_5_5_vehicle_23dof_hopper_loaded_new",
         "fig_5_6_vehicle_9dof_hopper_empty_new",
         "fig_5_8_vehicle_9dof_hopper_loaded_heumann",
+        "limit_cycles_wheelset",
+        "limit_cycles_half_car",
     ] {
         for ext in ["svg", "png", "csv"] {
             let f = format!("{stem}.{ext}");
@@ -169,6 +171,40 @@ fn reproduce_figures_is_byte_identical_run_to_run() {
     for (name, bytes) in &a {
         assert!(*bytes == b[name], "{name} differs between runs");
     }
+}
+
+/// A declared `limit-cycles` figure is the bifurcation diagram the command's
+/// `--out` draws, byte for byte (one code path), and the 23-DOF car's is not
+/// declared (its branch is not yet reliable).
+#[test]
+fn the_set_draws_the_limit_cycles_as_their_command_does() {
+    let f = decl::decls()
+        .figure("limit_cycles_wheelset")
+        .expect("declared");
+    let dir = crate::scratch("figures-limit-cycles");
+    let out = dir.join("w.svg");
+    let mut words: Vec<&str> = f.command.iter().map(String::as_str).collect();
+    words.extend(["--out", out.to_str().expect("utf-8")]);
+    let (code, _, err) = run(&words);
+    assert_eq!(code, 0, "{err}");
+    let set = figures();
+    for (mine, theirs) in [
+        ("w.svg", "limit_cycles_wheelset.svg"),
+        ("w.csv", "limit_cycles_wheelset.csv"),
+    ] {
+        assert!(
+            std::fs::read(dir.join(mine)).expect("written")
+                == std::fs::read(set.join(theirs)).expect("in the set"),
+            "{theirs} differs from `limit-cycles --out`"
+        );
+    }
+    assert!(
+        !decl::decls()
+            .figures
+            .iter()
+            .any(|f| f.command[0] == "limit-cycles" && f.command[1].starts_with("vehicle_23dof")),
+        "the 23-DOF diagram is declared"
+    );
 }
 
 #[test]
