@@ -139,28 +139,17 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Error> {
         Command::LimitCycles {
             m,
             speeds,
-            intervals,
-            max_points,
-            max_amplitude,
-            regularisation,
             vary,
             speed,
             fold_curve,
             points,
-            displacement_scale,
             o,
+            ..
         } => {
-            let settings = crate::cycles::vehicle::Settings {
-                mesh: crate::cycles::collocation::Mesh {
-                    intervals: *intervals,
-                    degree: 4,
-                },
-                max_points: *max_points,
-                max_amplitude: *max_amplitude,
-                regularisation: *regularisation,
-                displacement_scale: *displacement_scale,
-                ..Default::default()
-            };
+            let settings = cli
+                .command
+                .limit_cycles_settings()
+                .expect("a limit-cycles command");
             match (vary, fold_curve) {
                 (Some(vary), _) => cycles::parameter_cycles(
                     m,

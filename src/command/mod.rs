@@ -579,6 +579,13 @@ impl Command {
                     sw.table(),
                 )
             }
+            Command::LimitCycles {
+                vary, fold_curve, ..
+            } if vary.is_some() || fold_curve.is_some() => {
+                return Err(Error::new(
+                    "limit-cycles: only the speed branch's diagram is drawn as a declared figure, not --vary or --fold-curve",
+                ));
+            }
             Command::LimitCycles { m, speeds, .. } => crate::cli::cycles::diagram_figure(
                 m,
                 speeds,
@@ -598,6 +605,7 @@ impl Command {
             max_points,
             max_amplitude,
             regularisation,
+            displacement_scale,
             ..
         } = self
         else {
@@ -611,6 +619,7 @@ impl Command {
             max_points: *max_points,
             max_amplitude: *max_amplitude,
             regularisation: *regularisation,
+            displacement_scale: *displacement_scale,
             ..Default::default()
         })
     }

@@ -205,6 +205,21 @@ fn the_set_draws_the_limit_cycles_as_their_command_does() {
             .any(|f| f.command[0] == "limit-cycles" && f.command[1].starts_with("vehicle_23dof")),
         "the 23-DOF diagram is declared"
     );
+    // A declared --vary or --fold-curve run is refused, not drawn as the speed branch.
+    let words = [
+        "limit-cycles",
+        "wheelset_3dof/nonlinear",
+        "--speeds",
+        "250..330",
+        "--fold-curve",
+        "mu=0.1..0.6",
+    ];
+    let err = command::parse(&words)
+        .expect("parses")
+        .command
+        .response_figure()
+        .expect_err("refused");
+    assert!(err.to_string().contains("--fold-curve"), "{err}");
 }
 
 #[test]
