@@ -2,7 +2,8 @@
 //! built-in models (what build.rs does), numeric assembly, eigenvalues, one
 //! critical speed per model by both methods, a 100 × 100 stability map of the
 //! 11-DOF model, the 23-DOF model over 10,000 random parameter sets, and
-//! simulated seconds per wall second of `railstab simulate` (23 and 11 DOF).
+//! simulated seconds per wall second of `railstab simulate` (23 and 11 DOF),
+//! and one full branch of `railstab limit-cycles` (11 and 23 DOF nonlinear).
 //! Ratios against the NumPy peer and thread scaling: `benches/side_by_side.rs`.
 
 use std::hint::black_box;
@@ -271,4 +272,39 @@ fn simulate_10s(model: &str) -> usize {
     )
     .expect("simulates");
     black_box(h.steps.accepted)
+}
+
+/// One `railstab limit-cycles` run, the bifurcation diagram as README's "Limit
+/// cycles" table computes it: the linear critical speed, the Hopf point of the
+/// centre, the full branch of cycles by collocation (40 intervals of degree 4)
+/// and pseudo-arclength with every point's Floquet multipliers, and the
+/// describing-function estimate. The 11-DOF half car (mft, 20..200 mph, at
+/// most 300 points) and the 23-DOF hopper car (hopper_empty_new, 20..200 mph,
+/// at most 120 points), both with the wedges' regularisation 0.05; all of it
+/// on one thread (nothing in it is parallel). One run each.
+#[divan::bench(
+    args = ["half_car_11dof/nonlinear", "vehicle_23dof/nonlinear"],
+    sample_count = 1,
+    sample_size = 1
+)]
+fn limit_cycles_branch(model: &str) -> usize {
+    let (set, max_points) = match model {
+        "vehicle_23dof/nonlinear" => ("hopper_empty_new", 120),
+        _ => ("mft", 300),
+    };
+    let (m, v) = case(model, set);
+    let settings = railstab::cycles::vehicle::Settings {
+        max_points,
+        regularisation: 0.05,
+        ..Default::default()
+    };
+    let d = railstab::cycles::vehicle::limit_cycles(
+        m,
+        &v,
+        mph_to_fps(20.0),
+        mph_to_fps(200.0),
+        &settings,
+    )
+    .expect("a branch");
+    black_box(d.branch.points.len())
 }
