@@ -532,7 +532,8 @@ impl Command {
 }
 
 impl Command {
-    /// The figure and data of a response command (`frf`, `response`), None for the others.
+    /// The figure and data of a command that draws its own figure (`frf`,
+    /// `response`, `limit-cycles`: what its `--out` writes), None for the others.
     pub fn response_figure(
         &self,
     ) -> Result<Option<(crate::output::chart::Figure, crate::output::table::Table)>, Error> {
@@ -578,8 +579,49 @@ impl Command {
                     sw.table(),
                 )
             }
+            Command::LimitCycles {
+                vary, fold_curve, ..
+            } if vary.is_some() || fold_curve.is_some() => {
+                return Err(Error::new(
+                    "limit-cycles: only the speed branch's diagram is drawn as a declared figure, not --vary or --fold-curve",
+                ));
+            }
+            Command::LimitCycles { m, speeds, .. } => crate::cli::cycles::diagram_figure(
+                m,
+                speeds,
+                &self.limit_cycles_settings().expect("limit-cycles"),
+            )?,
             _ => return Ok(None),
         }))
+    }
+}
+
+impl Command {
+    /// How a `limit-cycles` command line continues its branch, None for the
+    /// other commands.
+    pub fn limit_cycles_settings(&self) -> Option<crate::cycles::vehicle::Settings> {
+        let Command::LimitCycles {
+            intervals,
+            max_points,
+            max_amplitude,
+            regularisation,
+            displacement_scale,
+            ..
+        } = self
+        else {
+            return None;
+        };
+        Some(crate::cycles::vehicle::Settings {
+            mesh: crate::cycles::collocation::Mesh {
+                intervals: *intervals,
+                degree: 4,
+            },
+            max_points: *max_points,
+            max_amplitude: *max_amplitude,
+            regularisation: *regularisation,
+            displacement_scale: *displacement_scale,
+            ..Default::default()
+        })
     }
 }
 
