@@ -586,11 +586,15 @@ impl Command {
                     "limit-cycles: only the speed branch's diagram is drawn as a declared figure, not --vary or --fold-curve",
                 ));
             }
-            Command::LimitCycles { m, speeds, .. } => crate::cli::cycles::diagram_figure(
-                m,
-                speeds,
-                &self.limit_cycles_settings().expect("limit-cycles"),
-            )?,
+            Command::LimitCycles { m, speeds, .. } => {
+                use crate::cycles::{vehicle, view};
+                let settings = self.limit_cycles_settings().expect("limit-cycles");
+                let (model, values) = m.resolve()?;
+                let d = vehicle::limit_cycles(model, &values, speeds.lo, speeds.hi, &settings)?;
+                let pts = view::points(&d);
+                let set = args::describe_values(&values);
+                view::drawn(model, &set, &d, &pts, speeds, &settings)
+            }
             _ => return Ok(None),
         }))
     }

@@ -21,6 +21,7 @@ pub mod collocation;
 pub mod continuation;
 pub mod parameter;
 pub mod vehicle;
+pub mod view;
 
 /// A smooth (or piecewise smooth) vector field y' = F(y; p) of dimension
 /// [`VectorField::dim`] with one parameter p.

@@ -317,9 +317,19 @@ const RULES: &[(&str, &[&str], &str)] = &[
         "continuation knows only a vector field",
     ),
     (
-        "cycles",
+        "cycles/vehicle",
         &["output", "study", "report", "command", "cli"],
         "the cycles know no output, study, report or command line",
+    ),
+    (
+        "cycles/parameter",
+        &["output", "study", "report", "command", "cli"],
+        "the cycles know no output, study, report or command line",
+    ),
+    (
+        "cycles/view",
+        &["study", "report", "command", "cli"],
+        "the cycles' view draws what they computed: no study, report or command line",
     ),
     ("report", &["cli"], "the report does not run commands"),
 ];
