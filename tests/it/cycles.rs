@@ -519,6 +519,80 @@ fn unstable_cycle_separates_decay_from_hunting() {
     );
 }
 
+/// The branch's initial direction against simulations on either side of
+/// the Hopf point, which know nothing of the continuation: 2 mph below it a
+/// small disturbance (the leading wheelset displaced 0.002 ft, a fifteenth
+/// of the flangeway clearance) decays at the rate of the centre's
+/// least-damped mode, and 2 mph above it the same disturbance grows, not to
+/// a small cycle (a supercritical Hopf point's, of amplitude O(√ΔV)) but all
+/// the way to the stable cycle at the flanges that the continuation has at
+/// that speed: the Hopf point is subcritical, and the continuation's branch
+/// accordingly leaves it towards lower speeds with unstable cycles. 50 s at
+/// rtol 1e-9, sampled every 0.5 ms. Measured (Hopf at 303.46 mph): below,
+/// the envelope shrinks at −0.1334 s⁻¹ against the centre's −0.1335 s⁻¹
+/// (asserted within 5 %), to 5.0e-6 ft at 45..50 s; above, the motion
+/// reaches the clearance after 14.2 s and settles on 0.030992 ft, period
+/// 0.116123 s, against the continuation's 0.030988 ft (+1.3e-4) and
+/// 0.116123 s (asserted within 0.5 %).
+#[test]
+fn hopf_direction_is_that_of_simulations_on_either_side() {
+    let w = wheelset();
+    let n = w.m.n();
+    let hopf = fps_to_mph(w.d.hopf.as_ref().expect("Hopf").parameter);
+    // The continuation: the first two cycles lie below the Hopf speed, the
+    // second further, and are unstable.
+    let pts = &w.d.branch.points;
+    assert!(fps_to_mph(pts[0].orbit.parameter) < hopf && !pts[0].stable);
+    assert!(pts[1].orbit.parameter < pts[0].orbit.parameter && !pts[1].stable);
+    let gap = w.v.values[w.m.parameter_index("g_fl").expect("g_fl")];
+    let peak = |t: &[f64], y: &[f64], a: f64, b: f64| {
+        t.iter()
+            .zip(y)
+            .filter(|(t, _)| **t >= a && **t <= b)
+            .fold(0.0f64, |m, (_, y)| m.max(y.abs()))
+    };
+    let sigma = |mph: f64| {
+        railstab::numeric::analysis::modes(w.m, &w.v, mph_to_fps(mph))
+            .expect("modes")
+            .iter()
+            .filter(|m| m.im > 0.0)
+            .map(|m| m.re)
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
+    let mut y0 = vec![0.0; 2 * n];
+    y0[0] = 0.002;
+    // Below: the decay to the equilibrium.
+    let below = hopf - 2.0;
+    let (t, y) = w.run(Speed::Constant(mph_to_fps(below)), &y0, 50.0, 5e-4);
+    let rate = (peak(&t, &y, 45.0, 50.0) / peak(&t, &y, 25.0, 30.0)).ln() / 20.0;
+    eprintln!(
+        "{below:.2} mph: envelope {:.3e} ft at 45..50 s, changing at {rate:.4} s⁻¹ (centre's σ {:.4} s⁻¹)",
+        peak(&t, &y, 45.0, 50.0),
+        sigma(below)
+    );
+    assert!(peak(&t, &y, 45.0, 50.0) < 0.1 * y0[0]);
+    assert!((rate / sigma(below) - 1.0).abs() < 0.05, "{rate}");
+    // Above: the growth to the flanges.
+    let above = hopf + 2.0;
+    let (t, y) = w.run(Speed::Constant(mph_to_fps(above)), &y0, 50.0, 5e-4);
+    let reach = t
+        .iter()
+        .zip(&y)
+        .find(|(_, y)| y.abs() >= gap)
+        .map(|(t, _)| *t)
+        .expect("the motion reaches the flangeway clearance");
+    let (a, p) = settled(&t, &y, 40.0);
+    let (o, _) = w.cycle_at(above, true);
+    let ac = o.amplitude_along(&w.lateral().coefficients);
+    eprintln!(
+        "{above:.2} mph: clearance reached at {reach:.1} s; settles on A {a:.6} ft T {p:.6} s; continuation A {ac:.6} ft T {:.6} s",
+        o.period
+    );
+    assert!(a > gap, "{a} ft");
+    assert!((a / ac - 1.0).abs() < 5e-3, "A {a} against {ac}");
+    assert!((p / o.period - 1.0).abs() < 5e-3, "T {p} against {}", o.period);
+}
+
 /// A speed ramp down through the fold: started on the stable cycle at
 /// 310 mph, the speed falling at r mph/s to 290 mph; the cycle dies where
 /// the envelope (the largest |y| over the last period) falls below half the
