@@ -9,7 +9,7 @@ use serde::Serialize;
 use crate::Error;
 use crate::command::args::{ModelArgs, OutArgs, describe_values};
 use crate::cycles::vehicle::{self, Settings};
-use crate::cycles::view::{self, PointOut};
+use crate::cycles::view::{self, ChangeOut, PointOut};
 use crate::output::chart::{Axis, Chart, Figure, Legend, Mark, Series};
 use crate::output::table::{Cell, Column, Table};
 use crate::speed::{self, fps_to_mph};
@@ -28,6 +28,7 @@ struct DiagramOut<'a> {
     hopf_frequency_hz: Option<f64>,
     nonlinear_critical_speed_mph: Option<f64>,
     fold_speeds_mph: Vec<f64>,
+    stability_changes: Vec<ChangeOut>,
     mesh: [usize; 2],
     regularisation: f64,
     end: &'a str,
@@ -74,6 +75,7 @@ pub fn limit_cycles(
                 .map(|h| h.omega / (2.0 * std::f64::consts::PI)),
             nonlinear_critical_speed_mph: d.nonlinear_critical_fps().map(fps_to_mph),
             fold_speeds_mph: folds,
+            stability_changes: view::changes(&d),
             mesh: [settings.mesh.intervals, settings.mesh.degree],
             regularisation: settings.regularisation,
             end: &d.branch.end,
@@ -125,6 +127,17 @@ pub fn limit_cycles(
     );
     for f in &folds {
         let _ = writeln!(out, "  fold of cycles at {f:.2} mph");
+    }
+    for c in view::changes(&d) {
+        let _ = writeln!(
+            out,
+            "  stability {} at {:.2} mph (between {:.2} and {:.2}): {}",
+            if c.gains_stability { "gained" } else { "lost" },
+            c.speed_mph,
+            c.between_mph[0],
+            c.between_mph[1],
+            c.kind.replace('_', " ")
+        );
     }
     let _ = writeln!(
         out,

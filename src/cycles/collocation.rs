@@ -406,19 +406,65 @@ pub fn multipliers(monodromy: &[f64], d: usize) -> Vec<(f64, f64)> {
     out
 }
 
+/// The index of the trivial multiplier (the one nearest 1: the orbit's own
+/// direction, exactly 1 for an exact cycle).
+pub fn trivial(mult: &[(f64, f64)]) -> Option<usize> {
+    mult.iter()
+        .enumerate()
+        .min_by(|a, b| ((a.1.0 - 1.0).hypot(a.1.1)).total_cmp(&(b.1.0 - 1.0).hypot(b.1.1)))
+        .map(|x| x.0)
+}
+
+/// The non-trivial multipliers, in the order given (largest modulus first
+/// from [`multipliers`]).
+pub fn nontrivial(mult: &[(f64, f64)]) -> impl Iterator<Item = (f64, f64)> + '_ {
+    let t = trivial(mult);
+    mult.iter()
+        .enumerate()
+        .filter(move |(i, _)| Some(*i) != t)
+        .map(|(_, z)| *z)
+}
+
 /// Whether an orbit with these multipliers is stable: every multiplier but
 /// the one nearest 1 (the trivial one) on or inside the unit circle (within
 /// `tol`); also the count of those outside.
 pub fn stability(mult: &[(f64, f64)], tol: f64) -> (bool, usize) {
-    let trivial = mult
-        .iter()
-        .enumerate()
-        .min_by(|a, b| ((a.1.0 - 1.0).hypot(a.1.1)).total_cmp(&(b.1.0 - 1.0).hypot(b.1.1)))
-        .map(|x| x.0);
-    let outside = mult
-        .iter()
-        .enumerate()
-        .filter(|(i, z)| Some(*i) != trivial && z.0.hypot(z.1) > 1.0 + tol)
+    let outside = nontrivial(mult)
+        .filter(|z| z.0.hypot(z.1) > 1.0 + tol)
         .count();
     (outside == 0, outside)
+}
+
+/// Where a multiplier crosses the unit circle, which decides the
+/// bifurcation of cycles there (Kuznetsov, *Elements of Applied Bifurcation
+/// Theory*, 3rd ed., §7.3: the three codimension-one cases of a fixed point
+/// of the Poincaré map).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Crossing {
+    /// A real multiplier through +1: a fold of cycles where the branch
+    /// turns; where it does not, a branch point (a pitchfork: in a
+    /// laterally symmetric vehicle, a symmetric cycle giving way to a pair
+    /// of asymmetric ones; or a transcritical crossing of branches).
+    Plus,
+    /// A real multiplier through −1: a period doubling (flip).
+    Minus,
+    /// A complex pair e^{±iθ}: a torus (Neimark–Sacker) bifurcation, a
+    /// second frequency θ/(2π) per period.
+    Pair,
+}
+
+/// The crossing a multiplier z near the unit circle would make, by its
+/// argument: within 1e-3 rad of 0, +1; of π, −1; else a complex pair.
+/// (The eigenvalues of a real matrix come out exactly real or in exact
+/// conjugate pairs; the margin takes a near-double real pair, split into a
+/// complex pair by rounding, as real.)
+pub fn crossing(z: (f64, f64)) -> Crossing {
+    let arg = z.1.atan2(z.0).abs();
+    if arg < 1e-3 {
+        Crossing::Plus
+    } else if std::f64::consts::PI - arg < 1e-3 {
+        Crossing::Minus
+    } else {
+        Crossing::Pair
+    }
 }

@@ -75,6 +75,75 @@ pub struct Branch {
     pub end: String,
 }
 
+/// A change of a branch's stability between two consecutive points: a
+/// Floquet multiplier crossing the unit circle ([`Branch::stability_changes`]).
+#[derive(Clone, Debug)]
+pub struct Change {
+    /// The points on either side, by index (the second the later along the
+    /// branch).
+    pub between: (usize, usize),
+    /// Where the crossing multiplier's modulus is 1: its logarithm
+    /// interpolated linearly in the parameter between the two points (exact
+    /// where ln|μ| is linear in it; otherwise good to the step).
+    pub parameter: f64,
+    pub crossing: collocation::Crossing,
+    /// The branch turns at one of the two points or the next (a fold flag):
+    /// a crossing through +1 there is the fold's.
+    pub fold: bool,
+    /// Stability (fewer multipliers outside) gained along the branch.
+    pub gains: bool,
+}
+
+impl Branch {
+    /// Every change in the number of multipliers outside the unit circle
+    /// between consecutive points, with the crossing multiplier's kind: on
+    /// the side with more outside, the one nearest the circle of those
+    /// counted (the points' `unstable_multipliers`), matched on the other
+    /// side to the non-trivial multiplier nearest it.
+    pub fn stability_changes(&self) -> Vec<Change> {
+        let pts = &self.points;
+        let mut out = Vec::new();
+        for i in 1..pts.len() {
+            let (a, b) = (&pts[i - 1], &pts[i]);
+            if a.unstable_multipliers == b.unstable_multipliers {
+                continue;
+            }
+            let gains = b.unstable_multipliers < a.unstable_multipliers;
+            let (more, less) = if gains { (a, b) } else { (b, a) };
+            let mut outside: Vec<(f64, f64)> = collocation::nontrivial(&more.multipliers)
+                .filter(|z| z.0.hypot(z.1) > 1.0)
+                .collect();
+            outside.sort_by(|x, y| y.0.hypot(y.1).total_cmp(&x.0.hypot(x.1)));
+            let Some(&z) = outside.get(more.unstable_multipliers.saturating_sub(1)) else {
+                continue;
+            };
+            let w = collocation::nontrivial(&less.multipliers)
+                .min_by(|x, y| {
+                    (x.0 - z.0)
+                        .hypot(x.1 - z.1)
+                        .total_cmp(&(y.0 - z.0).hypot(y.1 - z.1))
+                })
+                .unwrap_or(z);
+            let (lz, lw) = (z.0.hypot(z.1).ln(), w.0.hypot(w.1).ln());
+            let (pz, pw) = (more.orbit.parameter, less.orbit.parameter);
+            let parameter = if lz > lw {
+                (pz + (pw - pz) * lz / (lz - lw)).clamp(pz.min(pw), pz.max(pw))
+            } else {
+                0.5 * (pz + pw)
+            };
+            let fold = (i - 1..=(i + 1).min(pts.len() - 1)).any(|k| pts[k].fold);
+            out.push(Change {
+                between: (i - 1, i),
+                parameter,
+                crossing: collocation::crossing(z),
+                fold,
+                gains,
+            });
+        }
+        out
+    }
+}
+
 struct Tangent {
     u: Vec<f64>,
     t: f64,

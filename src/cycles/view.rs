@@ -6,6 +6,8 @@
 
 use serde::Serialize;
 
+use super::collocation::{self, Crossing};
+use super::continuation::Change;
 use super::vehicle::{Diagram, Settings};
 use crate::model::Model;
 use crate::output::chart::{Axis, Chart, Figure, Label, Legend, Mark, Series};
@@ -21,7 +23,10 @@ pub struct PointOut {
     pub frequency_hz: f64,
     pub stable: bool,
     pub unstable_multipliers: usize,
+    /// The largest non-trivial multiplier's modulus, and the multiplier
+    /// (re, im).
     pub largest_multiplier: f64,
+    pub leading_multiplier: [f64; 2],
     pub fold: bool,
 }
 
@@ -30,24 +35,10 @@ pub fn points(d: &Diagram) -> Vec<PointOut> {
     (0..d.branch.points.len())
         .map(|i| {
             let p = &d.branch.points[i];
-            // The largest non-trivial multiplier's modulus.
-            let trivial = p
-                .multipliers
-                .iter()
-                .enumerate()
-                .min_by(|a, b| {
-                    (a.1.0 - 1.0)
-                        .hypot(a.1.1)
-                        .total_cmp(&(b.1.0 - 1.0).hypot(b.1.1))
-                })
-                .map(|x| x.0);
-            let largest = p
-                .multipliers
-                .iter()
-                .enumerate()
-                .filter(|(k, _)| Some(*k) != trivial)
-                .map(|(_, z)| z.0.hypot(z.1))
-                .fold(0.0, f64::max);
+            // The largest non-trivial multiplier.
+            let lead = collocation::nontrivial(&p.multipliers)
+                .max_by(|a, b| a.0.hypot(a.1).total_cmp(&b.0.hypot(b.1)))
+                .unwrap_or((0.0, 0.0));
             PointOut {
                 speed_mph: fps_to_mph(p.orbit.parameter),
                 amplitude: d.amplitude(i),
@@ -55,11 +46,56 @@ pub fn points(d: &Diagram) -> Vec<PointOut> {
                 frequency_hz: 1.0 / p.orbit.period,
                 stable: p.stable,
                 unstable_multipliers: p.unstable_multipliers,
-                largest_multiplier: largest,
+                largest_multiplier: lead.0.hypot(lead.1),
+                leading_multiplier: [lead.0, lead.1],
                 fold: p.fold,
             }
         })
         .collect()
+}
+
+#[derive(Serialize)]
+/// A change of the branch's stability as reported: where a Floquet
+/// multiplier crosses the unit circle, and what that bifurcation is.
+pub struct ChangeOut {
+    /// `fold` (through +1 where the branch turns), `branch_point` (through
+    /// +1 where it does not), `period_doubling` (through −1), `torus` (a
+    /// complex pair).
+    pub kind: &'static str,
+    pub speed_mph: f64,
+    /// The two points of the branch it lies between.
+    pub between_mph: [f64; 2],
+    pub gains_stability: bool,
+}
+
+/// Every change of the branch's stability ([`Branch::stability_changes`]).
+///
+/// [`Branch::stability_changes`]: super::continuation::Branch::stability_changes
+pub fn changes(d: &Diagram) -> Vec<ChangeOut> {
+    let pts = &d.branch.points;
+    d.branch
+        .stability_changes()
+        .iter()
+        .map(|c| ChangeOut {
+            kind: kind(c),
+            speed_mph: fps_to_mph(c.parameter),
+            between_mph: [
+                fps_to_mph(pts[c.between.0].orbit.parameter),
+                fps_to_mph(pts[c.between.1].orbit.parameter),
+            ],
+            gains_stability: c.gains,
+        })
+        .collect()
+}
+
+/// A change's name as reported.
+pub fn kind(c: &Change) -> &'static str {
+    match (c.crossing, c.fold) {
+        (Crossing::Plus, true) => "fold",
+        (Crossing::Plus, false) => "branch_point",
+        (Crossing::Minus, _) => "period_doubling",
+        (Crossing::Pair, _) => "torus",
+    }
 }
 
 fn table(unit: &str, pts: &[PointOut]) -> Table {

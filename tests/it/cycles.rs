@@ -127,6 +127,84 @@ fn normal_form_branch_fold_and_multipliers_are_the_closed_form() {
     assert_eq!(outside, 1);
 }
 
+/// A supercritical Hopf normal form ṙ = r(μ − r²), θ̇ = ω, with a
+/// transverse plane w = (u, v) that grows at μ − 1 and turns at Ω:
+/// ẇ = (μ − 1)w + Ω(−v, u). Its cycles r = √μ, T = 2π/ω, with the
+/// non-trivial multipliers e^{−2μT} (radial) and the plane's pair
+/// e^{(μ−1)T} e^{±iΩT}: at μ = 1 the pair leaves the unit circle at the
+/// angle ΩT, through +1 for Ω = 0 (the branch does not turn: a branch
+/// point), through −1 for Ω = ω/2 (a period doubling), elsewhere as a
+/// complex pair (a torus).
+struct Transverse {
+    omega: f64,
+    turn: f64,
+}
+
+impl VectorField for Transverse {
+    fn dim(&self) -> usize {
+        4
+    }
+    fn eval(&self, mu: f64, y: &[f64], out: &mut [f64]) {
+        let g = mu - (y[0] * y[0] + y[1] * y[1]);
+        out[0] = g * y[0] - self.omega * y[1];
+        out[1] = g * y[1] + self.omega * y[0];
+        out[2] = (mu - 1.0) * y[2] - self.turn * y[3];
+        out[3] = (mu - 1.0) * y[3] + self.turn * y[2];
+    }
+}
+
+/// The kind of each change of stability is the multiplier's crossing:
+/// +1 without a turn (branch point), −1 (period doubling), a complex pair
+/// (torus), each at μ = 1 (ln|μ| is linear in μ here, so the interpolation
+/// between the two points is exact to the multipliers' accuracy: asserted
+/// within 1e-8, measured 3e-15); and the
+/// normal form's fold is a crossing through +1 where the branch turns.
+#[test]
+fn stability_changes_are_classified_by_where_the_multiplier_crosses() {
+    use railstab::cycles::collocation::Crossing;
+    let omega = 2.0;
+    for (turn, want) in [
+        (0.0, Crossing::Plus),
+        (0.5 * omega, Crossing::Minus),
+        (0.3 * omega, Crossing::Pair),
+    ] {
+        let f = Transverse { omega, turn };
+        let start = continuation::hopf_point(&f, -0.5, 0.5, 7).expect("a Hopf point");
+        let o = Options {
+            parameter_range: (-1.0, 2.0),
+            state_weights: vec![1.0; 4],
+            ..options()
+        };
+        let stop = |x: &railstab::cycles::collocation::Orbit| x.amplitude(0) > 1.5;
+        let b = continuation::from_hopf(&f, &start, &o, &stop);
+        let ch = b.stability_changes();
+        eprintln!(
+            "Ω {turn}: {} points to μ {:.3}; {ch:?}",
+            b.points.len(),
+            b.points.last().expect("points").orbit.parameter
+        );
+        assert_eq!(ch.len(), 1, "{ch:?}");
+        assert_eq!(ch[0].crossing, want);
+        assert!(!ch[0].fold && !ch[0].gains);
+        assert!((ch[0].parameter - 1.0).abs() < 1e-8, "{}", ch[0].parameter);
+        let (i, j) = ch[0].between;
+        assert!(b.points[i].orbit.parameter < 1.0 && b.points[j].orbit.parameter > 1.0);
+    }
+    // The subcritical normal form's fold at μ = −¼: the unstable small
+    // cycles gain stability where the branch turns.
+    let f = NormalForm {
+        omega: 2.0,
+        lambda: 0.5,
+    };
+    let start = continuation::hopf_point(&f, -0.5, 0.5, 7).expect("a Hopf point");
+    let stop = |x: &railstab::cycles::collocation::Orbit| x.amplitude(0) > 1.2;
+    let ch = continuation::from_hopf(&f, &start, &options(), &stop).stability_changes();
+    assert_eq!(ch.len(), 1, "{ch:?}");
+    assert_eq!(ch[0].crossing, Crossing::Plus);
+    assert!(ch[0].fold && ch[0].gains);
+    assert!((ch[0].parameter + 0.25).abs() < 2e-3, "{}", ch[0].parameter);
+}
+
 #[test]
 fn wheelset_branch_starts_at_the_linear_critical_speed_and_folds_at_flange_contact() {
     let m = railstab::model::find("wheelset_3dof/nonlinear").expect("model");
@@ -590,7 +668,11 @@ fn hopf_direction_is_that_of_simulations_on_either_side() {
     );
     assert!(a > gap, "{a} ft");
     assert!((a / ac - 1.0).abs() < 5e-3, "A {a} against {ac}");
-    assert!((p / o.period - 1.0).abs() < 5e-3, "T {p} against {}", o.period);
+    assert!(
+        (p / o.period - 1.0).abs() < 5e-3,
+        "T {p} against {}",
+        o.period
+    );
 }
 
 /// A speed ramp down through the fold: started on the stable cycle at
@@ -689,6 +771,58 @@ fn half_car_stable_cycle_is_where_a_long_simulation_settles() {
     let (sa, sp) = settled(&t, &y, 20.0);
     eprintln!(
         "half car {mph} mph: continuation A {a:.6} ft T {:.6} s; simulation A {sa:.6} ({:+.1e}) T {sp:.6} ({:+.1e})",
+        o.period,
+        sa / a - 1.0,
+        sp / o.period - 1.0
+    );
+    assert!((sa / a - 1.0).abs() < 5e-3, "A {sa} against {a}");
+    assert!(
+        (sp / o.period - 1.0).abs() < 5e-3,
+        "T {sp} against {}",
+        o.period
+    );
+}
+
+/// The hopper car (hopper_empty_new, regularisation 0.05 in both, as
+/// README's table): the stable branch at the flanges, at the branch's point
+/// nearest 60 mph (compared there, at the point's own speed, so that no
+/// further Newton solve, whose multipliers on this mesh are not always
+/// right, enters), against a 40 s simulation from the leading wheelset
+/// displaced 0.02 ft relative to its truck, sampled every 1 ms, measured
+/// over 30..40 s; within 0.5 %. Ignored: the branch from the Hopf point
+/// (41.09 mph) through the fold (39.26 mph) to 62 mph and the run take
+/// 120 s here. Measured: at 60.038 mph, amplitude 0.032018 ft
+/// (continuation) against 0.032028 (+2.9e-4), period 0.775587 s against
+/// 0.775822 (+3.0e-4; the run's period is still settling, 0.7814 s over
+/// 10..20 s at 60 mph).
+#[test]
+#[ignore]
+fn hopper_stable_cycle_is_where_a_long_simulation_settles() {
+    let c = Case::new(
+        "vehicle_23dof/nonlinear",
+        "hopper_empty_new",
+        (20.0, 62.0),
+        0.05,
+    );
+    let n = c.m.n();
+    let pts = &c.d.branch.points;
+    let i = (0..pts.len())
+        .filter(|&i| pts[i].stable)
+        .min_by(|&a, &b| {
+            let d = |k: usize| (fps_to_mph(pts[k].orbit.parameter) - 60.0).abs();
+            d(a).total_cmp(&d(b))
+        })
+        .expect("a stable point");
+    let o = &pts[i].orbit;
+    let mph = fps_to_mph(o.parameter);
+    assert!((mph - 60.0).abs() < 1.5, "{mph} mph");
+    let a = c.d.amplitude(i);
+    let mut y0 = vec![0.0; 2 * n];
+    y0[0] = 0.02;
+    let (t, y) = c.run(Speed::Constant(o.parameter), &y0, 40.0, 1e-3);
+    let (sa, sp) = settled(&t, &y, 30.0);
+    eprintln!(
+        "hopper {mph:.3} mph: continuation A {a:.6} ft T {:.6} s; simulation A {sa:.6} ({:+.1e}) T {sp:.6} ({:+.1e})",
         o.period,
         sa / a - 1.0,
         sp / o.period - 1.0
