@@ -57,9 +57,9 @@ impl Split {
         for &(m, p, count) in &self.layout.parts {
             if m == name {
                 let f = if d == 0 {
-                    v.powi(p)
+                    crate::speed::power(v, p)
                 } else {
-                    p as f64 * v.powi(p - 1)
+                    p as f64 * crate::speed::power(v, p - 1)
                 };
                 if f != 0.0 {
                     for (i, x) in self.layout.index[k..k + count]
@@ -167,7 +167,7 @@ impl<const N: usize> Mck<N> {
         };
         let mut k = 0;
         for &(mat, p, count) in parts {
-            let f = v.powi(p);
+            let f = crate::speed::power(v, p);
             let target = match mat {
                 'M' => &mut out.m,
                 'C' => &mut out.c,

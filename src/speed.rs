@@ -11,6 +11,25 @@ use modelgen::units::{M_PER_FT, SPEED_UNITS as UNITS};
 pub const MIN_MPH: f64 = 0.01;
 pub const MAX_MPH: f64 = 10_000.0;
 
+/// V^p for the matrices' and laws' powers of the speed: bit for bit
+/// `v.powi(p)` (the same products in the same order as compiler-rt's
+/// `__powidf2`, which `powi` with a run-time exponent calls), without the
+/// call for the powers the models have (−3..=3), which dominated the limit
+/// cycles' field evaluations.
+#[inline]
+pub fn power(v: f64, p: i32) -> f64 {
+    match p {
+        0 => 1.0,
+        1 => v,
+        -1 => 1.0 / v,
+        2 => v * v,
+        -2 => 1.0 / (v * v),
+        3 => v * (v * v),
+        -3 => 1.0 / (v * (v * v)),
+        _ => v.powi(p),
+    }
+}
+
 pub fn mph_to_fps(v: f64) -> f64 {
     v * FPS_PER_MPH
 }

@@ -225,7 +225,7 @@ impl Elements {
         let mut c = vec![0.0; self.info.channels];
         for (g, x) in self.g.iter().zip([q, qdot]) {
             for &(ci, j, p, val) in g {
-                c[ci] += val * v.powi(p) * x[j];
+                c[ci] += val * crate::speed::power(v, p) * x[j];
             }
         }
         c
@@ -430,7 +430,7 @@ impl Forces for Elements {
     fn add(&self, speed: f64, q: &[f64], qdot: &[f64], out: &mut [f64]) {
         let f = self.forces(speed, q, qdot);
         for &(i, k, p, val) in &self.t {
-            out[i] += val * speed.powi(p) * f[k];
+            out[i] += val * crate::speed::power(speed, p) * f[k];
         }
     }
     fn is_empty(&self) -> bool {

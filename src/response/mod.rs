@@ -120,7 +120,7 @@ impl System {
         let contacts = m / 3;
         let mut positions = vec![0.0; contacts];
         for (letter, p, idx, val) in layout.entries(&x) {
-            let val = val * speed.powi(p);
+            let val = val * crate::speed::power(speed, p);
             match letter {
                 'F' => B[0][idx] += val,
                 'G' => B[1][idx] += val,

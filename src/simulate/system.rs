@@ -115,7 +115,7 @@ impl<'a> System<'a> {
             // One product per evaluation: the powers summed at this speed.
             let mut sum = vec![0.0; 2 * n * n];
             for (p, x) in &parts {
-                let f = v.powi(*p);
+                let f = crate::speed::power(v, *p);
                 sum.iter_mut().zip(x).for_each(|(s, x)| *s += f * x);
             }
             parts = vec![(0, sum)];
@@ -154,7 +154,7 @@ impl<'a> System<'a> {
         match &self.kind {
             Kind::Constant { parts, .. } => {
                 for (p, a) in parts {
-                    let f = if *p == 0 { 1.0 } else { v.powi(*p) };
+                    let f = crate::speed::power(v, *p);
                     for (r, row) in a.chunks_exact(n2).enumerate() {
                         let out = &mut j[(n + r) * n2..(n + r + 1) * n2];
                         out.iter_mut().zip(row).for_each(|(o, x)| *o += f * x);
@@ -200,7 +200,7 @@ impl<'a> System<'a> {
         match &self.kind {
             Kind::Constant { parts, m_inv } => {
                 for (p, a) in parts {
-                    let f = if *p == 0 { 1.0 } else { v.powi(*p) };
+                    let f = crate::speed::power(v, *p);
                     for (i, row) in a.chunks_exact(2 * n).enumerate() {
                         acc[i] += f * dot(row, y);
                     }
