@@ -338,6 +338,12 @@ pub fn describing_function(
     let mut out = Vec::new();
     let mut u: Option<Vec<f64>> = None;
     let mut prev_amp = 1.0;
+    // At each amplitude, the chord method: the Jacobian (in x, the laws'
+    // Jacobians' first harmonic; in ω and V, forward differences) kept
+    // while the steps shrink at least by half, and formed again where they
+    // do not; it converges to the same roots as Newton's method (the test is
+    // on the step), and at some amplitudes where Newton's full steps
+    // diverged.
     for &amp in amplitudes {
         let mut x: Vec<f64> = match &u {
             None => {
@@ -354,20 +360,56 @@ pub fn describing_function(
             }
         };
         let mut converged = false;
+        let mut last = f64::INFINITY;
+        let mut lu: Option<faer::linalg::solvers::PartialPivLu<f64>> = None;
         for _ in 0..30 {
             let r = residual(&x, amp);
-            let mut jac = Mat::<f64>::zeros(dim, dim);
-            for c in 0..dim {
-                let h = 1e-7 * (x[c].abs() + if c < dim - 2 { amp } else { 1.0 });
-                let mut y = x.clone();
-                y[c] += h;
-                let ry = residual(&y, amp);
-                for i in 0..dim {
-                    jac[(i, c)] = (ry[i] - r[i]) / h;
+            let factor = match lu.take() {
+                Some(f) => f,
+                None => {
+                    let mut jac = Mat::<f64>::zeros(dim, dim);
+                    // ω and V: forward differences of the residual.
+                    for c in dim - 2..dim {
+                        let h = 1e-7 * (x[c].abs() + 1.0);
+                        let mut y = x.clone();
+                        y[c] += h;
+                        let ry = residual(&y, amp);
+                        for i in 0..dim {
+                            jac[(i, c)] = (ry[i] - r[i]) / h;
+                        }
+                    }
+                    // Re x, Im x: the linear part exactly and the laws'
+                    // first harmonic by the quadrature of their Jacobians.
+                    let xc: Vec<(f64, f64)> = (0..n).map(|j| (x[j], x[n + j])).collect();
+                    let (w, v) = (x[dim - 2], x[dim - 1]);
+                    let mats = split.at(v);
+                    let (by_re, by_im) = el.first_harmonic_jacobian(
+                        v,
+                        &xc,
+                        w,
+                        DF_POINTS,
+                        (super::FD_STEP, super::FD_FLOOR),
+                    );
+                    for i in 0..n {
+                        for j in 0..n {
+                            let a = mats.k[i * n + j] - w * w * mats.m[i * n + j];
+                            let b = w * mats.c[i * n + j];
+                            let (dr, di) = (by_re[i * n + j], by_im[i * n + j]);
+                            jac[(i, j)] = dr.0 + a;
+                            jac[(n + i, j)] = dr.1 + b;
+                            jac[(i, n + j)] = di.0 - b;
+                            jac[(n + i, n + j)] = di.1 + a;
+                        }
+                    }
+                    for j in 0..n {
+                        jac[(2 * n, j)] = coef[j];
+                        jac[(2 * n + 1, n + j)] = coef[j];
+                    }
+                    jac.partial_piv_lu()
                 }
-            }
+            };
             let rhs = Mat::<f64>::from_fn(dim, 1, |i, _| -r[i]);
-            let dx = jac.partial_piv_lu().solve(&rhs);
+            let dx = factor.solve(&rhs);
             let mut big: f64 = 0.0;
             for c in 0..dim {
                 let d = dx[(c, 0)];
@@ -389,6 +431,11 @@ pub fn describing_function(
                 converged = true;
                 break;
             }
+            // Keep the factors while the steps contract by half or more.
+            if big < 0.5 * last {
+                lu = Some(factor);
+            }
+            last = big;
         }
         if converged && x[dim - 1] >= lo && x[dim - 1] <= hi {
             out.push(DfPoint {

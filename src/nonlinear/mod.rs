@@ -25,6 +25,39 @@ pub trait Forces: Send + Sync {
 
     /// True when the model has no nonlinear element (f is identically zero).
     fn is_empty(&self) -> bool;
+
+    /// Adds ∂f/∂q and ∂f/∂q̇ (each n × n, row-major: row the force's
+    /// coordinate, column the coordinate or rate varied) at `speed` to
+    /// `out`, by forward differences with steps `step.0`·(|x| + `step.1`).
+    /// By default of [`Forces::add`] in each coordinate and rate (2n
+    /// evaluations); a model's laws ([`Elements`]) by the chain through their
+    /// channels.
+    fn add_jacobian(
+        &self,
+        speed: f64,
+        y: (&[f64], &[f64]),
+        step: (f64, f64),
+        out: (&mut [f64], &mut [f64]),
+    ) {
+        let (q, qdot) = y;
+        let n = q.len();
+        let mut f0 = vec![0.0; n];
+        self.add(speed, q, qdot, &mut f0);
+        let (mut x, mut f) = ([q.to_vec(), qdot.to_vec()], vec![0.0; n]);
+        for (which, d) in [out.0, out.1].into_iter().enumerate() {
+            for j in 0..n {
+                let x0 = x[which][j];
+                let h = step.0 * (x0.abs() + step.1);
+                x[which][j] = x0 + h;
+                f.fill(0.0);
+                self.add(speed, &x[0], &x[1], &mut f);
+                x[which][j] = x0;
+                for i in 0..n {
+                    d[i * n + j] += (f[i] - f0[i]) / h;
+                }
+            }
+        }
+    }
 }
 
 /// A reference to forces is forces (a simulation may borrow them).
@@ -35,6 +68,15 @@ impl<T: Forces + ?Sized> Forces for &T {
     fn is_empty(&self) -> bool {
         (**self).is_empty()
     }
+    fn add_jacobian(
+        &self,
+        speed: f64,
+        y: (&[f64], &[f64]),
+        step: (f64, f64),
+        out: (&mut [f64], &mut [f64]),
+    ) {
+        (**self).add_jacobian(speed, y, step, out)
+    }
 }
 
 /// The forces of a model with no nonlinear element.
@@ -43,6 +85,14 @@ pub struct NoForces;
 
 impl Forces for NoForces {
     fn add(&self, _speed: f64, _q: &[f64], _qdot: &[f64], _out: &mut [f64]) {}
+    fn add_jacobian(
+        &self,
+        _: f64,
+        _: (&[f64], &[f64]),
+        _: (f64, f64),
+        _: (&mut [f64], &mut [f64]),
+    ) {
+    }
     fn is_empty(&self) -> bool {
         true
     }
@@ -280,68 +330,139 @@ impl Elements {
         let c = self.channels(v, q, qdot);
         let mut f = vec![0.0; self.info.forces];
         for e in &self.info.elements {
-            let p = &self.values[e.value..];
-            let ch = &c[e.channel..];
-            match e.law {
-                Law::Clearance => {
-                    let (k, gap, d) = (p[0], p[1], ch[0]);
-                    f[e.force] = if gap == 0.0 {
-                        0.0
-                    } else if d > gap {
-                        k * (d - gap)
-                    } else if d < -gap {
-                        k * (d + gap)
-                    } else {
-                        0.0
-                    };
+            self.element_force(e, &c, &mut f);
+        }
+        f
+    }
+
+    /// Element `e`'s forces (its `widths(e).1` entries from `e.force`) from
+    /// the channels `c`, written into `f`.
+    fn element_force(&self, e: &modelgen::nonlinear::ElementInfo, c: &[f64], f: &mut [f64]) {
+        let p = &self.values[e.value..];
+        let ch = &c[e.channel..];
+        match e.law {
+            Law::Clearance => {
+                let (k, gap, d) = (p[0], p[1], ch[0]);
+                f[e.force] = if gap == 0.0 {
+                    0.0
+                } else if d > gap {
+                    k * (d - gap)
+                } else if d < -gap {
+                    k * (d + gap)
+                } else {
+                    0.0
+                };
+            }
+            Law::Friction { normal, .. } => {
+                let (f0, c_eq) = Self::friction_level(e, p);
+                let level = if normal {
+                    p[0] * (p[3] + p[4] * ch[1]).abs()
+                } else {
+                    f0
+                };
+                let omega_a = 2.0 * PI * p[2] * p[1];
+                let rate = ch[0];
+                f[e.force] = level * (rate / (self.regularisation * omega_a)).tanh() - c_eq * rate;
+            }
+            Law::Contact => {
+                let [f11, f12, f22, f33, mu, load] = [p[0], p[1], p[2], p[3], p[4], p[5]];
+                let (sigma, lambda1, delta1, a, r0) = (p[6], p[7], p[8], p[9], p[10]);
+                let kalker = |lat: f64, long: f64, spin: f64| {
+                    [-f11 * lat - f12 * spin, -f33 * long, f12 * lat - f22 * spin]
+                };
+                // The linear creepages' forces, which M, C, K carry.
+                let linear = kalker(ch[0], ch[1], ch[2]);
+                // The profiles' geometry in place of the linear λ1, Δ1:
+                // ξ_long's −σ Δr_σ(y)/r0 for −λ1 y/r0, ξ_spin's
+                // −σ Δδ_σ(y)/r0 for −Δ1 y/(a r0), and the normal load's
+                // lateral component −(W/2) σ Δδ_σ(y) for −(W/2) Δ1 y/a
+                // (the report's small-angle form, A.51-A.58, with the
+                // tables' angle).
+                let (mut long, mut spin, mut gravity) = (ch[1], ch[2], 0.0);
+                if let Some(t) = &self.geometry {
+                    let y = ch[3];
+                    let side = usize::from(sigma < 0.0);
+                    let (dr, dd) = t.at(side, y);
+                    long += (lambda1 * y - sigma * dr) / r0;
+                    spin += (delta1 * y / a - sigma * dd) / r0;
+                    gravity = -load * (sigma * dd - delta1 * y / a);
                 }
-                Law::Friction { normal, .. } => {
-                    let (f0, c_eq) = Self::friction_level(e, p);
-                    let level = if normal {
-                        p[0] * (p[3] + p[4] * ch[1]).abs()
-                    } else {
-                        f0
-                    };
-                    let omega_a = 2.0 * PI * p[2] * p[1];
-                    let rate = ch[0];
-                    f[e.force] =
-                        level * (rate / (self.regularisation * omega_a)).tanh() - c_eq * rate;
+                let [f_lat, f_long, m_spin] = kalker(ch[0], long, spin);
+                let eps = shen_hedrick_elkins(f_lat.hypot(f_long), mu * load);
+                for (k, (nl, lin)) in [f_lat, f_long, m_spin].into_iter().zip(linear).enumerate() {
+                    f[e.force + k] = eps * nl - lin;
                 }
-                Law::Contact => {
-                    let [f11, f12, f22, f33, mu, load] = [p[0], p[1], p[2], p[3], p[4], p[5]];
-                    let (sigma, lambda1, delta1, a, r0) = (p[6], p[7], p[8], p[9], p[10]);
-                    let kalker = |lat: f64, long: f64, spin: f64| {
-                        [-f11 * lat - f12 * spin, -f33 * long, f12 * lat - f22 * spin]
-                    };
-                    // The linear creepages' forces, which M, C, K carry.
-                    let linear = kalker(ch[0], ch[1], ch[2]);
-                    // The profiles' geometry in place of the linear λ1, Δ1:
-                    // ξ_long's −σ Δr_σ(y)/r0 for −λ1 y/r0, ξ_spin's
-                    // −σ Δδ_σ(y)/r0 for −Δ1 y/(a r0), and the normal load's
-                    // lateral component −(W/2) σ Δδ_σ(y) for −(W/2) Δ1 y/a
-                    // (the report's small-angle form, A.51-A.58, with the
-                    // tables' angle).
-                    let (mut long, mut spin, mut gravity) = (ch[1], ch[2], 0.0);
-                    if let Some(t) = &self.geometry {
-                        let y = ch[3];
-                        let side = usize::from(sigma < 0.0);
-                        let (dr, dd) = t.at(side, y);
-                        long += (lambda1 * y - sigma * dr) / r0;
-                        spin += (delta1 * y / a - sigma * dd) / r0;
-                        gravity = -load * (sigma * dd - delta1 * y / a);
+                f[e.force] += gravity;
+            }
+        }
+    }
+
+    /// How many channels and forces element `e` has (the layouts of
+    /// `modelgen::nonlinear`: a clearance one and one, a friction element one
+    /// or, with a normal element, two and one, a contact four and three).
+    fn widths(e: &modelgen::nonlinear::ElementInfo) -> (usize, usize) {
+        match e.law {
+            Law::Clearance => (1, 1),
+            Law::Friction { normal, .. } => (1 + usize::from(normal), 1),
+            Law::Contact => (4, 3),
+        }
+    }
+
+    /// [`Forces::add_jacobian`] by the chain T(V) (∂F/∂c) G(V): the maps
+    /// exact, each law's ∂F/∂c by forward differences in its own channels
+    /// (step `rel`·(|c| + `floor`)), so a law is evaluated once per channel
+    /// it has rather than the whole field once per coordinate.
+    fn chain_jacobian(
+        &self,
+        v: f64,
+        y: (&[f64], &[f64]),
+        step: (f64, f64),
+        out: (&mut [f64], &mut [f64]),
+    ) {
+        let (q, qdot) = y;
+        let (dq, dqd) = out;
+        let (rel, floor) = step;
+        let (n, nc) = (self.n, self.info.channels);
+        let c0 = self.channels(v, q, qdot);
+        let mut f0 = vec![0.0; self.info.forces];
+        for e in &self.info.elements {
+            self.element_force(e, &c0, &mut f0);
+        }
+        // ∂F/∂c by force: (channel, value).
+        let mut d: Vec<Vec<(usize, f64)>> = vec![Vec::new(); self.info.forces];
+        let (mut c, mut f) = (c0.clone(), f0.clone());
+        for e in &self.info.elements {
+            let (wc, wf) = Self::widths(e);
+            for k in e.channel..e.channel + wc {
+                let h = rel * (c0[k].abs() + floor);
+                c[k] = c0[k] + h;
+                self.element_force(e, &c, &mut f);
+                c[k] = c0[k];
+                for r in e.force..e.force + wf {
+                    let x = (f[r] - f0[r]) / h;
+                    if x != 0.0 {
+                        d[r].push((k, x));
                     }
-                    let [f_lat, f_long, m_spin] = kalker(ch[0], long, spin);
-                    let eps = shen_hedrick_elkins(f_lat.hypot(f_long), mu * load);
-                    for (k, (nl, lin)) in
-                        [f_lat, f_long, m_spin].into_iter().zip(linear).enumerate()
-                    {
-                        f[e.force + k] = eps * nl - lin;
-                    }
-                    f[e.force] += gravity;
+                }
+            }
+            f[e.force..e.force + wf].copy_from_slice(&f0[e.force..e.force + wf]);
+        }
+        // T ∂F/∂c: n × channels.
+        let mut td = vec![0.0; n * nc];
+        for &(i, r, p, val) in &self.t {
+            let s = val * crate::speed::power(v, p);
+            for &(k, x) in &d[r] {
+                td[i * nc + k] += s * x;
+            }
+        }
+        for (g, out) in self.g.iter().zip([dq, dqd]) {
+            for &(ci, j, p, val) in g {
+                let s = val * crate::speed::power(v, p);
+                for i in 0..n {
+                    out[i * n + j] += td[i * nc + ci] * s;
                 }
             }
         }
-        f
     }
 }
 
@@ -386,6 +507,64 @@ impl Elements {
         }
         let w = 2.0 / points as f64;
         out.iter().map(|&(a, b)| (a * w, b * w)).collect()
+    }
+}
+
+impl Elements {
+    /// The derivatives of [`Elements::first_harmonic`] N(x) in the real and
+    /// imaginary parts of the motion's amplitudes x (each n × n row-major,
+    /// complex as (re, im) pairs: ∂N/∂Re x_j and ∂N/∂Im x_j in column j), by
+    /// the same quadrature of the laws' Jacobians ([`Forces::add_jacobian`]
+    /// with steps `step`) along the cycle: with q = Re x cos θ − Im x sin θ
+    /// and q̇ = −ω(Re x sin θ + Im x cos θ),
+    /// ∂N/∂Re x = (1/π)∫(J_q cos θ − ω J_q̇ sin θ) e^{−iθ} dθ and
+    /// ∂N/∂Im x = (1/π)∫(−J_q sin θ − ω J_q̇ cos θ) e^{−iθ} dθ.
+    #[allow(clippy::type_complexity)]
+    pub fn first_harmonic_jacobian(
+        &self,
+        speed: f64,
+        x: &[(f64, f64)],
+        omega: f64,
+        points: usize,
+        step: (f64, f64),
+    ) -> (Vec<(f64, f64)>, Vec<(f64, f64)>) {
+        let n = self.n;
+        let nn = n * n;
+        let (mut q, mut qd) = (vec![0.0; n], vec![0.0; n]);
+        let (mut jq, mut jqd) = (vec![0.0; nn], vec![0.0; nn]);
+        // Σ J_q c², J_q c s, J_q s², and the same of J_q̇.
+        let mut acc = vec![[0.0; 6]; nn];
+        for k in 0..points {
+            let th = 2.0 * PI * k as f64 / points as f64;
+            let (c, s) = (th.cos(), th.sin());
+            for j in 0..n {
+                let (re, im) = x[j];
+                q[j] = re * c - im * s;
+                qd[j] = -omega * (re * s + im * c);
+            }
+            jq.fill(0.0);
+            jqd.fill(0.0);
+            self.add_jacobian(speed, (&q, &qd), step, (&mut jq, &mut jqd));
+            let (cc, cs, ss) = (c * c, c * s, s * s);
+            for (a, (p, d)) in acc.iter_mut().zip(jq.iter().zip(&jqd)) {
+                a[0] += p * cc;
+                a[1] += p * cs;
+                a[2] += p * ss;
+                a[3] += d * cc;
+                a[4] += d * cs;
+                a[5] += d * ss;
+            }
+        }
+        let w = 2.0 / points as f64;
+        let by_re = acc
+            .iter()
+            .map(|a| (w * (a[0] - omega * a[4]), -w * (a[1] - omega * a[5])))
+            .collect();
+        let by_im = acc
+            .iter()
+            .map(|a| (w * (-a[1] - omega * a[3]), w * (a[2] + omega * a[4])))
+            .collect();
+        (by_re, by_im)
     }
 }
 
@@ -435,5 +614,14 @@ impl Forces for Elements {
     }
     fn is_empty(&self) -> bool {
         self.info.elements.is_empty()
+    }
+    fn add_jacobian(
+        &self,
+        speed: f64,
+        y: (&[f64], &[f64]),
+        step: (f64, f64),
+        out: (&mut [f64], &mut [f64]),
+    ) {
+        self.chain_jacobian(speed, y, step, out)
     }
 }

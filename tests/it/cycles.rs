@@ -285,6 +285,80 @@ fn describing_function_of_the_flange_is_the_deadband_closed_form() {
 /// first contact's body; the two derivations agree (rigid rails), and in the
 /// half car it is the wheelset's lateral relative to its truck plus the
 /// truck's lateral and ℓ times its yaw, not `x_w1` alone.
+/// The describing function's derivatives in the motion's amplitudes
+/// ([`Elements::first_harmonic_jacobian`], the quadrature of the laws'
+/// Jacobians, which the describing-function estimate's Newton steps use) are
+/// the derivatives of [`Elements::first_harmonic`] itself: against central
+/// differences of it in every Re x_j and Im x_j, on the RBT half car (wedges,
+/// flanges, saturating creep; regularisation 0.05) and the hopper car, in a
+/// motion of every coordinate past the flangeway clearance at 2 Hz, 100 mph.
+/// Measured: within 1.0e-8 (half car) and 6.8e-10 (hopper) of the largest
+/// entry (asserted 1e-5: the laws' forward differences inside, and the
+/// central differences' own error).
+#[test]
+fn describing_function_jacobian_is_the_derivative_of_the_first_harmonic() {
+    for (model, set) in [
+        ("half_car_11dof/nonlinear", "rbt"),
+        ("vehicle_23dof/nonlinear", "hopper_empty_new"),
+    ] {
+        let m = railstab::model::find(model).expect("variant");
+        let v = railstab::model::params::resolve(m, Some(set), &[]).expect("set");
+        let mut el = m.nonlinear_elements(&v.values).expect("elements");
+        el.regularisation = 0.05;
+        let n = m.n();
+        // Displacements of 0.04 ft (or rad/100) with scattered phases.
+        let x: Vec<(f64, f64)> = (0..n)
+            .map(|j| {
+                let a = if m.coordinates[j].unit == "ft" {
+                    0.04
+                } else {
+                    4e-4
+                };
+                let ph = 0.7 * j as f64;
+                (a * ph.cos(), a * ph.sin())
+            })
+            .collect();
+        let (speed, omega, points) = (mph_to_fps(100.0), 2.0 * PI * 2.0, 512);
+        let (by_re, by_im) = el.first_harmonic_jacobian(
+            speed,
+            &x,
+            omega,
+            points,
+            (railstab::cycles::FD_STEP, railstab::cycles::FD_FLOOR),
+        );
+        let scale = by_re
+            .iter()
+            .chain(&by_im)
+            .fold(0.0f64, |m, z| m.max(z.0.abs()).max(z.1.abs()));
+        let mut worst = 0.0f64;
+        for j in 0..n {
+            for (part, analytic) in [(0, &by_re), (1, &by_im)] {
+                let h = 1e-6 * (x[j].0.abs() + x[j].1.abs());
+                let at = |d: f64| {
+                    let mut y = x.clone();
+                    if part == 0 {
+                        y[j].0 += d
+                    } else {
+                        y[j].1 += d
+                    }
+                    el.first_harmonic(speed, &y, omega, points)
+                };
+                let (p, q) = (at(h), at(-h));
+                for i in 0..n {
+                    let fd = ((p[i].0 - q[i].0) / (2.0 * h), (p[i].1 - q[i].1) / (2.0 * h));
+                    let z = analytic[i * n + j];
+                    worst = worst.max((fd.0 - z.0).abs()).max((fd.1 - z.1).abs());
+                }
+            }
+        }
+        eprintln!(
+            "{model}: largest entry {scale:.3e}, worst difference {:.2e} of it",
+            worst / scale
+        );
+        assert!(worst < 1e-5 * scale, "{model}: {worst} against {scale}");
+    }
+}
+
 #[test]
 fn amplitude_measure_is_the_leading_wheelset_relative_to_the_rails() {
     for (name, set) in [
