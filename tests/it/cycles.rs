@@ -359,6 +359,76 @@ fn describing_function_jacobian_is_the_derivative_of_the_first_harmonic() {
     }
 }
 
+/// A model's laws with only `add`: the trait's own Jacobian, forward
+/// differences in each coordinate and rate.
+struct Plain<'a>(&'a railstab::nonlinear::Elements);
+
+impl railstab::nonlinear::Forces for Plain<'_> {
+    fn add(&self, speed: f64, q: &[f64], qdot: &[f64], out: &mut [f64]) {
+        self.0.add(speed, q, qdot, out)
+    }
+    fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+}
+
+/// The laws' Jacobian by the chain through their channels equals forward
+/// differences of the generalised force in each coordinate and rate (the
+/// trait's default), on the RBT half car and the hopper car at a state past
+/// the flangeway clearance with every wedge slipping. Measured: within
+/// 1.5e-7 (half car) and 3.5e-8 (hopper) of the largest entry (asserted
+/// 1e-6: two forward differences of steps √ε, in different variables).
+#[test]
+fn laws_jacobian_by_channels_is_the_forward_difference_in_the_coordinates() {
+    use railstab::nonlinear::Forces;
+    for (model, set) in [
+        ("half_car_11dof/nonlinear", "rbt"),
+        ("vehicle_23dof/nonlinear", "hopper_empty_new"),
+    ] {
+        let m = railstab::model::find(model).expect("variant");
+        let v = railstab::model::params::resolve(m, Some(set), &[]).expect("set");
+        let mut el = m.nonlinear_elements(&v.values).expect("elements");
+        el.regularisation = 0.05;
+        let n = m.n();
+        let q: Vec<f64> = (0..n)
+            .map(|j| {
+                let a = if m.coordinates[j].unit == "ft" {
+                    0.04
+                } else {
+                    4e-4
+                };
+                a * (0.7 * j as f64).cos()
+            })
+            .collect();
+        let qd: Vec<f64> = q
+            .iter()
+            .enumerate()
+            .map(|(j, x)| 3.0 * x * (0.3 * j as f64).sin())
+            .collect();
+        let step = (railstab::cycles::FD_STEP, railstab::cycles::FD_FLOOR);
+        let speed = mph_to_fps(100.0);
+        let mut a = (vec![0.0; n * n], vec![0.0; n * n]);
+        let mut b = (vec![0.0; n * n], vec![0.0; n * n]);
+        el.add_jacobian(speed, (&q, &qd), step, (&mut a.0, &mut a.1));
+        Plain(&el).add_jacobian(speed, (&q, &qd), step, (&mut b.0, &mut b.1));
+        let all = |x: &(Vec<f64>, Vec<f64>)| x.0.iter().chain(&x.1).copied().collect::<Vec<f64>>();
+        let (a, b) = (all(&a), all(&b));
+        let scale = b.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let worst = a
+            .iter()
+            .zip(&b)
+            .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+        eprintln!(
+            "{model}: largest entry {scale:.3e}, worst difference {:.2e} of it",
+            worst / scale
+        );
+        assert!(
+            scale > 0.0 && worst < 1e-6 * scale,
+            "{model}: {worst} against {scale}"
+        );
+    }
+}
+
 #[test]
 fn amplitude_measure_is_the_leading_wheelset_relative_to_the_rails() {
     for (name, set) in [
