@@ -465,14 +465,29 @@ pub fn write_all(dir: &Path) -> Result<String, Error> {
 fn write_into(dir: &Path) -> Result<Vec<String>, Error> {
     use rayon::prelude::*;
     let ctx = Ctx::new(decl::decls());
-    // The figures in parallel (each writes its own files), kept in declaration
-    // order; the first error in that order is the one reported.
-    let drawn: Vec<Result<Option<Written>, Error>> = ctx
-        .decls
-        .figures
-        .par_iter()
-        .map(|f| draw(dir, f, &ctx))
+    // The figures in parallel (each writes its own files), taken from a
+    // queue by whichever thread is free: first the continuations
+    // (`limit-cycles`, from seconds to most of a minute each, against a few
+    // seconds for any other command), the largest model first, so that none
+    // ends the run alone; the results kept in declaration order, and the
+    // first error in that order is the one reported.
+    let figures = &ctx.decls.figures;
+    let weight = |i: usize| {
+        let c = &figures[i].command;
+        match (c.first().map(String::as_str), c.get(1)) {
+            (Some("limit-cycles"), Some(m)) => 1 + crate::model::find(m).map_or(0, |m| m.n()),
+            _ => 0,
+        }
+    };
+    let mut order: Vec<usize> = (0..figures.len()).collect();
+    order.sort_by_key(|&i| std::cmp::Reverse(weight(i)));
+    let mut drawn: Vec<(usize, Result<Option<Written>, Error>)> = order
+        .into_iter()
+        .par_bridge()
+        .map(|i| (i, draw(dir, &figures[i], &ctx)))
         .collect();
+    drawn.sort_by_key(|x| x.0);
+    let drawn = drawn.into_iter().map(|x| x.1);
     let mut written = Vec::new();
     for w in drawn {
         written.extend(w?);

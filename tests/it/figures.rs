@@ -129,6 +129,8 @@ fn reproduce_figures_writes_the_set_and_an_index() {
         "fig_5_8_vehicle_9dof_hopper_loaded_heumann",
         "limit_cycles_wheelset",
         "limit_cycles_half_car",
+        "limit_cycles_half_car_rbt",
+        "limit_cycles_hopper",
     ] {
         for ext in ["svg", "png", "csv"] {
             let f = format!("{stem}.{ext}");
@@ -174,8 +176,8 @@ fn reproduce_figures_is_byte_identical_run_to_run() {
 }
 
 /// A declared `limit-cycles` figure is the bifurcation diagram the command's
-/// `--out` draws, byte for byte (one code path), and the 23-DOF car's is not
-/// declared (its branch is not yet reliable).
+/// `--out` draws, byte for byte (one code path), and every built-in
+/// nonlinear variant has one.
 #[test]
 fn the_set_draws_the_limit_cycles_as_their_command_does() {
     let f = decl::decls()
@@ -198,13 +200,22 @@ fn the_set_draws_the_limit_cycles_as_their_command_does() {
             "{theirs} differs from `limit-cycles --out`"
         );
     }
-    assert!(
-        !decl::decls()
-            .figures
-            .iter()
-            .any(|f| f.command[0] == "limit-cycles" && f.command[1].starts_with("vehicle_23dof")),
-        "the 23-DOF diagram is declared"
-    );
+    // Every built-in nonlinear variant has its diagram in the set.
+    let nonlinear: Vec<&str> = railstab::model::models()
+        .iter()
+        .map(|m| m.name.as_str())
+        .filter(|n| n.ends_with("/nonlinear"))
+        .collect();
+    assert_eq!(nonlinear.len(), 3, "{nonlinear:?}");
+    for name in nonlinear {
+        assert!(
+            decl::decls()
+                .figures
+                .iter()
+                .any(|f| f.command[0] == "limit-cycles" && f.command[1] == name),
+            "no diagram of {name} in the set"
+        );
+    }
     // A declared --vary or --fold-curve run is refused, not drawn as the speed branch.
     let words = [
         "limit-cycles",
