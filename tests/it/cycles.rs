@@ -285,6 +285,35 @@ fn describing_function_of_the_flange_is_the_deadband_closed_form() {
 /// first contact's body; the two derivations agree (rigid rails), and in the
 /// half car it is the wheelset's lateral relative to its truck plus the
 /// truck's lateral and ℓ times its yaw, not `x_w1` alone.
+/// The nonlinear half car (rbt) and hopper car (hopper_empty_new) with
+/// their laws (regularisation 0.05), and a displacement per coordinate past
+/// the flangeway clearance: 0.04 ft, or 4e-4 rad.
+fn nonlinear_cars() -> Vec<(
+    &'static str,
+    &'static Model,
+    railstab::nonlinear::Elements,
+    Vec<f64>,
+)> {
+    [
+        ("half_car_11dof/nonlinear", "rbt"),
+        ("vehicle_23dof/nonlinear", "hopper_empty_new"),
+    ]
+    .into_iter()
+    .map(|(model, set)| {
+        let m = railstab::model::find(model).expect("variant");
+        let v = railstab::model::params::resolve(m, Some(set), &[]).expect("set");
+        let mut el = m.nonlinear_elements(&v.values).expect("elements");
+        el.regularisation = 0.05;
+        let scale = m
+            .coordinates
+            .iter()
+            .map(|c| if c.unit == "ft" { 0.04 } else { 4e-4 })
+            .collect();
+        (model, m, el, scale)
+    })
+    .collect()
+}
+
 /// The describing function's derivatives in the motion's amplitudes
 /// ([`Elements::first_harmonic_jacobian`], the quadrature of the laws'
 /// Jacobians, which the describing-function estimate's Newton steps use) are
@@ -297,25 +326,13 @@ fn describing_function_of_the_flange_is_the_deadband_closed_form() {
 /// central differences' own error).
 #[test]
 fn describing_function_jacobian_is_the_derivative_of_the_first_harmonic() {
-    for (model, set) in [
-        ("half_car_11dof/nonlinear", "rbt"),
-        ("vehicle_23dof/nonlinear", "hopper_empty_new"),
-    ] {
-        let m = railstab::model::find(model).expect("variant");
-        let v = railstab::model::params::resolve(m, Some(set), &[]).expect("set");
-        let mut el = m.nonlinear_elements(&v.values).expect("elements");
-        el.regularisation = 0.05;
+    for (model, m, el, scale) in nonlinear_cars() {
         let n = m.n();
-        // Displacements of 0.04 ft (or rad/100) with scattered phases.
+        // The displacements with scattered phases.
         let x: Vec<(f64, f64)> = (0..n)
             .map(|j| {
-                let a = if m.coordinates[j].unit == "ft" {
-                    0.04
-                } else {
-                    4e-4
-                };
                 let ph = 0.7 * j as f64;
-                (a * ph.cos(), a * ph.sin())
+                (scale[j] * ph.cos(), scale[j] * ph.sin())
             })
             .collect();
         let (speed, omega, points) = (mph_to_fps(100.0), 2.0 * PI * 2.0, 512);
@@ -381,25 +398,9 @@ impl railstab::nonlinear::Forces for Plain<'_> {
 #[test]
 fn laws_jacobian_by_channels_is_the_forward_difference_in_the_coordinates() {
     use railstab::nonlinear::Forces;
-    for (model, set) in [
-        ("half_car_11dof/nonlinear", "rbt"),
-        ("vehicle_23dof/nonlinear", "hopper_empty_new"),
-    ] {
-        let m = railstab::model::find(model).expect("variant");
-        let v = railstab::model::params::resolve(m, Some(set), &[]).expect("set");
-        let mut el = m.nonlinear_elements(&v.values).expect("elements");
-        el.regularisation = 0.05;
+    for (model, m, el, scale) in nonlinear_cars() {
         let n = m.n();
-        let q: Vec<f64> = (0..n)
-            .map(|j| {
-                let a = if m.coordinates[j].unit == "ft" {
-                    0.04
-                } else {
-                    4e-4
-                };
-                a * (0.7 * j as f64).cos()
-            })
-            .collect();
+        let q: Vec<f64> = (0..n).map(|j| scale[j] * (0.7 * j as f64).cos()).collect();
         let qd: Vec<f64> = q
             .iter()
             .enumerate()
