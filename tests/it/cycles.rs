@@ -574,6 +574,40 @@ impl Case {
     }
 }
 
+impl Case {
+    /// A run at `speed` (ft/s) from the first coordinate displaced `x0`
+    /// (ft), `duration` s sampled every `step` s, settles on the cycle of
+    /// amplitude `a` (ft) and period `period` (s): over `from` s to the end,
+    /// amplitude and period within 0.5 %.
+    #[allow(clippy::too_many_arguments)]
+    fn settles_on(
+        &self,
+        label: &str,
+        speed: f64,
+        a: f64,
+        period: f64,
+        x0: f64,
+        duration: f64,
+        step: f64,
+        from: f64,
+    ) {
+        let mut y0 = vec![0.0; 2 * self.m.n()];
+        y0[0] = x0;
+        let (t, y) = self.run(Speed::Constant(speed), &y0, duration, step);
+        let (sa, sp) = settled(&t, &y, from);
+        eprintln!(
+            "{label}: continuation A {a:.6} ft T {period:.6} s; simulation A {sa:.6} ({:+.1e}) T {sp:.6} ({:+.1e})",
+            sa / a - 1.0,
+            sp / period - 1.0
+        );
+        assert!((sa / a - 1.0).abs() < 5e-3, "{label}: A {sa} against {a}");
+        assert!(
+            (sp / period - 1.0).abs() < 5e-3,
+            "{label}: T {sp} against {period}"
+        );
+    }
+}
+
 /// The motion of `y` (sampled at `t`) from `from` on: its amplitude (half
 /// the peak-to-peak) and its period (the mean spacing of the upward zero
 /// crossings, each interpolated linearly between samples).
@@ -609,26 +643,11 @@ fn settled(t: &[f64], y: &[f64], from: f64) -> (f64, f64) {
 #[test]
 fn stable_cycles_are_where_long_simulations_settle() {
     let w = wheelset();
-    let n = w.m.n();
     for mph in [305.0, 320.0, 340.0] {
         let (o, _) = w.cycle_at(mph, true);
         let a = o.amplitude_along(&w.lateral().coefficients);
-        let mut y0 = vec![0.0; 2 * n];
-        y0[0] = 0.04;
-        let (t, y) = w.run(Speed::Constant(mph_to_fps(mph)), &y0, 10.0, 5e-4);
-        let (sa, sp) = settled(&t, &y, 5.0);
-        eprintln!(
-            "{mph} mph: continuation A {a:.6} ft T {:.6} s; simulation A {sa:.6} ({:+.1e}) T {sp:.6} ({:+.1e})",
-            o.period,
-            sa / a - 1.0,
-            sp / o.period - 1.0
-        );
-        assert!((sa / a - 1.0).abs() < 5e-3, "{mph} mph: A {sa} against {a}");
-        assert!(
-            (sp / o.period - 1.0).abs() < 5e-3,
-            "{mph} mph: T {sp} against {}",
-            o.period
-        );
+        let label = format!("{mph} mph");
+        w.settles_on(&label, mph_to_fps(mph), a, o.period, 0.04, 10.0, 5e-4, 5.0);
     }
 }
 
@@ -906,26 +925,11 @@ fn slow_speed_ramp_loses_the_cycle_just_below_the_fold() {
 #[ignore]
 fn half_car_stable_cycle_is_where_a_long_simulation_settles() {
     let c = Case::new("half_car_11dof/nonlinear", "mft", (60.0, 125.0), 0.05);
-    let n = c.m.n();
     let mph = 120.0;
     let (o, _) = c.cycle_at(mph, true);
     let a = o.amplitude_along(&c.lateral().coefficients);
-    let mut y0 = vec![0.0; 2 * n];
-    y0[0] = 0.02;
-    let (t, y) = c.run(Speed::Constant(mph_to_fps(mph)), &y0, 30.0, 1e-3);
-    let (sa, sp) = settled(&t, &y, 20.0);
-    eprintln!(
-        "half car {mph} mph: continuation A {a:.6} ft T {:.6} s; simulation A {sa:.6} ({:+.1e}) T {sp:.6} ({:+.1e})",
-        o.period,
-        sa / a - 1.0,
-        sp / o.period - 1.0
-    );
-    assert!((sa / a - 1.0).abs() < 5e-3, "A {sa} against {a}");
-    assert!(
-        (sp / o.period - 1.0).abs() < 5e-3,
-        "T {sp} against {}",
-        o.period
-    );
+    let label = format!("half car {mph} mph");
+    c.settles_on(&label, mph_to_fps(mph), a, o.period, 0.02, 30.0, 1e-3, 20.0);
 }
 
 /// The hopper car (hopper_empty_new, regularisation 0.05 in both, as
@@ -949,7 +953,6 @@ fn hopper_stable_cycle_is_where_a_long_simulation_settles() {
         (20.0, 62.0),
         0.05,
     );
-    let n = c.m.n();
     let pts = &c.d.branch.points;
     let i = (0..pts.len())
         .filter(|&i| pts[i].stable)
@@ -962,20 +965,6 @@ fn hopper_stable_cycle_is_where_a_long_simulation_settles() {
     let mph = fps_to_mph(o.parameter);
     assert!((mph - 60.0).abs() < 1.5, "{mph} mph");
     let a = c.d.amplitude(i);
-    let mut y0 = vec![0.0; 2 * n];
-    y0[0] = 0.02;
-    let (t, y) = c.run(Speed::Constant(o.parameter), &y0, 40.0, 1e-3);
-    let (sa, sp) = settled(&t, &y, 30.0);
-    eprintln!(
-        "hopper {mph:.3} mph: continuation A {a:.6} ft T {:.6} s; simulation A {sa:.6} ({:+.1e}) T {sp:.6} ({:+.1e})",
-        o.period,
-        sa / a - 1.0,
-        sp / o.period - 1.0
-    );
-    assert!((sa / a - 1.0).abs() < 5e-3, "A {sa} against {a}");
-    assert!(
-        (sp / o.period - 1.0).abs() < 5e-3,
-        "T {sp} against {}",
-        o.period
-    );
+    let label = format!("hopper {mph:.3} mph");
+    c.settles_on(&label, o.parameter, a, o.period, 0.02, 40.0, 1e-3, 30.0);
 }
